@@ -13,8 +13,10 @@ from collections.abc import Callable, Sequence
 import rclpy
 from rclpy._rclpy_pybind11 import RCLError
 from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+
+from hexapod_kinematics.lean_executor import LeanExecutor
 
 # what a node constructor raises for a bad parameter (out of its declared range or of the
 # wrong type, too) or file: one line and exit 2
@@ -23,10 +25,7 @@ SETUP_ERRORS = (ParameterException, ValueError, OSError, KeyError, AttributeErro
 
 
 def _spin_all(nodes: Sequence[Node]) -> None:
-    if len(nodes) == 1:
-        rclpy.spin(nodes[0])
-        return
-    executor = SingleThreadedExecutor()
+    executor = LeanExecutor()
     for n in nodes:
         executor.add_node(n)
     try:

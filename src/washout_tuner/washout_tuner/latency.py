@@ -19,7 +19,7 @@ import time
 import numpy as np
 import rclpy
 from geometry_msgs.msg import AccelStamped
-from rclpy.executors import SingleThreadedExecutor
+from hexapod_kinematics.lean_executor import LeanExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
@@ -57,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
                              lambda m: arrivals['actuator_cmd'].setdefault(_stamp(m), time.time_ns()), QOS)
     node.create_subscription(AccelStamped, '/platform/head_accel',
                              lambda m: arrivals['head_accel'].setdefault(_stamp(m), time.time_ns()), QOS)
-    ex = SingleThreadedExecutor()
+    ex = LeanExecutor()
     ex.add_node(node)
     running = [True]
 

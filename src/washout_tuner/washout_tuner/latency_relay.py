@@ -13,9 +13,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-import rclpy
 from geometry_msgs.msg import AccelStamped, PoseStamped
-from rclpy.executors import ExternalShutdownException
+from hexapod_kinematics.node_runner import run_nodes
+from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
@@ -23,15 +23,9 @@ QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)   # as the n
 NAMES = [f'actuator_{i}' for i in range(1, 7)]
 
 
-def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    ros_args = argv[argv.index('--ros-args'):] if '--ros-args' in argv else []
-    ap = argparse.ArgumentParser(prog='latency_relay', description=__doc__)
-    ap.add_argument('--stage', choices=('cueing', 'platform'), required=True)
-    args = ap.parse_args(argv[:len(argv) - len(ros_args)])
-    rclpy.init(args=['latency_relay'] + ros_args)
-    node = rclpy.create_node(f'latency_relay_{args.stage}')
-    if args.stage == 'cueing':
+def _relay(stage: str) -> Node:
+    node = Node(f'latency_relay_{stage}')
+    if stage == 'cueing':
         pose_pub = node.create_publisher(PoseStamped, '/platform/pose_cmd', QOS)
         cmd_pub = node.create_publisher(JointState, '/platform/actuator_cmd', QOS)
 
@@ -52,12 +46,15 @@ def main(argv: list[str] | None = None) -> int:
             out.header.stamp = msg.header.stamp
             head_pub.publish(out)
         node.create_subscription(JointState, '/platform/actuator_cmd', on_cmd, QOS)
-    node.get_logger().info(f'latency_relay {args.stage} ready')
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node.get_logger().info(f'latency_relay {stage} ready')
+    return node
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    ros_args = argv[argv.index('--ros-args'):] if '--ros-args' in argv else []
+    ap = argparse.ArgumentParser(prog='latency_relay', description=__doc__)
+    ap.add_argument('--stage', choices=('cueing', 'platform'), required=True)
+    args = ap.parse_args(argv[:len(argv) - len(ros_args)])
+    run_nodes(lambda: _relay(args.stage), 'latency_relay', args=['latency_relay'] + ros_args)
     return 0
