@@ -30,6 +30,7 @@ from several threads at once (neither can the stock single-threaded one).
 from __future__ import annotations
 
 import inspect
+import time
 from contextlib import ExitStack
 from typing import Any
 
@@ -159,9 +160,21 @@ class LeanExecutor(SingleThreadedExecutor):
         ws.wait(timeout_sec_to_nsec(timeout_sec))
         if self._is_shutdown:
             return
+        if self._sigint_gc.handle.pointer in ws.get_ready_entities('guard_condition'):
+            self._await_signal_shutdown()
         if not self._context.ok():
             raise ExternalShutdownException()
         self._serve(ws)
+
+    def _await_signal_shutdown(self, patience: float = 1.0) -> None:
+        """SIGINT or SIGTERM arrived: rclpy's signal thread triggers this guard and *then*
+        shuts the contexts down.  A process started in the background by a shell ignores
+        SIGINT at the Python level (no KeyboardInterrupt), so the shutdown is the only way
+        out, and a fast loop can get back into the wait between the two steps and sleep
+        for ever (seen: 1 run in 3 of scripts/bench_latency).  So wait for it here."""
+        end = time.monotonic() + patience
+        while self._context.ok() and time.monotonic() < end:
+            time.sleep(0.001)
 
     def _serve(self, ws) -> None:
         if self._timers:

@@ -188,3 +188,30 @@ def test_shutdown_during_the_wait_raises_external_shutdown(ctx, executor):
     with pytest.raises(ExternalShutdownException):
         executor.spin()
     assert time.monotonic() - t0 < 5.0
+
+
+def test_signal_guard_then_late_context_shutdown_still_ends_spin(ctx, executor):
+    """rclpy's signal thread triggers the SIGINT guard, then shuts the context down; with
+    no KeyboardInterrupt (a backgrounded process ignores SIGINT) spin must not go back to
+    sleep between the two.  The gap is stretched to 50 ms here to make the race certain."""
+    node = Node('signalled', context=ctx)
+    executor.add_node(node)
+
+    def signal_thread() -> None:
+        time.sleep(0.2)
+        executor._sigint_gc.trigger()
+        time.sleep(0.05)
+        ctx.handle.shutdown()   # C-level, as rclpy's signal thread: no on_shutdown wake-up
+    outcome = []
+
+    def spin() -> None:
+        try:
+            executor.spin()
+            outcome.append('returned')
+        except ExternalShutdownException:
+            outcome.append('external shutdown')
+    threading.Thread(target=signal_thread, daemon=True).start()
+    spinner = threading.Thread(target=spin, daemon=True)
+    spinner.start()
+    spinner.join(timeout=5.0)
+    assert outcome, 'spin slept through the shutdown'

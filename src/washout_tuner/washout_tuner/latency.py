@@ -37,6 +37,23 @@ def _stamp(m) -> int:
     return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
 
 
+def wake_up_lateness(seconds: float, period: float = 1e-3) -> np.ndarray:
+    """How late a thread that sleeps ``period`` wakes up, in s, over ``seconds``.
+
+    The machine's own floor: every hop of the graph is a thread woken by the kernel, so no
+    hop can be more punctual than this.  On a virtual machine whose idle vCPU is halted,
+    the host takes its time to run it again."""
+    late = []
+    end = time.perf_counter() + seconds
+    while True:
+        t = time.perf_counter()
+        if t > end:
+            break
+        time.sleep(period)
+        late.append(time.perf_counter() - t - period)
+    return np.array(late)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if '--ros-args' in argv:
@@ -45,6 +62,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--rates', default='100,500,1000', help='Hz, comma separated')
     ap.add_argument('--seconds', type=float, default=10.0, help='per rate')
     ap.add_argument('--pids', default='', help='name=pid,... of the nodes, for CPU use')
+    ap.add_argument('--jitter-seconds', type=float, default=5.0,
+                    help='first measure how late a 1 ms sleep wakes on this machine (0: skip)')
     args = ap.parse_args(argv)
     pids = dict(p.split('=') for p in args.pids.split(',') if p)
     pids['probe'] = str(os.getpid())   # this process shares the cores too
@@ -76,6 +95,11 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         time.sleep(0.05)
     time.sleep(1.5)
+    if args.jitter_seconds > 0:
+        late = wake_up_lateness(args.jitter_seconds) * 1e3
+        print(f'machine: a 1 ms sleep wakes late by p50 {np.percentile(late, 50):.3f}, '
+              f'p99 {np.percentile(late, 99):.3f}, max {late.max():.3f} ms '
+              f'({late.size} sleeps, graph idle; no hop can be more punctual)', flush=True)
     print(f'{"rate":>6} {"sent":>6} | {"to actuator_cmd p50/p99/max (ms)":>34} {"lost":>5} | '
           f'{"to head_accel p50/p99/max (ms)":>32} {"lost":>5} | CPU per node (% of a core)')
     for rate in (float(r) for r in args.rates.split(',')):
