@@ -24,4 +24,9 @@ cat "$WORK/bad_start.log"
 [ "$rc" = 2 ] || fail "bad input_timeout at start: exit $rc, want 2"
 grep -q "washout: error: .*input_timeout" "$WORK/bad_start.log" || fail "no one-line error naming input_timeout"
 ! grep -q Traceback "$WORK/bad_start.log" || fail "a traceback instead of an error line"
+# an unknown executor choice: the same
+rc=0; MC_EXECUTOR=bogus timeout 60 ros2 run motion_cueing washout > "$WORK/bad_exec.log" 2>&1 || rc=$?
+cat "$WORK/bad_exec.log"
+[ "$rc" = 2 ] || fail "MC_EXECUTOR=bogus: exit $rc, want 2"
+grep -q "washout: error: MC_EXECUTOR" "$WORK/bad_exec.log" || fail "no one-line error naming MC_EXECUTOR"
 log "PASS"

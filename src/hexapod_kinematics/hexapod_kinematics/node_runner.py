@@ -7,13 +7,14 @@ its own ~15 lines rather than depend on kinematics for this.
 """
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Callable, Sequence
 
 import rclpy
 from rclpy._rclpy_pybind11 import RCLError
 from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
 from hexapod_kinematics.lean_executor import LeanExecutor
@@ -24,8 +25,19 @@ SETUP_ERRORS = (ParameterException, ValueError, OSError, KeyError, AttributeErro
                 ImportError)
 
 
+# MC_EXECUTOR=stock runs the nodes on rclpy's own executor instead, to compare the two
+# (e.g. MC_EXECUTOR=stock scripts/bench_latency linear composed)
+EXECUTORS: dict[str, Callable[[], Executor]] = {'lean': LeanExecutor,
+                                                 'stock': SingleThreadedExecutor}
+
+
+def make_executor() -> Executor:
+    """The executor MC_EXECUTOR names (default: lean)."""
+    return EXECUTORS[os.environ.get('MC_EXECUTOR', 'lean')]()
+
+
 def _spin_all(nodes: Sequence[Node]) -> None:
-    executor = LeanExecutor()
+    executor = make_executor()
     for n in nodes:
         executor.add_node(n)
     try:
@@ -41,6 +53,11 @@ def run_nodes(factory: Callable[[], Node | Sequence[Node]], name: str,
     """Create the node(s) with ``factory`` (a bad parameter ends with one line on stderr
     and exit 2), run ``body`` (default: spin them all on one executor) until it returns or
     the process is told to stop (SIGINT, SIGTERM), then ``finish`` and shut down."""
+    choice = os.environ.get('MC_EXECUTOR', 'lean')
+    if choice not in EXECUTORS:
+        print(f"{name}: error: MC_EXECUTOR must be one of {', '.join(EXECUTORS)}, "
+              f"got '{choice}'", file=sys.stderr)
+        raise SystemExit(2)
     rclpy.init(args=args)
     try:
         made = factory()

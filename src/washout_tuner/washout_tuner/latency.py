@@ -25,6 +25,8 @@ from sensor_msgs.msg import JointState
 
 QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 TICK = os.sysconf('SC_CLK_TCK')
+WARM_UP = 1.0   # s at each rate before measuring
+DRAIN = 1.0     # s at each rate after measuring, for the last arrivals
 
 
 def cpu_seconds(pid: int) -> float:
@@ -102,16 +104,12 @@ def main(argv: list[str] | None = None) -> int:
               f'({late.size} sleeps, graph idle; no hop can be more punctual)', flush=True)
     print(f'{"rate":>6} {"sent":>6} | {"to actuator_cmd p50/p99/max (ms)":>34} {"lost":>5} | '
           f'{"to head_accel p50/p99/max (ms)":>32} {"lost":>5} | CPU per node (% of a core)')
-    for rate in (float(r) for r in args.rates.split(',')):
-        for a in arrivals.values():
-            a.clear()
-        cpu0 = {n: cpu_seconds(int(p)) for n, p in pids.items()}
-        sent: list[int] = []
+    signal_time = [0.0]   # s, of the test signal: continuous across the phases
+
+    def publish_for(rate: float, seconds: float, sent: list[int] | None = None) -> None:
         period = 1.0 / rate
-        n = int(args.seconds * rate)
         t0 = time.perf_counter()
-        w0 = time.monotonic()
-        for k in range(n):
+        for k in range(int(seconds * rate)):
             # sleep, never spin: a spinning publisher thread would hold the GIL and delay
             # the receiving callbacks, which would then measure the probe, not the graph
             left = t0 + k * period - time.perf_counter()
@@ -120,14 +118,29 @@ def main(argv: list[str] | None = None) -> int:
             msg = AccelStamped()
             ns = time.time_ns()
             msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(ns, 1_000_000_000)
-            tk = k * period
+            tk = signal_time[0]
+            signal_time[0] += period
             msg.accel.linear.x = -2.0 * math.sin(0.5 * tk)
             msg.accel.linear.y = 1.0 * math.sin(0.9 * tk)
             pub.publish(msg)
-            sent.append(ns)
-        time.sleep(1.0)
+            if sent is not None:
+                sent.append(ns)
+
+    # The input never pauses between the phases: a pause longer than the washout's
+    # input_timeout (0.2 s) reads as loss of input, and the washout then returns to
+    # neutral below the perception thresholds (several seconds) ignoring input meanwhile
+    # -- which an earlier version of this probe counted as messages lost.
+    for rate in (float(r) for r in args.rates.split(',')):
+        publish_for(rate, WARM_UP)           # not counted: the graph settles at this rate
+        for a in arrivals.values():
+            a.clear()
+        cpu0 = {n: cpu_seconds(int(p)) for n, p in pids.items()}
+        w0 = time.monotonic()
+        sent: list[int] = []
+        publish_for(rate, args.seconds, sent)
         wall = time.monotonic() - w0
         cpu = {name: 100 * (cpu_seconds(int(p)) - cpu0[name]) / wall for name, p in pids.items()}
+        publish_for(rate, DRAIN)             # input goes on while the last ones arrive
         row = f'{rate:6.0f} {len(sent):6d} |'
         for topic in ('actuator_cmd', 'head_accel'):
             got = arrivals[topic]
@@ -140,7 +153,6 @@ def main(argv: list[str] | None = None) -> int:
                 row += f' {"-":>10} {"-":>10} {"-":>10} {lost:5d} |'
         row += ' ' + ', '.join(f'{k} {v:.0f}' for k, v in cpu.items())
         print(row, flush=True)
-        time.sleep(1.0)
     running[0] = False
     spin.join()
     ex.shutdown()
