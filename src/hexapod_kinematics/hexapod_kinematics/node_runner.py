@@ -7,6 +7,7 @@ its own ~15 lines rather than depend on kinematics for this.
 """
 from __future__ import annotations
 
+import faulthandler
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -24,6 +25,8 @@ from hexapod_kinematics.lean_executor import LeanExecutor
 SETUP_ERRORS = (ParameterException, ValueError, OSError, KeyError, AttributeError,
                 ImportError)
 
+
+DESTROY_TIMEOUT = 10.0   # s: longest a node may take to tear down at exit
 
 # MC_EXECUTOR=stock runs the nodes on rclpy's own executor instead, to compare the two
 # (e.g. MC_EXECUTOR=stock scripts/bench_latency linear composed)
@@ -75,7 +78,15 @@ def run_nodes(factory: Callable[[], Node | Sequence[Node]], name: str,
             raise
     finally:
         if finish is not None:
-            finish(nodes)
+            finish(nodes)        # what the user made (a bag, say) is safe from here on
+        # Destroying the last node deletes the Fast DDS participant, which can deadlock
+        # with a discovery callback when the other nodes leave at the same moment (seen
+        # once here: the main thread spinning in DomainParticipant::set_listener while a
+        # dds.shm thread waits on a lock in onWriterDiscovery; the same spin is reported as
+        # eProsima/Fast-DDS#6513).  The spin holds the GIL, so only a watchdog in C can
+        # bound it: faulthandler prints where every thread is and exits with status 1.
+        faulthandler.dump_traceback_later(DESTROY_TIMEOUT, exit=True)
         for n in nodes:
             n.destroy_node()
         rclpy.try_shutdown()
+        faulthandler.cancel_dump_traceback_later()

@@ -22,7 +22,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import rclpy
 from geometry_msgs.msg import AccelStamped, PoseStamped
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
@@ -30,6 +29,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from hexapod_kinematics.kinematics import Hexapod, rpy_from_quaternion
+from hexapod_kinematics.node_runner import make_executor
 from motion_cueing.params import WashoutParams
 from motion_cueing.washout import run_batch, tanh_scale
 
@@ -59,6 +59,17 @@ class LiveGraph(Node):
         self.create_subscription(PoseStamped, '/platform/pose_cmd', self._on_cmd, QOS)
         self.create_subscription(PoseStamped, '/platform/pose', self._on_pose, QOS)
         self.params = self.create_client(SetParameters, '/washout/set_parameters')
+        # one executor for the node's life (rclpy.spin_once(node) adds and removes the node
+        # on every call, which costs a rebuild of the wait set each time)
+        self._executor = make_executor()
+        self._executor.add_node(self)
+
+    def spin_once(self, timeout_sec: float) -> None:
+        self._executor.spin_once(timeout_sec=timeout_sec)
+
+    def destroy_node(self) -> None:
+        self._executor.shutdown()
+        super().destroy_node()
 
     def _on_head(self, m: AccelStamped) -> None:
         s = _stamp(m)
@@ -86,7 +97,7 @@ class LiveGraph(Node):
         while not done():
             if time.monotonic() > end:
                 raise LiveError(f'timed out after {timeout:g} s waiting for {what}')
-            rclpy.spin_once(self, timeout_sec=0.005)
+            self.spin_once(timeout_sec=0.005)
 
     def wait_for_graph(self, timeout: float = 30.0) -> None:
         self.spin_until(lambda: self.pub.get_subscription_count() > 0
@@ -97,7 +108,7 @@ class LiveGraph(Node):
                         '(start them with ros2 run)')
         end = time.monotonic() + 1.0      # matched is not yet connected
         while time.monotonic() < end:
-            rclpy.spin_once(self, timeout_sec=0.01)
+            self.spin_once(timeout_sec=0.01)
 
     def set_parameters(self, params: WashoutParams) -> None:
         req = SetParameters.Request(parameters=[
@@ -146,7 +157,7 @@ class LiveGraph(Node):
             (msg.accel.linear.x, msg.accel.linear.y, msg.accel.linear.z,
              msg.accel.angular.x, msg.accel.angular.y, msg.accel.angular.z) = map(float, uk)
             self.pub.publish(msg)
-            rclpy.spin_once(self, timeout_sec=0.0)
+            self.spin_once(timeout_sec=0.0)
         last = int(stamps[-1])
         self.spin_until(lambda: last in self.head and last in self.cmd, timeout,
                         'the last samples')
