@@ -11,18 +11,16 @@ import threading
 import time
 
 import pytest
-
-rclpy = pytest.importorskip('rclpy')
-from rcl_interfaces.srv import SetParameters  # noqa: E402
-from rclpy.context import Context  # noqa: E402
-from rclpy.event_handler import SubscriptionEventCallbacks  # noqa: E402
-from rclpy.executors import ExternalShutdownException  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from rclpy.parameter import Parameter  # noqa: E402
-from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
-from std_msgs.msg import Int32  # noqa: E402
-
-from hexapod_kinematics.lean_executor import LeanExecutor  # noqa: E402
+import rclpy
+from hexapod_kinematics.lean_executor import LeanExecutor
+from rcl_interfaces.srv import SetParameters
+from rclpy.context import Context
+from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Int32
 
 DOMAIN = 200 + os.getpid() % 30    # away from the integration tests' 20-119
 QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
