@@ -33,7 +33,8 @@ def test_a_teardown_that_hangs_is_cut_short_with_every_stack_printed():
     env = dict(os.environ, ROS_DOMAIN_ID=str(200 + os.getpid() % 30))
     env.setdefault('FASTDDS_BUILTIN_TRANSPORTS', 'SHM')
     t0 = time.monotonic()
-    done = subprocess.run([sys.executable, '-c', CHILD], env=env, capture_output=True,
+    done = subprocess.run([sys.executable, '-c', CHILD], check=False, env=env,
+                          capture_output=True,
                           text=True, timeout=60)
     took = time.monotonic() - t0
     assert done.returncode == 1, done.stderr
