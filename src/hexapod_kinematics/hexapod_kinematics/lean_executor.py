@@ -98,15 +98,14 @@ class LeanExecutor(SingleThreadedExecutor):
         self._held.enter_context(self._guard.handle)
         self._held.enter_context(self._sigint_gc.handle)
         self._held.enter_context(self._context.handle)
-        num_events = sum(w.get_num_entities().num_events for w in self._waitables)
-        extra = [w.get_num_entities() for w in self._waitables]
+        extra = [w.get_num_entities() for w in self._waitables]   # QoS events, mostly
         self._wait_set = _rclpy.WaitSet(
             len(self._subs) + sum(e.num_subscriptions for e in extra),
             len(self._guards) + 2 + sum(e.num_guard_conditions for e in extra),
             len(self._timers) + sum(e.num_timers for e in extra),
             len(self._clients) + sum(e.num_clients for e in extra),
             len(self._services) + sum(e.num_services for e in extra),
-            num_events,
+            sum(e.num_events for e in extra),
             self._context.handle)
         self.rebuilds += 1
 
