@@ -67,6 +67,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--jitter-seconds', type=float, default=5.0,
                     help='first measure how late a 1 ms sleep wakes on this machine (0: skip)')
     args = ap.parse_args(argv)
+    try:
+        rates = [float(r) for r in args.rates.split(',')]
+    except ValueError:
+        ap.error(f'--rates must be numbers (Hz), comma separated, got {args.rates!r}')
+    if not all(0 < r <= 10_000 for r in rates) or not 0 < args.seconds <= 3600:
+        ap.error('--rates must lie in (0, 10000] Hz and --seconds in (0, 3600]')
     pids = dict(p.split('=') for p in args.pids.split(',') if p)
     pids['probe'] = str(os.getpid())   # this process shares the cores too
     sys.setswitchinterval(1e-4)   # hand the GIL to the receiving thread promptly
@@ -130,7 +136,7 @@ def main(argv: list[str] | None = None) -> int:
     # input_timeout (0.2 s) reads as loss of input, and the washout then returns to
     # neutral below the perception thresholds (several seconds) ignoring input meanwhile
     # -- which an earlier version of this probe counted as messages lost.
-    for rate in (float(r) for r in args.rates.split(',')):
+    for rate in rates:
         publish_for(rate, WARM_UP)           # not counted: the graph settles at this rate
         for a in arrivals.values():
             a.clear()
