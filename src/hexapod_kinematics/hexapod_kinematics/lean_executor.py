@@ -69,6 +69,14 @@ class LeanExecutor(SingleThreadedExecutor):
         self._dirty = True
         super().wake()
 
+    def add_node(self, node) -> bool:
+        self._dirty = True        # the stock one only triggers its guard here, not wake()
+        return super().add_node(node)
+
+    def remove_node(self, node) -> None:
+        self._dirty = True
+        super().remove_node(node)
+
     def _release(self) -> None:
         self._held.close()
         self._held = ExitStack()

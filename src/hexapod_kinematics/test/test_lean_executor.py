@@ -69,6 +69,26 @@ def test_every_message_in_order_without_rebuilding_per_message(ctx, executor):
     assert executor.rebuilds - rebuilds <= 1
 
 
+def test_nodes_added_and_removed_while_spinning(ctx, executor):
+    talker = Node('early_talker', context=ctx)
+    executor.add_node(talker)
+    pub = talker.create_publisher(Int32, 'late', QOS)
+    executor.spin_once(timeout_sec=0.05)          # the wait set now exists without it
+    late = Node('late_listener', context=ctx)     # entities made before add_node
+    got: list[int] = []
+    late.create_subscription(Int32, 'late', lambda m: got.append(m.data), QOS)
+    executor.add_node(late)
+    spin_until(executor, lambda: pub.get_subscription_count() > 0)
+    pub.publish(Int32(data=1))
+    spin_until(executor, lambda: got == [1])
+    executor.remove_node(late)
+    pub.publish(Int32(data=2))
+    for _ in range(10):
+        executor.spin_once(timeout_sec=0.02)
+    assert got == [1]                             # a removed node is served no more
+    late.destroy_node()
+
+
 def test_timer_fires_at_its_period_and_stops_when_cancelled(ctx, executor):
     node = Node('ticker', context=ctx)
     executor.add_node(node)
