@@ -105,13 +105,20 @@ def test_timer_fires_at_its_period_and_stops_when_cancelled(ctx, executor):
     assert len(ticks) == n
 
 
+def parameter_server_and_client(ctx, executor, server_name: str, client_name: str,
+                                parameter: str, value: float) -> tuple[Node, Node, object]:
+    """A node with one parameter, and another with a SetParameters client to it."""
+    server = Node(server_name, context=ctx)
+    server.declare_parameter(parameter, value)
+    user = Node(client_name, context=ctx)
+    executor.add_node(server)
+    executor.add_node(user)
+    return server, user, user.create_client(SetParameters, f'/{server_name}/set_parameters')
+
+
 def test_parameter_service_and_client_as_the_live_tuner_uses_them(ctx, executor):
-    washout = Node('washout_like', context=ctx)
-    washout.declare_parameter('k_x', 0.5)
-    tuner = Node('tuner_like', context=ctx)
-    executor.add_node(washout)
-    executor.add_node(tuner)
-    client = tuner.create_client(SetParameters, '/washout_like/set_parameters')
+    washout, _tuner, client = parameter_server_and_client(
+        ctx, executor, 'washout_like', 'tuner_like', 'k_x', 0.5)
     spin_until(executor, client.service_is_ready)
     request = SetParameters.Request(parameters=[Parameter('k_x', value=0.8).to_parameter_msg()])
     future = client.call_async(request)
@@ -121,12 +128,8 @@ def test_parameter_service_and_client_as_the_live_tuner_uses_them(ctx, executor)
 
 
 def test_coroutine_callback_awaiting_a_service(ctx, executor):
-    server = Node('server', context=ctx)
-    server.declare_parameter('gain', 1.0)
-    node = Node('async_user', context=ctx)
-    executor.add_node(server)
-    executor.add_node(node)
-    client = node.create_client(SetParameters, '/server/set_parameters')
+    server, node, client = parameter_server_and_client(
+        ctx, executor, 'server', 'async_user', 'gain', 1.0)
     pub = node.create_publisher(Int32, 'trigger', QOS)
     results: list[bool] = []
 
