@@ -122,7 +122,8 @@ class LeanExecutor(SingleThreadedExecutor):
         self._spin_once_impl(timeout_sec)
 
     def spin_once_until_future_complete(self, future, timeout_sec: float | None = None) -> None:
-        future.add_done_callback(lambda _f: self.wake())
+        # only wake the wait (no entity changed, so no rebuild as wake() would ask for)
+        future.add_done_callback(lambda _f: self._guard.trigger() if self._guard else None)
         self._spin_once_impl(timeout_sec, future.done)
 
     def spin(self) -> None:
