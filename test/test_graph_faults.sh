@@ -42,7 +42,7 @@ assert r['finite'], 'NaN on a topic'
 assert r['pose_cmds'] >= 0.8 * (r['sent'] - r['injected']), r
 assert r['largest_step'] <= max(5 * r['p99_step'], 1e-4), f"jump: {r}"
 PY
-grep -q "refused: input contains NaN" "$WORK/washout.log" || fail "no warning for NaN input"
+grep -q "refused: NaN or infinity" "$WORK/washout.log" || fail "no warning for NaN input"
 grep -q "exceeds 50" "$WORK/washout.log" || fail "no warning for the absurd input"
 for pid in $w $k $p $m; do kill -0 "$pid" || fail "a node crashed on garbage input"; done
 log "garbage refused with warnings, no crash, no NaN, no jump"

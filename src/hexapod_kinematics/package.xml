@@ -7,6 +7,7 @@
   <maintainer email="maintainers@motion-cueing.org">Motion cueing maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>motion_common</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 from rosbags.highlevel import AnyReader
 
-from hexapod_kinematics.kinematics import rpy_from_quaternion
+from motion_common.frames import rpy_from_quaternion
 from washout_tuner.bags import TYPESTORE
 
 BRAKE_WINDOW = 3.0   # s after the timeout during which braking (≤ 1 m/s², 5 °/s²) is allowed

@@ -6,9 +6,12 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 
 import numpy as np
+
+from motion_common.ros.cli import fail, own_args
 
 from .geometry import HexapodGeometry, truck_cab_hexapod
 from .kinematics import Hexapod
@@ -16,42 +19,52 @@ from .kinematics import Hexapod
 AXES = ('x', 'y', 'z', 'roll', 'pitch', 'yaw')
 
 
-def _argv(argv: list[str] | None) -> list[str]:
-    argv = sys.argv[1:] if argv is None else list(argv)
-    return argv[:argv.index('--ros-args')] if '--ros-args' in argv else argv
+class _Refused(Exception):
+    """Bad input to a tool: one line on stderr, exit 2."""
 
 
-def _parser(prog: str, doc: str) -> argparse.ArgumentParser:
+def _parse(prog: str, doc: str, argv: list[str] | None, add=None
+           ) -> tuple[argparse.Namespace, Hexapod]:
+    """The tool's arguments (with --geometry) and the hexapod they name."""
     ap = argparse.ArgumentParser(prog=prog, description=doc)
     ap.add_argument('--geometry', help='hexapod geometry YAML (default: the truck-cab hexapod)')
-    return ap
+    if add is not None:
+        add(ap)
+    args = ap.parse_args(own_args(argv))
+    try:
+        geometry = HexapodGeometry.from_yaml(args.geometry) if args.geometry \
+            else truck_cab_hexapod()
+    except (OSError, ValueError) as exc:
+        raise _Refused(exc) from exc
+    return args, Hexapod(geometry)
 
 
-def _hexapod(path: str | None) -> Hexapod:
-    return Hexapod(HexapodGeometry.from_yaml(path) if path else truck_cab_hexapod())
-
-
-def _fail(prog: str, exc: Exception) -> int:
-    print(f'{prog}: error: {exc}', file=sys.stderr)
-    return 2
+def _tool(prog: str, body, argv: list[str] | None) -> int:
+    try:
+        return body(argv)
+    except _Refused as exc:
+        return fail(prog, exc)
 
 
 def ik_main(argv: list[str] | None = None) -> int:
-    ap = _parser('ik', 'Actuator extensions h1..h6 (m) of a pose relative to neutral.')
-    ap.add_argument('pose', nargs=6, type=float, metavar=('X', 'Y', 'Z', 'ROLL', 'PITCH', 'YAW'))
-    ap.add_argument('--deg', action='store_true', help='angles in degrees')
-    ap.add_argument('--lengths', action='store_true',
-                    help='also print joint-to-joint leg lengths L = h + h0')
-    args = ap.parse_args(_argv(argv))
-    try:
-        hx = _hexapod(args.geometry)
-    except (OSError, ValueError) as exc:
-        return _fail('ik', exc)
+    return _tool('ik', _ik, argv)
+
+
+def _ik(argv: list[str] | None) -> int:
+    def add(ap: argparse.ArgumentParser) -> None:
+        ap.add_argument('pose', nargs=6, type=float, metavar='Q',
+                        help='the pose relative to neutral: x y z (m) roll pitch yaw (rad; '
+                             'deg with --deg)')
+        ap.add_argument('--deg', action='store_true', help='angles in degrees')
+        ap.add_argument('--lengths', action='store_true',
+                        help='also print joint-to-joint leg lengths L = h + h0')
+    args, hx = _parse('ik', 'Actuator extensions h1..h6 (m) of a pose relative to neutral.',
+                      argv, add)
     pose = np.array(args.pose)
     if args.deg:
         pose[3:] = np.radians(pose[3:])
     if not np.all(np.isfinite(pose)):
-        return _fail('ik', ValueError('the pose must be finite'))
+        raise _Refused('the pose must be finite')
     h = hx.extensions(pose)
     print(' '.join(f'{v:.6f}' for v in h))
     if args.lengths:
@@ -65,22 +78,26 @@ def ik_main(argv: list[str] | None = None) -> int:
 
 
 def fk_main(argv: list[str] | None = None) -> int:
-    ap = _parser('fk', 'Pose relative to neutral (x y z m, roll pitch yaw) of six '
-                 'actuator extensions (m), by Newton iteration from neutral.')
-    ap.add_argument('h', nargs=6, type=float, metavar='H')
-    ap.add_argument('--deg', action='store_true', help='print angles in degrees')
-    args = ap.parse_args(_argv(argv))
-    try:
-        hx = _hexapod(args.geometry)
-    except (OSError, ValueError) as exc:
-        return _fail('fk', exc)
+    return _tool('fk', _fk, argv)
+
+
+def _fk(argv: list[str] | None) -> int:
+    def add(ap: argparse.ArgumentParser) -> None:
+        ap.add_argument('h', nargs=6, type=float, metavar='H',
+                        help='extension of actuator 1..6 from fully retracted (m)')
+        ap.add_argument('--deg', action='store_true', help='print angles in degrees')
+    args, hx = _parse('fk', 'Pose relative to neutral (x y z m, roll pitch yaw) of six '
+                      'actuator extensions (m), by Newton iteration from neutral.', argv, add)
     h = np.array(args.h)
     if not np.all(np.isfinite(h)):
-        return _fail('fk', ValueError('extensions must be finite'))
+        raise _Refused('extensions must be finite')
+    stroke = hx.geometry.stroke
+    if np.any(h < 0.0) or np.any(h > stroke):
+        raise _Refused(f'extensions must lie within the stroke, 0 .. {stroke.min():g} m')
     pose, ok, iters = hx.forward(h)
     if not ok:
-        return _fail('fk', ValueError('no pose found for these extensions (Newton did not '
-                                      'converge: they may not be reachable)'))
+        raise _Refused('no pose found for these extensions (Newton did not converge: '
+                       'they may not be reachable)')
     out = pose.copy()
     if args.deg:
         out[3:] = np.degrees(out[3:])
@@ -124,15 +141,21 @@ def slice_boundary(hx: Hexapod, i: int, j: int, n: int = 180) -> np.ndarray:
 
 
 def workspace_main(argv: list[str] | None = None) -> int:
-    ap = _parser('workspace', 'Reachable workspace: range of each axis alone and combined, '
-                 'and a plot.')
-    ap.add_argument('--out', default='workspace.png', help='PNG to write')
-    ap.add_argument('--samples', type=int, default=2000, help='random combined directions')
-    args = ap.parse_args(_argv(argv))
-    try:
-        hx = _hexapod(args.geometry)
-    except (OSError, ValueError) as exc:
-        return _fail('workspace', exc)
+    return _tool('workspace', _workspace, argv)
+
+
+def _workspace(argv: list[str] | None) -> int:
+    def add(ap: argparse.ArgumentParser) -> None:
+        ap.add_argument('--out', default='workspace.png', help='PNG to write')
+        ap.add_argument('--samples', type=int, default=2000,
+                        help='random combined directions (at least 1)')
+    args, hx = _parse('workspace', 'Reachable workspace: range of each axis alone and '
+                      'combined, and a plot.', argv, add)
+    if args.samples < 1:
+        raise _Refused(f'--samples must be at least 1, got {args.samples}')
+    out_dir = os.path.dirname(os.path.abspath(args.out))
+    if not os.path.isdir(out_dir):
+        raise _Refused(f'--out: no folder {out_dir}')
     ranges = axis_ranges(hx)
     print('range of each axis alone (others at neutral):')
     for i, name in enumerate(AXES):

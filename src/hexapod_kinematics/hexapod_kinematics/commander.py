@@ -11,7 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kinematics import Hexapod, rpy_from_quaternion
+from motion_common.frames import rpy_from_quaternion
+from motion_common.refusal import Refusal, RefusalKind
+
+from .kinematics import Hexapod
 
 
 @dataclass
@@ -36,17 +39,18 @@ class ActuatorCommander:
         self.smallest_extension = float(hexapod.geometry.stroke.max())
 
     def on_pose(self, stamp_ns: int, position: np.ndarray, quaternion: np.ndarray
-                ) -> tuple[ActuatorCommand | None, str | None]:
-        """A pose command (position (3,) m, quaternion (x, y, z, w)) → (command, reason)."""
+                ) -> tuple[ActuatorCommand | None, Refusal | None]:
+        """A pose command (position (3,) m, quaternion (x, y, z, w)) → (command, why it
+        was refused or limited)."""
         position = np.asarray(position, dtype=float)
         quaternion = np.asarray(quaternion, dtype=float)
         if not (np.all(np.isfinite(position)) and np.all(np.isfinite(quaternion))):
             self.refused += 1
-            return None, 'pose command contains NaN or infinity'
+            return None, Refusal(RefusalKind.NOT_FINITE)
         norm = float(np.linalg.norm(quaternion))
         if norm < 1e-6:
             self.refused += 1
-            return None, 'pose command has a zero quaternion'
+            return None, Refusal(RefusalKind.ZERO_QUATERNION)
         pose = np.concatenate([position, rpy_from_quaternion(quaternion / norm)])
         safe, scale = self.hexapod.limit(pose)
         h = self.hexapod.extensions(safe)
@@ -63,5 +67,6 @@ class ActuatorCommander:
             self.limited += 1
         self.largest_extension = max(self.largest_extension, float(h.max()))
         self.smallest_extension = min(self.smallest_extension, float(h.min()))
-        reason = None if scale >= 1.0 else f'pose outside the workspace: scaled to {scale:.3f}'
+        reason = None if scale >= 1.0 else Refusal(RefusalKind.OUTSIDE_WORKSPACE,
+                                                   f'scaled to {scale:.3f}')
         return cmd, reason

@@ -10,29 +10,23 @@ Parameters  geometry_file (YAML, empty = the default truck-cab hexapod),
 """
 from __future__ import annotations
 
-import os
+import motion_common.ros.blas  # noqa: F401  (one BLAS thread; before numpy)
 
-# Small matrices only: OpenBLAS worker threads would spin between calls and take a whole
-# core per node (measured: the platform node idle at 115 % CPU with two threads, 30 %
-# with one).  Set before numpy is imported; a user's own setting wins.
-os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
-
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
+
+from motion_common.constants import ACTUATOR_NAMES
+from motion_common.refusal import Refusal
+from motion_common.ros.messages import doubles, quaternion_of, stamp_ns, xyz
+from motion_common.ros.params import described, float_range
+from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
+from motion_common.ros.runner import run_nodes
 
 from .commander import ActuatorCommand, ActuatorCommander
 from .geometry import HexapodGeometry, truck_cab_hexapod
 from .kinematics import Hexapod
-from .node_runner import run_nodes
-from .ros_arrays import doubles
-
-NAMES = [f'actuator_{i}' for i in range(1, 7)]
-
 
 
 class InverseKinematicsNode(Node):
@@ -40,39 +34,36 @@ class InverseKinematicsNode(Node):
         """subscribe=False: poses come by handle_pose() from the same process
         (cueing_pipeline) instead of a /platform/pose_cmd subscription."""
         super().__init__('inverse_kinematics')
-        self.declare_parameter('geometry_file', '', ParameterDescriptor(
-            description='YAML file of the hexapod geometry (see hexapod_kinematics/'
-                        'geometry.py); empty = the default truck-cab hexapod', read_only=True))
-        self.declare_parameter('diagnostics_period', 1.0, ParameterDescriptor(
-            description='period of /diagnostics reports [s]',
-            floating_point_range=[FloatingPointRange(from_value=0.05, to_value=60.0)],
-            read_only=True))
+        self.declare_parameter('geometry_file', '', described(
+            'YAML file of the hexapod geometry (see hexapod_kinematics/geometry.py); empty '
+            '= the default truck-cab hexapod', read_only=True))
+        self.declare_parameter('diagnostics_period', 1.0, float_range(
+            'period of /diagnostics reports', 0.05, 60.0, 's', read_only=True))
         path = self.get_parameter('geometry_file').value
         geometry = HexapodGeometry.from_yaml(path) if path else truck_cab_hexapod()
         hexapod = Hexapod(geometry)
         hexapod.warm_up()              # compile before the first pose arrives
         self.commander = ActuatorCommander(hexapod)
-        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub = self.create_publisher(JointState, '/platform/actuator_cmd', qos)
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.pub = self.create_publisher(JointState, '/platform/actuator_cmd', CHAIN_QOS)
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
+                                              DIAGNOSTICS_DEPTH)
         if subscribe:
-            self.create_subscription(PoseStamped, '/platform/pose_cmd', self.handle_pose, qos)
+            self.create_subscription(PoseStamped, '/platform/pose_cmd', self.handle_pose,
+                                     CHAIN_QOS)
         self.create_timer(self.get_parameter('diagnostics_period').value, self._diagnose)
-        # problems seen since the last periodic report: kind → latest message
-        self._problems: dict[str, str] = {}
+        # problems seen since the last periodic report: kind → latest one
+        self._problems: dict[object, Refusal] = {}
         self.get_logger().info(
             f'inverse_kinematics ready ({path or "default geometry"}): '
             '/platform/pose_cmd → /platform/actuator_cmd')
 
     def handle_pose(self, msg: PoseStamped) -> None:
         """One /platform/pose_cmd → one /platform/actuator_cmd (or a refusal)."""
-        p, q = msg.pose.position, msg.pose.orientation
-        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-        cmd, reason = self.commander.on_pose(stamp_ns, np.array([p.x, p.y, p.z]),
-                                             np.array([q.x, q.y, q.z, q.w]))
+        cmd, reason = self.commander.on_pose(stamp_ns(msg), xyz(msg.pose.position),
+                                             quaternion_of(msg.pose.orientation))
         if reason is not None:
-            self.get_logger().warn(reason, throttle_duration_sec=1.0)
-            kind = reason.split(':')[0]
+            self.get_logger().warn(f'pose command: {reason}', throttle_duration_sec=1.0)
+            kind = reason.kind
             if kind not in self._problems:
                 self._problems[kind] = reason
                 self._diagnose(reset=False)   # report a new kind of problem at once
@@ -86,7 +77,7 @@ class InverseKinematicsNode(Node):
         js = JointState()
         js.header.stamp = msg.header.stamp
         js.header.frame_id = ''
-        js.name = NAMES
+        js.name = list(ACTUATOR_NAMES)
         js.position = doubles(cmd.extension)
         if cmd.velocity is not None:
             js.velocity = doubles(cmd.velocity)
@@ -103,7 +94,7 @@ class InverseKinematicsNode(Node):
             st.level, st.message = DiagnosticStatus.OK, 'commands within the workspace'
         else:
             st.level = DiagnosticStatus.WARN
-            st.message = '; '.join(self._problems.values())
+            st.message = '; '.join(f'pose command: {r}' for r in self._problems.values())
         st.values = [KeyValue(key=k, value=v) for k, v in (
             ('commands', str(c.commands)), ('limited', str(c.limited)),
             ('refused', str(c.refused)), ('last_scale', f'{c.last_scale:.4f}'),

@@ -6,6 +6,7 @@ import pytest
 import yaml
 
 from hexapod_kinematics.commander import ActuatorCommander
+from motion_common.refusal import RefusalKind
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 
@@ -49,13 +50,13 @@ def test_commander_refuses_nan_limits_and_differentiates():
     assert np.abs(cmd.velocity).max() == pytest.approx(
         np.abs(cmd.extension - 0.375).max() / 0.01)
     cmd, reason = c.on_pose(20_000_000, np.array([np.nan, 0, 0]), np.array([0, 0, 0, 1.0]))
-    assert cmd is None and 'NaN' in reason
+    assert cmd is None and reason.kind is RefusalKind.NOT_FINITE
     cmd, reason = c.on_pose(30_000_000, np.zeros(3), np.zeros(4))
-    assert cmd is None and 'quaternion' in reason
+    assert cmd is None and reason.kind is RefusalKind.ZERO_QUATERNION
     s = math.sin(0.5)
     cmd, reason = c.on_pose(40_000_000, np.array([2.0, 0, 0]),
                             np.array([0, s, 0, math.cos(0.5)]))
-    assert cmd.scale < 1.0 and 'workspace' in reason
+    assert cmd.scale < 1.0 and reason.kind is RefusalKind.OUTSIDE_WORKSPACE
     g = truck_cab_hexapod()
     assert np.all(cmd.extension <= g.stroke - g.stroke_margin)
     assert c.refused == 2 and c.limited == 1

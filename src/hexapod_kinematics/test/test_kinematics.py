@@ -7,8 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
-from hexapod_kinematics.kinematics import (Hexapod, quaternion_from_rpy, rotation_matrix,
-                                           rpy_from_quaternion)
+from hexapod_kinematics.kinematics import Hexapod
+from motion_common.frames import quaternion_from_rpy, rotation_matrix, rpy_from_quaternion
 
 G = truck_cab_hexapod()
 HX = Hexapod(G)

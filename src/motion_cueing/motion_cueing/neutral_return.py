@@ -20,18 +20,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-TRANSLATIONAL_ACCEL_THRESHOLD = 0.1                 # m/s², Table 1
-ANGULAR_VELOCITY_THRESHOLD = math.radians(3.0)      # rad/s, Table 1
-ANGULAR_ACCEL_THRESHOLD = math.radians(0.3)         # rad/s², Table 1
+from motion_common.constants import (ANGULAR_ACCELERATION_THRESHOLD,
+                                     ANGULAR_VELOCITY_THRESHOLD,
+                                     TRANSLATIONAL_ACCELERATION_THRESHOLD)
 
 
 @dataclass(frozen=True)
 class ReturnLimits:
     """Bounds of the return motion per DOF group."""
 
-    max_accel: float = 0.9 * TRANSLATIONAL_ACCEL_THRESHOLD          # m/s²
+    max_accel: float = 0.9 * TRANSLATIONAL_ACCELERATION_THRESHOLD   # m/s²
     max_speed: float = 0.1                                          # m/s
-    max_angular_accel: float = 0.9 * ANGULAR_ACCEL_THRESHOLD        # rad/s²
+    max_angular_accel: float = 0.9 * ANGULAR_ACCELERATION_THRESHOLD   # rad/s²
     max_angular_speed: float = 0.9 * ANGULAR_VELOCITY_THRESHOLD     # rad/s
     brake_accel: float = 1.0                                        # m/s²
     brake_angular_accel: float = math.radians(5.0)                  # rad/s²

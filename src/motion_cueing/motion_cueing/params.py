@@ -22,6 +22,8 @@ from typing import Any, Iterable, Mapping
 import numpy as np
 import yaml
 
+from motion_common.constants import ANGULAR_VELOCITY_THRESHOLD
+
 TRANSLATION_AXES = ('x', 'y', 'z')
 ROTATION_AXES = ('roll', 'pitch', 'yaw')
 TILT_AXES = ('x', 'y')  # x → pitch, y → roll
@@ -74,7 +76,7 @@ def _specs() -> list[ParamSpec]:
         s.append(ParamSpec(f'tilt.{ax}.omega', 'omega_tilt', i, 2.0, 0.05, 20.0, 'rad/s',
                            f'cut-off ω_cl of the third-order tilt coordination filter '
                            f'from the {ax} acceleration to {rot} (eq. 1, ζ_l = 1)'))
-    s.append(ParamSpec('tilt.rate_limit', 'tilt_rate_limit', None, math.radians(3.0), 0.0,
+    s.append(ParamSpec('tilt.rate_limit', 'tilt_rate_limit', None, ANGULAR_VELOCITY_THRESHOLD, 0.0,
                        math.radians(30.0), 'rad/s', 'largest tilt-coordination rate; '
                        '3 °/s is the angular velocity perception threshold (Table 1); '
                        '0 switches the limit off', tunable=False))
@@ -170,6 +172,13 @@ class WashoutParams:
         """A batch (N, ...) from N single parameter sets."""
         sets = list(sets)
         return WashoutParams(**{f.name: np.stack([getattr(s, f.name) for s in sets])
+                                for f in fields(WashoutParams)})
+
+    def repeat(self, n: int) -> 'WashoutParams':
+        """A batch (n, ...) of n copies of this single set."""
+        if self.batch_shape != ():
+            raise ValueError('repeat needs a single parameter set, not a batch')
+        return WashoutParams(**{f.name: np.repeat(getattr(self, f.name)[None], n, axis=0)
                                 for f in fields(WashoutParams)})
 
     def candidate(self, i: int) -> 'WashoutParams':

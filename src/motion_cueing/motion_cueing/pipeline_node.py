@@ -18,7 +18,7 @@ from __future__ import annotations
 from rclpy.node import Node
 
 from hexapod_kinematics.ik_node import InverseKinematicsNode
-from hexapod_kinematics.node_runner import run_nodes
+from motion_common.ros.runner import run_nodes
 
 from .washout_node import WashoutNode
 

@@ -13,8 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motion_common.constants import G
+from motion_common.frames import specific_force
+from motion_common.ros.cli import fail, own_args
+
 from .params import TRANSLATION_AXES, WashoutParams, load_params_file
-from .washout import G, ideal_head_accel, run_batch
+from .washout import run_batch
 
 
 @dataclass
@@ -38,9 +42,9 @@ def simulate(params: WashoutParams, axis: int = 0, amplitude: float = 1.0,
     u = np.zeros((t.size, 6))
     u[:, axis] = amplitude
     out = run_batch(params, t, u)
-    a_out = ideal_head_accel(out.accel, out.rpy)
-    from_tilt = ideal_head_accel(np.zeros_like(out.accel), out.tilt)
-    from_translation = ideal_head_accel(out.accel, np.zeros_like(out.rpy))
+    a_out = specific_force(out.rpy, out.accel)
+    from_tilt = specific_force(out.tilt, np.zeros_like(out.accel))
+    from_translation = specific_force(np.zeros_like(out.rpy), out.accel)
     rot = {0: 1, 1: 0}.get(axis)
     tilt = out.tilt[:, rot] if rot is not None else np.zeros_like(t)
     return {'t': t, 'a_in': u[:, axis], 'a': out.desired[:, axis], 'a_out': a_out[:, axis],
@@ -89,9 +93,6 @@ def plot(series: dict[str, np.ndarray], path: str, title: str) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    if '--ros-args' in argv:  # accept (and ignore) ROS arguments passed by ros2 run
-        argv = argv[:argv.index('--ros-args')]
     ap = argparse.ArgumentParser(prog='step_response', description=__doc__)
     ap.add_argument('--params-file', help='ROS parameter file of the washout node')
     ap.add_argument('--axis', choices=TRANSLATION_AXES, default='x')
@@ -99,16 +100,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--duration', type=float, default=20.0, help='s')
     ap.add_argument('--dt', type=float, default=0.01, help='sample time (s)')
     ap.add_argument('--out', default='step_response.png', help='PNG to write')
-    args = ap.parse_args(argv)
+    args = ap.parse_args(own_args(argv))
     try:
         params = load_params_file(args.params_file) if args.params_file else WashoutParams()
     except (OSError, ValueError) as exc:
-        print(f'step_response: error: {exc}', file=sys.stderr)
-        return 2
+        return fail('step_response', exc)
     if not (0.0 < args.dt <= 0.1 and args.duration > args.dt and abs(args.amplitude) < G):
-        print('step_response: error: need 0 < dt <= 0.1 s, duration > dt and '
-              '|amplitude| < g', file=sys.stderr)
-        return 2
+        return fail('step_response', 'need 0 < dt <= 0.1 s, duration > dt and |amplitude| < g')
     series = simulate(params, TRANSLATION_AXES.index(args.axis), args.amplitude,
                       args.duration, args.dt)
     f = figures(series)

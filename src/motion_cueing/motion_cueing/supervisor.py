@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from motion_common.refusal import Refusal, RefusalKind
+
 from .neutral_return import NeutralReturn, ReturnLimits
 from .params import WashoutParams
 from .washout import WashoutFilter
@@ -81,27 +83,29 @@ class CueingSupervisor:
         self._last_hold_wall: float | None = None
 
     # -- inputs -------------------------------------------------------------------------
-    def check_input(self, u: np.ndarray) -> str | None:
-        """None if u (6,) is usable, else the reason it is refused."""
+    def check_input(self, u: np.ndarray) -> Refusal | None:
+        """None if u (6,) is usable, else why it is refused."""
         u = np.asarray(u, dtype=float)
         if u.shape != (6,):
-            return f'expected 6 components, got shape {u.shape}'
+            return Refusal(RefusalKind.WRONG_SHAPE, f'expected 6, got shape {u.shape}')
         if not np.all(np.isfinite(u)):
-            return 'input contains NaN or infinity'
+            return Refusal(RefusalKind.NOT_FINITE)
         if np.any(np.abs(u[:3]) > self.settings.max_input_accel):
-            return (f'linear acceleration {np.abs(u[:3]).max():.3g} m/s^2 exceeds '
-                    f'{self.settings.max_input_accel:g} m/s^2')
+            return Refusal(RefusalKind.TOO_LARGE,
+                           f'linear acceleration {np.abs(u[:3]).max():.3g} m/s^2 exceeds '
+                           f'{self.settings.max_input_accel:g} m/s^2')
         if np.any(np.abs(u[3:]) > self.settings.max_input_angular_accel):
-            return (f'angular acceleration {np.abs(u[3:]).max():.3g} rad/s^2 exceeds '
-                    f'{self.settings.max_input_angular_accel:g} rad/s^2')
+            return Refusal(RefusalKind.TOO_LARGE,
+                           f'angular acceleration {np.abs(u[3:]).max():.3g} rad/s^2 exceeds '
+                           f'{self.settings.max_input_angular_accel:g} rad/s^2')
         return None
 
     def on_input(self, stamp_ns: int, u: np.ndarray, wall: float
-                 ) -> tuple[PoseCommand | None, str | None]:
-        """One input sample.  Returns (command or None, reason it was refused or None)."""
+                 ) -> tuple[PoseCommand | None, Refusal | None]:
+        """One input sample.  Returns (command or None, why it was refused or None)."""
         reason = self.check_input(u)
         if reason is None and self._last_stamp_ns is not None and stamp_ns <= self._last_stamp_ns:
-            reason = 'stamp does not advance (went backwards or repeated)'
+            reason = Refusal(RefusalKind.STAMP_NOT_ADVANCING)
         if reason is not None:
             self.refused += 1
             return None, reason
@@ -111,7 +115,7 @@ class CueingSupervisor:
         self._last_valid_wall = wall
         if self.mode is Mode.ACTIVE and gap is not None and gap > self.settings.input_timeout:
             self._begin_return(wall)
-            return None, f'gap of {gap:.3f} s between stamps: treated as loss of input'
+            return None, Refusal(RefusalKind.INPUT_GAP, f'{gap:.3f} s')
         if self.mode is Mode.NEUTRAL and not self.hold:
             self.filter.reset()
             self._dt_carry = 0.0

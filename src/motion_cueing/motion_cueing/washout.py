@@ -14,32 +14,30 @@ u_in = (a_x, a_y, a_z, α_x, α_y, α_z).
    (|rate| ≤ tilt_rate_limit) and clipped at tilt_max_angle.
 
 Sign convention (REP 103, R = Rz(yaw)·Ry(pitch)·Rx(roll), the one rotation convention of
-the project, defined in hexapod_kinematics.kinematics): a cab at rest pitched by
+the project, defined in motion_common.frames): a cab at rest pitched by
 ``pitch`` feels a specific force −g·sin(pitch) forward, and rolled by ``roll`` feels
 g·cos(pitch)·sin(roll) to the left.  So that the tilt cue has the sign of the vehicle's
 acceleration (accelerating presses the driver into the seat back, braking pitches him
 forward), pitch = −θ_c and roll = +φ.  The paper's cos θ coupling of roll is exactly the
 cos(pitch) factor above.
 
-The linear parts are advanced exactly (discretisation.py, first-order hold), so the filter
+The linear parts (linear_parts.py) are advanced exactly (motion_common.lti, first-order hold), so the filter
 is accurate and unconditionally stable for any dt.  ``WashoutFilter.step`` and
 ``run_batch`` share one kernel; the batch form is vectorised over candidate parameter sets.
 """
 from __future__ import annotations
 
-from collections import OrderedDict
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
-from hexapod_kinematics.kinematics import rotation_matrix
+from motion_common.constants import G
+from motion_common.lti import FohGrid, FohMatrices, StepCache, foh_discretise
 
 from . import batch_kernel
-from .discretisation import (FohGrid, FohMatrices, critically_damped, first_order_lowpass,
-                             foh_discretise, washout_channel)
+from .linear_parts import critically_damped, first_order_lowpass, washout_channel
 from .params import WashoutParams
-
-G = 9.80665  # standard gravity, m/s²
 
 
 def tanh_scale(u: np.ndarray, limit: np.ndarray) -> np.ndarray:
@@ -79,14 +77,14 @@ class WashoutState:
                             self.started)
 
 
-@dataclass
-class WashoutOutput:
+class WashoutOutput(NamedTuple):
     """One sample (or a series, with a time axis before the last) of washout output.
 
     desired (..., 6): the scaled input a (m/s²) and α (rad/s²) that the fitness compares
     against; position, velocity, accel (..., 3): translation of the centre of rotation
     relative to neutral in the lower frame (m, m/s, m/s²); rpy, rpy_rate (..., 3): roll,
     pitch, yaw (rad, rad/s); tilt (..., 3): the tilt-coordination part of rpy.
+    A named tuple so that the compiled batch kernel writes into it as it is.
     """
 
     desired: np.ndarray
@@ -126,7 +124,7 @@ class _Kernel:
     def __init__(self, params: WashoutParams, cache_size: int = 256,
                  quantum: float | None = None) -> None:
         """quantum: steps that are a whole number of these (s) are discretised by
-        composing powers (discretisation.FohGrid, tens of µs) instead of an expm."""
+        composing powers (motion_common.lti.FohGrid, tens of µs) instead of an expm."""
         self.params = params
         self._quantum = quantum
         self._grids: list[FohGrid] | None = None
@@ -138,20 +136,10 @@ class _Kernel:
         self._rate = p.tilt_rate_limit
         self._sin_max = np.sin(p.tilt_max_angle)
         self._angle_max = p.tilt_max_angle
-        self._cache: OrderedDict[float, _Discretised] = OrderedDict()
-        self._cache_size = cache_size
+        self._cache: StepCache[_Discretised] = StepCache(self._discretise, cache_size)
 
     def matrices(self, h: float) -> _Discretised:
-        d = self._cache.get(h)
-        if d is None:
-            d = self._discretise(h)
-            self._cache[h] = d
-            if len(self._cache) > self._cache_size:
-                self._cache.popitem(last=False)
-        else:
-            self._cache.move_to_end(h)
-        return d
-
+        return self._cache.get(h)
 
     def _discretise(self, h: float) -> _Discretised:
         q = self._quantum
@@ -162,6 +150,7 @@ class _Kernel:
                     self._grids = [FohGrid(a, b, q) for a, b in _Discretised.systems(self.params)]
                 return _Discretised(*(g.steps(k) for g in self._grids), h)
         return _Discretised.exact(self.params, h)
+
     def scale(self, u_in: np.ndarray) -> np.ndarray:
         out = np.empty(np.broadcast_shapes(u_in.shape, self._a_max.shape[:-1] + (6,)))
         out[..., :3] = tanh_scale(u_in[..., :3], self._a_max)
@@ -313,37 +302,48 @@ def run_batch(params: WashoutParams, t: np.ndarray, u_in: np.ndarray,
         return _run_batch_numpy(params, t, u_in)
     single = params.batch_shape == ()
     p = WashoutParams.stack([params]) if single else params
-    kernel = _Kernel(p)
-    scaled = kernel.scale(u_in[:, None, :])                            # (T, N, 6)
-    hs = keys * 1e-9
+    hidx = np.zeros(t.size, dtype=np.int64)
+    hidx[1:] = inverse
+    out = _run_compiled(p, u_in, keys * 1e-9, hidx)
+    if single:
+        out = WashoutOutput(*(getattr(out, f)[0] for f in (
+            'desired', 'position', 'velocity', 'accel', 'rpy', 'rpy_rate', 'tilt')))
+    return out
+
+
+def _step_matrices(p: WashoutParams, hs: np.ndarray) -> batch_kernel.StepMatrices:
+    """The compiled kernel's matrices of every distinct step hs (J,) s, batch p (N,)."""
     mats = [_Discretised.exact(p, float(h)) for h in hs]
-    n_c = p.batch_shape[0]
 
     def stack(get):
         return np.ascontiguousarray(np.stack([get(m) for m in mats]))
-    hidx = np.zeros(t.size, dtype=np.int64)
-    hidx[1:] = inverse
-    shape = (n_c, t.size, 3)
+    return batch_kernel.StepMatrices(
+        hs=hs, wash_phi=stack(lambda m: m.wash.phi), wash_g0=stack(lambda m: m.wash.gamma0),
+        wash_g1=stack(lambda m: m.wash.gamma1),
+        lowpass_phi=stack(lambda m: m.lowpass.phi[..., 0, 0]),
+        lowpass_g0=stack(lambda m: m.lowpass.gamma0[..., 0]),
+        lowpass_g1=stack(lambda m: m.lowpass.gamma1[..., 0]),
+        tilt_phi=stack(lambda m: np.stack([m.tilt_x.phi, m.tilt_y.phi], axis=1)),
+        tilt_g0=stack(lambda m: np.stack([m.tilt_x.gamma0, m.tilt_y.gamma0], axis=1)),
+        tilt_g1=stack(lambda m: np.stack([m.tilt_x.gamma1, m.tilt_y.gamma1], axis=1)))
+
+
+def _run_compiled(p: WashoutParams, u_in: np.ndarray, hs: np.ndarray, hidx: np.ndarray
+                  ) -> WashoutOutput:
+    """run_batch of a batch p (N,) on the compiled engine; hidx (T,) indexes hs."""
+    scaled = _Kernel(p).scale(u_in[:, None, :])                       # (T, N, 6)
+    shape = (p.batch_shape[0], u_in.shape[0], 3)
     out = WashoutOutput(desired=np.ascontiguousarray(scaled.transpose(1, 0, 2)),
                         position=np.zeros(shape), velocity=np.zeros(shape),
                         accel=np.zeros(shape), rpy=np.zeros(shape),
                         rpy_rate=np.zeros(shape), tilt=np.zeros(shape))
-    batch_kernel.compiled(
-        np.ascontiguousarray(scaled), hidx, hs,
-        stack(lambda m: m.wash.phi), stack(lambda m: m.wash.gamma0),
-        stack(lambda m: m.wash.gamma1),
-        stack(lambda m: m.lowpass.phi[..., 0, 0]), stack(lambda m: m.lowpass.gamma0[..., 0]),
-        stack(lambda m: m.lowpass.gamma1[..., 0]),
-        stack(lambda m: np.stack([m.tilt_x.phi, m.tilt_y.phi], axis=1)),
-        stack(lambda m: np.stack([m.tilt_x.gamma0, m.tilt_y.gamma0], axis=1)),
-        stack(lambda m: np.stack([m.tilt_x.gamma1, m.tilt_y.gamma1], axis=1)),
-        np.ascontiguousarray(p.omega_washout), np.ascontiguousarray(p.onset_gain),
-        np.ascontiguousarray(p.tilt_rate_limit), np.ascontiguousarray(p.tilt_max_angle),
-        np.ascontiguousarray(np.sin(p.tilt_max_angle)),
-        out.position, out.velocity, out.accel, out.rpy, out.rpy_rate, out.tilt)
-    if single:
-        out = WashoutOutput(*(getattr(out, f)[0] for f in (
-            'desired', 'position', 'velocity', 'accel', 'rpy', 'rpy_rate', 'tilt')))
+    limits = batch_kernel.CandidateLimits(
+        omega_w=np.ascontiguousarray(p.omega_washout), gain=np.ascontiguousarray(p.onset_gain),
+        rate=np.ascontiguousarray(p.tilt_rate_limit),
+        angle_max=np.ascontiguousarray(p.tilt_max_angle),
+        sin_max=np.ascontiguousarray(np.sin(p.tilt_max_angle)))
+    batch_kernel.compiled(np.ascontiguousarray(scaled), hidx, _step_matrices(p, hs), limits,
+                          out)
     return out
 
 
@@ -375,17 +375,3 @@ def _run_batch_numpy(params: WashoutParams, t: np.ndarray, u_in: np.ndarray
         out.rpy_rate[idx] = o.rpy_rate
         out.tilt[idx] = o.tilt
     return out
-
-
-def ideal_head_accel(accel: np.ndarray, rpy: np.ndarray) -> np.ndarray:
-    """a_out at the centre of rotation of a platform that follows its command exactly.
-
-    The topic contract's a_out: specific force in the cab frame minus (0, 0, g), i.e.
-    Rᵀ(p̈ + g e_z) − g e_z, with p̈ (..., 3) the translational acceleration in the lower
-    frame (m/s²) and rpy (..., 3) the cab's attitude.  With the centre of rotation at the
-    driver's head no rotational terms arise.
-    """
-    g = np.array([0.0, 0.0, G])
-    f_world = accel + g
-    r = rotation_matrix(rpy)
-    return np.einsum('...ji,...j->...i', r, f_world) - g

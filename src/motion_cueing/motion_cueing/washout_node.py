@@ -12,31 +12,29 @@ Parameters  every washout parameter of params.py (validated; may be set at run t
 """
 from __future__ import annotations
 
-import os
-
-# Small matrices only: OpenBLAS worker threads would spin between calls and take a whole
-# core per node (measured: the platform node idle at 115 % CPU with two threads, 30 %
-# with one).  Set before numpy is imported; a user's own setting wins.
-os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+import motion_common.ros.blas  # noqa: F401  (one BLAS thread; before numpy)
 
 import time
 from collections.abc import Callable
 
 import numpy as np
 from geometry_msgs.msg import AccelStamped, PoseStamped
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_srvs.srv import Trigger
 
-from hexapod_kinematics.kinematics import quaternion_from_rpy
-from hexapod_kinematics.node_runner import run_nodes
+from motion_common.refusal import Refusal
+from motion_common.ros.messages import accel_of, set_accel, set_pose, set_stamp, stamp_ns
+from motion_common.ros.params import described, float_range
+from motion_common.ros.qos import CHAIN_QOS
+from motion_common.ros.runner import run_nodes
 
 from .neutral_return import ReturnLimits
 from .params import SPECS, WashoutParams
 from .supervisor import CueingSupervisor, Mode, PoseCommand, SupervisorSettings
 
+_RETURN = ReturnLimits()
 # name: (default, low, high, description)
 SETTINGS = {
     'input_timeout': (0.2, 0.01, 10.0, 'no valid input for this long (s) → smooth return '
@@ -47,21 +45,15 @@ SETTINGS = {
                         'refused as absurd'),
     'max_input_angular_accel': (50.0, 1.0, 1000.0, 'angular accelerations above this '
                                 '(rad/s^2) are refused as absurd'),
-    'return_max_accel': (0.09, 0.001, 2.0, 'largest acceleration (m/s^2) of the return to '
+    'return_max_accel': (_RETURN.max_accel, 0.001, 2.0, 'largest acceleration (m/s^2) of the return to '
                          'neutral; 0.1 m/s^2 is the perception threshold'),
-    'return_max_angular_accel': (float(np.radians(0.27)), 1e-4, 1.0, 'largest angular '
+    'return_max_angular_accel': (_RETURN.max_angular_accel, 1e-4, 1.0, 'largest angular '
                                  'acceleration (rad/s^2) of the return to neutral'),
-    'return_omega': (1.0, 0.01, 10.0, 'final approach rate (1/s) of the return to neutral'),
+    'return_omega': (_RETURN.omega, 0.01, 10.0, 'final approach rate (1/s) of the return to neutral'),
     'neutral_rate': (100.0, 1.0, 1000.0, 'rate (Hz) of the watchdog and of the commands '
                      'published while returning (holding neutral: every 50 ms); read at '
                      'start'),
 }
-
-
-def _descriptor(description: str, low: float, high: float, unit: str = '') -> ParameterDescriptor:
-    return ParameterDescriptor(
-        description=f'{description} [{unit}]' if unit else description,
-        floating_point_range=[FloatingPointRange(from_value=low, to_value=high, step=0.0)])
 
 
 class WashoutNode(Node):
@@ -71,20 +63,20 @@ class WashoutNode(Node):
         super().__init__('washout')
         self._on_pose_cmd = on_pose_cmd
         for p in SPECS:
-            self.declare_parameter(p.name, p.default, _descriptor(p.description, p.low,
+            self.declare_parameter(p.name, p.default, float_range(p.description, p.low,
                                                                     p.high, p.unit))
         for name, (default, low, high, desc) in SETTINGS.items():
-            self.declare_parameter(name, default, _descriptor(desc, low, high))
-        self.declare_parameter('frame_id', 'platform_neutral', ParameterDescriptor(
-            description='frame_id of the published pose command (the neutral pose of the '
-                        'centre of rotation)'))
+            self.declare_parameter(name, default, float_range(desc, low, high))
+        self.declare_parameter('frame_id', 'platform_neutral', described(
+            'frame_id of the published pose command (the neutral pose of the centre of '
+            'rotation)'))
         params = WashoutParams().with_values(
             {p.name: self.get_parameter(p.name).value for p in SPECS})
         self.sup = CueingSupervisor(params, self._settings({}))
         self.frame_id = self.get_parameter('frame_id').value
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
-        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        qos = CHAIN_QOS
         self.pub_pose = self.create_publisher(PoseStamped, '/platform/pose_cmd', qos)
         self.pub_desired = self.create_publisher(AccelStamped, '~/desired_accel', qos)
         self.create_subscription(AccelStamped, '/vehicle/accel', self._on_accel, qos)
@@ -94,7 +86,7 @@ class WashoutNode(Node):
         self._timer = self.create_timer(self._tick_period, self._on_tick)
         self._timer_period = self._tick_period
         self._last_mode = self.sup.mode
-        self._warned: dict[str, float] = {}
+        self._warned: dict[object, float] = {}
         self.get_logger().info('washout ready: /vehicle/accel → /platform/pose_cmd')
 
     # -- parameters -----------------------------------------------------------------------
@@ -131,23 +123,19 @@ class WashoutNode(Node):
 
     # -- callbacks ------------------------------------------------------------------------
     def _on_accel(self, msg: AccelStamped) -> None:
-        a, w = msg.accel.linear, msg.accel.angular
-        u = np.array([a.x, a.y, a.z, w.x, w.y, w.z])
-        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-        cmd, reason = self.sup.on_input(stamp_ns, u, time.monotonic())
+        cmd, reason = self.sup.on_input(stamp_ns(msg), accel_of(msg), time.monotonic())
         if reason is not None:
             self._warn(reason)
         if cmd is not None:
             self._publish(cmd)
         self._report_mode()
 
-    def _warn(self, reason: str) -> None:
+    def _warn(self, reason: Refusal) -> None:
         """A refused sample, warned about at most once a second *per kind of reason*, so
         that one frequent fault does not hide another."""
-        kind = reason.split(' ')[0] + reason.split(' ')[-1]
         now = time.monotonic()
-        if now - self._warned.get(kind, -1e9) >= 1.0:
-            self._warned[kind] = now
+        if now - self._warned.get(reason.kind, -1e9) >= 1.0:
+            self._warned[reason.kind] = now
             self.get_logger().warn(f'/vehicle/accel sample refused: {reason} '
                                    f'({self.sup.refused} refused so far)')
 
@@ -182,12 +170,9 @@ class WashoutNode(Node):
                                     throttle_duration_sec=1.0)
             return
         pose = PoseStamped()
-        pose.header.stamp.sec, pose.header.stamp.nanosec = divmod(cmd.stamp_ns, 1_000_000_000)
+        set_stamp(pose.header, cmd.stamp_ns)
         pose.header.frame_id = self.frame_id
-        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = \
-            (float(v) for v in cmd.position)
-        q = pose.pose.orientation
-        q.x, q.y, q.z, q.w = (float(v) for v in quaternion_from_rpy(cmd.rpy))
+        set_pose(pose, cmd.position, cmd.rpy)
         self.pub_pose.publish(pose)
         if self._on_pose_cmd is not None:
             self._on_pose_cmd(pose)
@@ -196,9 +181,7 @@ class WashoutNode(Node):
         des = AccelStamped()
         des.header = pose.header
         des.header.frame_id = 'cab'
-        (des.accel.linear.x, des.accel.linear.y, des.accel.linear.z,
-         des.accel.angular.x, des.accel.angular.y, des.accel.angular.z) = \
-            (float(v) for v in cmd.desired)
+        set_accel(des, cmd.desired)
         self.pub_desired.publish(des)
 
     def _report_mode(self) -> None:

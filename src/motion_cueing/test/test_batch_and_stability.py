@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy.signal import lsim
 
-from motion_cueing.discretisation import washout_channel
+from motion_cueing.linear_parts import washout_channel
 from motion_cueing.params import SPECS, WashoutParams
 from motion_cueing.washout import WashoutFilter, run_batch
 

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from motion_cueing.discretisation import (critically_damped, first_order_lowpass,
-                                          foh_discretise, washout_channel)
+from motion_common.lti import foh_discretise
+from motion_cueing.linear_parts import critically_damped, first_order_lowpass, washout_channel
 from motion_cueing.params import WashoutParams
 from motion_cueing.washout import run_batch
 
@@ -83,20 +83,6 @@ def test_filter_translation_matches_closed_form(axis):
     np.testing.assert_allclose(out.accel[:, axis], a * xdd, atol=1e-11)
     # Onset: the platform's acceleration right after the step is K·a (unit onset gain).
     assert out.accel[0, axis] == pytest.approx(p.onset_gain[axis] * a, rel=1e-12)
-
-
-def test_foh_grid_composition_equals_expm_for_any_number_of_quanta():
-    """A step of k quanta from the squared powers equals the direct expm of the step."""
-    from motion_cueing.discretisation import FohGrid, foh_discretise, washout_channel
-    a, b = washout_channel(np.array([2.5, 1.0, 4.0]), np.array([1.2, 0.8, 2.0]),
-                           np.array([1.0, 1.0, 0.5]))
-    grid = FohGrid(a, b, 1e-5)
-    for k in (1, 2, 3, 200, 199, 1999, 5000, 65535, 100000):
-        got, want = grid.steps(k), foh_discretise(a, b, k * 1e-5)
-        for x, y in ((got.phi, want.phi), (got.gamma0, want.gamma0),
-                     (got.gamma1, want.gamma1)):
-            np.testing.assert_allclose(x, y, rtol=1e-10, atol=1e-13)
-        assert got.h == pytest.approx(k * 1e-5)
 
 
 def test_filter_on_a_grid_equals_the_exact_filter():

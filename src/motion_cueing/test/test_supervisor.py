@@ -4,9 +4,14 @@ import math
 import numpy as np
 import pytest
 
-from motion_cueing.neutral_return import (ANGULAR_ACCEL_THRESHOLD, ANGULAR_VELOCITY_THRESHOLD,
-                                          TRANSLATIONAL_ACCEL_THRESHOLD, NeutralReturn)
+from motion_common.refusal import RefusalKind
+from motion_cueing.neutral_return import NeutralReturn
 from motion_cueing.supervisor import CueingSupervisor, Mode
+
+# The paper's Table 1, written out here as the independent figures the return must respect
+TRANSLATIONAL_ACCEL_THRESHOLD = 0.1                 # m/s²
+ANGULAR_VELOCITY_THRESHOLD = math.radians(3.0)      # rad/s
+ANGULAR_ACCEL_THRESHOLD = math.radians(0.3)         # rad/s²
 
 STEP = np.array([1.5, -1.0, 0.3, 0.0, 0.0, 0.1])
 NS = 10_000_000  # 10 ms
@@ -40,7 +45,7 @@ def test_stamps_going_backwards_are_ignored():
     sup = CueingSupervisor()
     drive(sup, 10)
     cmd, reason = sup.on_input(5 * NS, STEP, 0.11)
-    assert cmd is None and 'stamp' in reason
+    assert cmd is None and reason.kind is RefusalKind.STAMP_NOT_ADVANCING
     cmd, reason = sup.on_input(10 * NS, STEP, 0.12)
     assert cmd is not None and reason is None
 

@@ -16,9 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from hexapod_kinematics.kinematics import euler_rate_matrix, rotation_matrix
-
-G = 9.80665
+from motion_common.frames import euler_rate_matrix, rotation_matrix
+from motion_common.frames import specific_force as _specific_force
 
 
 def head_positions(pose: np.ndarray, head_minus_cor: np.ndarray) -> np.ndarray:
@@ -36,9 +35,7 @@ def body_rates(pose: np.ndarray, pose_rate: np.ndarray) -> np.ndarray:
 
 def specific_force(pose: np.ndarray, head_accel_world: np.ndarray) -> np.ndarray:
     """a_out (..., 3) from the head's acceleration in the lower frame (m/s²)."""
-    g = np.array([0.0, 0.0, G])
-    r = rotation_matrix(pose[..., 3:])
-    return np.einsum('...ji,...j->...i', r, head_accel_world + g) - g
+    return _specific_force(pose[..., 3:], head_accel_world)
 
 
 def head_signals_series(t: np.ndarray, pose: np.ndarray, head_minus_cor: np.ndarray

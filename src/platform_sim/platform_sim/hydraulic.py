@@ -39,11 +39,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hexapod_kinematics.kinematics import Hexapod, quaternion_from_rpy, rotation_matrix
+from hexapod_kinematics.kinematics import Hexapod
+from motion_common.constants import G
+from motion_common.frames import (matrix_from_quaternion, quaternion_from_rpy, rotation_matrix,
+                                  rpy_from_matrix)
 
 from . import hydraulic_kernel
-
-G = 9.80665
 
 
 @dataclass(frozen=True)
@@ -75,14 +76,16 @@ class HydraulicParams:
     pressure_feedback_tau: float = 0.5    # s, its high-pass time constant
     rate: float = 2000.0                  # Hz, integrator (and controller) rate
 
-    def vector(self) -> np.ndarray:
-        """The parameter vector of hydraulic_kernel (PARAM_NAMES order)."""
-        return np.array([self.supply_pressure, self.tank_pressure, self.bulk_modulus,
-                         self.flow_constant, self.valve_omega, self.valve_zeta, self.area,
-                         self.dead_volume, self.leakage, self.viscous, self.coulomb,
-                         self.coulomb_velocity, self.stop_stiffness, self.stop_damping,
-                         self.kp, self.ki, self.kd, self.derivative_filter, self.mass, G,
-                         self.pressure_feedback, self.pressure_feedback_tau])
+    def kernel_params(self) -> hydraulic_kernel.KernelParams:
+        """What the compiled kernel takes, by name."""
+        return hydraulic_kernel.KernelParams(
+            supply=self.supply_pressure, tank=self.tank_pressure, beta=self.bulk_modulus,
+            flow_k=self.flow_constant, valve_w=self.valve_omega, valve_z=self.valve_zeta,
+            area=self.area, dead_volume=self.dead_volume, leakage=self.leakage,
+            viscous=self.viscous, coulomb=self.coulomb, coulomb_v=self.coulomb_velocity,
+            stop_k=self.stop_stiffness, stop_c=self.stop_damping, kp=self.kp, ki=self.ki,
+            kd=self.kd, deriv_tau=self.derivative_filter, mass=self.mass, g=G,
+            pf_gain=self.pressure_feedback, pf_tau=self.pressure_feedback_tau)
 
     @property
     def area(self) -> float:
@@ -93,16 +96,9 @@ class HydraulicParams:
         return self.rated_flow / math.sqrt(self.rated_drop)
 
 
-def _quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
-def _matrix_to_rpy(r: np.ndarray) -> np.ndarray:
-    return np.array([math.atan2(r[2, 1], r[2, 2]), math.asin(max(-1.0, min(1.0, -r[2, 0]))),
-                     math.atan2(r[1, 0], r[0, 0])])
+def _quat_to_matrix(q_wxyz: np.ndarray) -> np.ndarray:
+    """R of the body state's quaternion, which is stored scalar first (w, x, y, z)."""
+    return matrix_from_quaternion(np.roll(q_wxyz, -1))
 
 
 @dataclass
@@ -137,7 +133,14 @@ class HydraulicPlatform:
         self._cg = np.array(params.centre_of_gravity)
         self._inertia = np.diag(params.inertia)
         self._h_step = 1.0 / params.rate
-        self._prm = params.vector()
+        self._prm = params.kernel_params()
+        self._rig = hydraulic_kernel.Rig(
+            base=np.ascontiguousarray(self._base, dtype=float),
+            top=np.ascontiguousarray(self._top, dtype=float),
+            h0=np.ascontiguousarray(self._h0, dtype=float),
+            stroke=np.ascontiguousarray(self._stroke, dtype=float),
+            cg_b=np.ascontiguousarray(self._cg, dtype=float),
+            inertia=np.array(params.inertia, dtype=float))
         self.reset()
 
     # -- kinematics of the rigid body ---------------------------------------------------
@@ -159,7 +162,7 @@ class HydraulicPlatform:
         s = self.state if state is None else state
         r = _quat_to_matrix(s.q)
         c_world = s.o + r @ self._cor
-        return np.concatenate([c_world - self._neutral - self._cor, _matrix_to_rpy(r)])
+        return np.concatenate([c_world - self._neutral - self._cor, rpy_from_matrix(r)])
 
     def static_forces(self, pose: np.ndarray) -> np.ndarray:
         """Leg forces (N, positive pushing) that hold the body still at ``pose``."""
@@ -215,9 +218,8 @@ class HydraulicPlatform:
         y = np.concatenate([s.o, s.q, s.v, s.w, s.xv, s.xv_rate, s.pa, s.pb])
         force = np.empty(6)
         acc = np.empty(6)
-        hydraulic_kernel.run(y, self._ctrl, h_cmd, n, self._h_step, self._prm, self._base,
-                             self._top, self._h0, self._stroke, self._cg,
-                             np.array(self.p.inertia, dtype=float), force, acc)
+        hydraulic_kernel.run(y, self._ctrl, h_cmd, n, self._h_step, self._prm, self._rig,
+                             force, acc)
         s.o, s.q, s.v, s.w = y[0:3], y[3:7], y[7:10], y[10:13]
         s.xv, s.xv_rate, s.pa, s.pb = y[13:19], y[19:25], y[25:31], y[31:37]
         self.forces, self.accel, self.angular_accel = force, acc[:3], acc[3:]

@@ -2,12 +2,14 @@
 
 Written as scalar loops so that numba compiles it (a numpy version of the same derivative
 ran at a third of real time; this one runs many times faster than real time).  The
-physics is documented in hydraulic.py; the parameter vector's layout is ``PARAM_NAMES``.
+physics is documented in hydraulic.py.  Parameters, geometry and scratch arrays travel as
+named tuples (numba compiles them as records), so no call depends on an order of indices.
 Without numba the same functions run as plain Python (slowly).
 """
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -16,9 +18,58 @@ try:
 except ImportError:  # pragma: no cover
     numba = None
 
-PARAM_NAMES = ('supply', 'tank', 'beta', 'flow_k', 'valve_w', 'valve_z', 'area',
-               'dead_volume', 'leakage', 'viscous', 'coulomb', 'coulomb_v', 'stop_k',
-               'stop_c', 'kp', 'ki', 'kd', 'deriv_tau', 'mass', 'g', 'pf_gain', 'pf_tau')
+
+
+class KernelParams(NamedTuple):
+    """The physics and the controller, SI units (see hydraulic.HydraulicParams)."""
+
+    supply: float        # Pa
+    tank: float          # Pa
+    beta: float          # Pa, bulk modulus
+    flow_k: float        # m³/(s·√Pa) per land
+    valve_w: float       # rad/s
+    valve_z: float       # 1
+    area: float          # m²
+    dead_volume: float   # m³
+    leakage: float       # m³/(s·Pa)
+    viscous: float       # N·s/m
+    coulomb: float       # N
+    coulomb_v: float     # m/s
+    stop_k: float        # N/m
+    stop_c: float        # N·s/m
+    kp: float            # 1/m
+    ki: float            # 1/(m·s)
+    kd: float            # s/m
+    deriv_tau: float     # s
+    mass: float          # kg
+    g: float             # m/s²
+    pf_gain: float       # 1/Pa
+    pf_tau: float        # s
+
+
+class Rig(NamedTuple):
+    """Geometry and body: base and top joints (6, 3) (lower / upper frame, m), h0 (6,),
+    stroke (6,) m, centre of gravity c_g (3,) in the upper frame, inertia (3,) kg·m²."""
+
+    base: np.ndarray
+    top: np.ndarray
+    h0: np.ndarray
+    stroke: np.ndarray
+    cg_b: np.ndarray
+    inertia: np.ndarray
+
+
+class Scratch(NamedTuple):
+    """Work arrays of one derivative: R (3, 3), extensions and rates (6,), unit legs and
+    arms (6, 3)."""
+
+    r: np.ndarray
+    x: np.ndarray
+    xd: np.ndarray
+    u: np.ndarray
+    arm: np.ndarray
+
+
 N_STATE = 37   # o 3, q 4, v 3, w 3, xv 6, xv_rate 6, pa 6, pb 6
 
 
@@ -38,8 +89,10 @@ def _ssqrt(x):
     return math.sqrt(x) if x >= 0 else -math.sqrt(-x)
 
 
-def _legs(y, base, top, h0, cg_b, r, x, xd, u, arm):
-    """Extensions x, rates xd, unit legs u (6, 3), arms (joint − c_g) (6, 3)."""
+def _legs(y, rig, w):
+    """Extensions x, rates xd, unit legs u (6, 3), arms (joint − c_g) (6, 3) into w."""
+    base, top, h0, cg_b = rig.base, rig.top, rig.h0, rig.cg_b
+    r, x, xd, u, arm = w.r, w.x, w.xd, w.u, w.arm
     qn = math.sqrt(y[3] ** 2 + y[4] ** 2 + y[5] ** 2 + y[6] ** 2)
     _quat_matrix(y[3] / qn, y[4] / qn, y[5] / qn, y[6] / qn, r)
     cgx = y[0] + r[0, 0] * cg_b[0] + r[0, 1] * cg_b[1] + r[0, 2] * cg_b[2]
@@ -62,11 +115,17 @@ def _legs(y, base, top, h0, cg_b, r, x, xd, u, arm):
         xd[i] = u[i, 0] * vx + u[i, 1] * vy + u[i, 2] * vz
 
 
-def _deriv(y, ucmd, prm, base, top, h0, stroke, cg_b, inertia, dy, force, r, x, xd, u, arm):
-    supply, tank, beta, k, vw, vz, a = prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], prm[6]
-    v0, leak_c, visc, coul, coul_v = prm[7], prm[8], prm[9], prm[10], prm[11]
-    stop_k, stop_c, mass, g = prm[12], prm[13], prm[18], prm[19]
-    _legs(y, base, top, h0, cg_b, r, x, xd, u, arm)
+def _deriv(y, ucmd, prm, rig, dy, force, w):
+    """dy = f(y) of the whole state under the spool commands ucmd (6,); leg forces into
+    force (6,)."""
+    supply, tank, beta, k, vw, vz, a = (prm.supply, prm.tank, prm.beta, prm.flow_k,
+                                        prm.valve_w, prm.valve_z, prm.area)
+    v0, leak_c, visc, coul, coul_v = (prm.dead_volume, prm.leakage, prm.viscous, prm.coulomb,
+                                      prm.coulomb_v)
+    stop_k, stop_c, mass, g = prm.stop_k, prm.stop_c, prm.mass, prm.g
+    stroke, cg_b, inertia = rig.stroke, rig.cg_b, rig.inertia
+    r, x, xd, u, arm = w.r, w.x, w.xd, w.u, w.arm
+    _legs(y, rig, w)
     fx, fy, fz = 0.0, 0.0, -mass * g
     tx, ty, tz = 0.0, 0.0, 0.0
     for i in range(6):
@@ -128,22 +187,22 @@ def _deriv(y, ucmd, prm, base, top, h0, stroke, cg_b, inertia, dy, force, r, x, 
     dy[6] = 0.5 * (wx * q2 - wy * q1 + wz * q0)
 
 
-def _run(y, ctrl, h_cmd, n, hs, prm, base, top, h0, stroke, cg_b, inertia, force, accel):
+def _run(y, ctrl, h_cmd, n, hs, prm, rig, force, accel):
     """n substeps of hs: PID (+ dynamic pressure feedback) then RK4.  ctrl (5, 6):
     integral, filtered derivative, previous error, high-passed load pressure, previous
     load pressure.  accel (6,): the centre of gravity's and the angular acceleration."""
     ns = y.shape[0]
     k1, k2, k3, k4 = np.empty(ns), np.empty(ns), np.empty(ns), np.empty(ns)
     tmp = np.empty(ns)
-    r = np.empty((3, 3))
-    x, xd = np.empty(6), np.empty(6)
-    u, arm = np.empty((6, 3)), np.empty((6, 3))
+    w = Scratch(np.empty((3, 3)), np.empty(6), np.empty(6), np.empty((6, 3)), np.empty((6, 3)))
+    x = w.x
     ucmd = np.empty(6)
-    kp, ki, kd, dtau, pf_gain, pf_tau = prm[14], prm[15], prm[16], prm[17], prm[20], prm[21]
+    kp, ki, kd, dtau = prm.kp, prm.ki, prm.kd, prm.deriv_tau
+    pf_gain, pf_tau = prm.pf_gain, prm.pf_tau
     alpha = hs / (dtau + hs)
     beta_hp = pf_tau / (pf_tau + hs)
     for _ in range(n):
-        _legs(y, base, top, h0, cg_b, r, x, xd, u, arm)
+        _legs(y, rig, w)
         for i in range(6):
             e = h_cmd[i] - x[i]
             ctrl[1, i] = (1 - alpha) * ctrl[1, i] + alpha * (e - ctrl[2, i]) / hs
@@ -156,27 +215,27 @@ def _run(y, ctrl, h_cmd, n, hs, prm, base, top, h0, stroke, cg_b, inertia, force
             ucmd[i] = min(max(raw, -1.0), 1.0)
             if abs(raw) < 1.0 or (raw > 0) != (e > 0):
                 ctrl[0, i] += e * hs
-        _deriv(y, ucmd, prm, base, top, h0, stroke, cg_b, inertia, k1, force, r, x, xd, u, arm)
+        _deriv(y, ucmd, prm, rig, k1, force, w)
         for j in range(ns):
             tmp[j] = y[j] + 0.5 * hs * k1[j]
-        _deriv(tmp, ucmd, prm, base, top, h0, stroke, cg_b, inertia, k2, force, r, x, xd, u, arm)
+        _deriv(tmp, ucmd, prm, rig, k2, force, w)
         for j in range(ns):
             tmp[j] = y[j] + 0.5 * hs * k2[j]
-        _deriv(tmp, ucmd, prm, base, top, h0, stroke, cg_b, inertia, k3, force, r, x, xd, u, arm)
+        _deriv(tmp, ucmd, prm, rig, k3, force, w)
         for j in range(ns):
             tmp[j] = y[j] + hs * k3[j]
-        _deriv(tmp, ucmd, prm, base, top, h0, stroke, cg_b, inertia, k4, force, r, x, xd, u, arm)
+        _deriv(tmp, ucmd, prm, rig, k4, force, w)
         for j in range(ns):
             y[j] += hs / 6.0 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j])
         qn = math.sqrt(y[3] ** 2 + y[4] ** 2 + y[5] ** 2 + y[6] ** 2)
         for j in range(3, 7):
             y[j] /= qn
-        floor = 0.1 * prm[1]
+        floor = 0.1 * prm.tank
         for i in range(6):
             y[25 + i] = max(y[25 + i], floor)
             y[31 + i] = max(y[31 + i], floor)
     # forces and accelerations at the final state
-    _deriv(y, ucmd, prm, base, top, h0, stroke, cg_b, inertia, k1, force, r, x, xd, u, arm)
+    _deriv(y, ucmd, prm, rig, k1, force, w)
     for j in range(3):
         accel[j] = k1[7 + j]
         accel[3 + j] = k1[10 + j]

@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 
 import numpy as np
 from scipy.optimize import least_squares
 
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
+from motion_common.ros.cli import fail, own_args
 
 from .tiers import LinearActuator, Platform
 
@@ -42,17 +42,13 @@ def identify(hexapod: Hexapod, step: float = 0.005, dt: float = 0.002,
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    if '--ros-args' in argv:
-        argv = argv[:argv.index('--ros-args')]
     ap = argparse.ArgumentParser(prog='identify', description=__doc__)
-    ap.add_argument('--geometry')
-    args = ap.parse_args(argv)
+    ap.add_argument('--geometry', help='hexapod geometry YAML (default: the truck-cab one)')
+    args = ap.parse_args(own_args(argv))
     try:
         g = HexapodGeometry.from_yaml(args.geometry) if args.geometry else truck_cab_hexapod()
     except (OSError, ValueError) as exc:
-        print(f'identify: error: {exc}', file=sys.stderr)
-        return 2
+        return fail('identify', exc)
     act, rms = identify(Hexapod(g))
     print(f'linear tier fitted to the hydraulic heave step: omega = {act.omega:.2f} rad/s '
           f'({act.omega / 2 / math.pi:.2f} Hz), zeta = {act.zeta:.3f}; RMS misfit '

@@ -15,29 +15,25 @@ vehicle's, as in the offline evaluation); see runner.py.
 """
 from __future__ import annotations
 
-import os
-
-# Small matrices only: OpenBLAS worker threads would spin between calls and take a whole
-# core per node (measured: the platform node idle at 115 % CPU with two threads, 30 %
-# with one).  Set before numpy is imported; a user's own setting wins.
-os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+import motion_common.ros.blas  # noqa: F401  (one BLAS thread; before numpy)
 
 import time
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import AccelStamped, PoseStamped
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
-from hexapod_kinematics.kinematics import Hexapod, quaternion_from_rpy
-from hexapod_kinematics.node_runner import run_nodes
-from hexapod_kinematics.ros_arrays import doubles
+from hexapod_kinematics.kinematics import Hexapod
+from motion_common.constants import ACTUATOR_NAMES
+from motion_common.ros.messages import doubles, set_pose, set_stamp, set_xyz, stamp_ns
+from motion_common.ros.params import described, float_range
+from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
+from motion_common.ros.runner import run_nodes
 
-from .runner import NAMES, Output, PlatformRunner
+from .runner import Output, PlatformRunner
 from .tiers import TIERS, Platform
 
 
@@ -45,21 +41,19 @@ from .tiers import TIERS, Platform
 class PlatformNode(Node):
     def __init__(self) -> None:
         super().__init__('platform')
-        ro = dict(read_only=True)
-        self.declare_parameter('tier', 'linear', ParameterDescriptor(
-            description='model tier: ' + ', '.join(TIERS), **ro))
-        self.declare_parameter('geometry_file', '', ParameterDescriptor(
-            description='hexapod geometry YAML; empty = the default', **ro))
-        for name, default, low, high, desc in (
-                ('command_timeout', 0.2, 0.01, 10.0, 'no command this long → return [s]'),
-                ('return_speed', 0.05, 0.001, 1.0, 'actuator speed of the return [m/s]'),
-                ('idle_rate', 100.0, 1.0, 1000.0, 'watchdog/return step rate [Hz]')):
-            self.declare_parameter(name, default, ParameterDescriptor(
-                description=desc, floating_point_range=[
-                    FloatingPointRange(from_value=low, to_value=high)], **ro))
-        self.declare_parameter('head_position', [0.0, 0.0, 0.0], ParameterDescriptor(
-            description='driver head in the upper frame [m]; all zeros = the centre of '
-                        'rotation', **ro))
+        self.declare_parameter('tier', 'linear', described(
+            'model tier: ' + ', '.join(TIERS), read_only=True))
+        self.declare_parameter('geometry_file', '', described(
+            'hexapod geometry YAML; empty = the default', read_only=True))
+        for name, default, low, high, desc, unit in (
+                ('command_timeout', 0.2, 0.01, 10.0, 'no command this long → return', 's'),
+                ('return_speed', 0.05, 0.001, 1.0, 'actuator speed of the return', 'm/s'),
+                ('idle_rate', 100.0, 1.0, 1000.0, 'watchdog/return step rate', 'Hz')):
+            self.declare_parameter(name, default, float_range(desc, low, high, unit,
+                                                              read_only=True))
+        self.declare_parameter('head_position', [0.0, 0.0, 0.0], described(
+            'driver head in the upper frame [m]; all zeros = the centre of rotation',
+            read_only=True))
         tier = self.get_parameter('tier').value
         path = self.get_parameter('geometry_file').value
         geometry = HexapodGeometry.from_yaml(path) if path else truck_cab_hexapod()
@@ -71,11 +65,12 @@ class PlatformNode(Node):
             Platform(hexapod, tier), offset,
             command_timeout=self.get_parameter('command_timeout').value,
             return_speed=self.get_parameter('return_speed').value)
-        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        qos = CHAIN_QOS
         self.pub_state = self.create_publisher(JointState, '/platform/actuator_state', qos)
         self.pub_pose = self.create_publisher(PoseStamped, '/platform/pose', qos)
         self.pub_head = self.create_publisher(AccelStamped, '/platform/head_accel', qos)
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
+                                              DIAGNOSTICS_DEPTH)
         self.create_subscription(JointState, '/platform/actuator_cmd', self._on_cmd, qos)
         self._idle_period = 1.0 / self.get_parameter('idle_rate').value
         self._timer = self.create_timer(self._idle_period, self._on_tick)
@@ -90,10 +85,9 @@ class PlatformNode(Node):
             self.get_logger().warn(f'actuator command refused: {reason}',
                                    throttle_duration_sec=1.0)
             return
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-        out, note = self.runner.on_command(stamp, h, time.monotonic())
+        out, note = self.runner.on_command(stamp_ns(msg), h, time.monotonic())
         if note:
-            self.get_logger().warn(note, throttle_duration_sec=1.0)
+            self.get_logger().warn(f'actuator command: {note}', throttle_duration_sec=1.0)
         if out is not None:
             self._publish(out)
         # fed by commands: the timer is only the watchdog (see _pace_timer)
@@ -117,33 +111,27 @@ class PlatformNode(Node):
     def _publish(self, out: Output) -> None:
         if not self.context.ok():
             return
-        sec, nsec = divmod(out.stamp_ns, 1_000_000_000)
         st = out.state
         # The state and pose topics are built only when someone listens: each message
         # costs this process ~0.1 ms per sample (measured with py-spy at 500 Hz);
         # /platform/head_accel, the chain's output, is always published.
         if self.pub_state.get_subscription_count():
-            js = JointState(name=list(NAMES), position=doubles(st.extension),
+            js = JointState(name=list(ACTUATOR_NAMES), position=doubles(st.extension),
                             velocity=doubles(st.velocity),
                             effort=[] if st.force is None else doubles(st.force))
-            js.header.stamp.sec, js.header.stamp.nanosec = sec, nsec
+            set_stamp(js.header, out.stamp_ns)
             self.pub_state.publish(js)
         if self.pub_pose.get_subscription_count():
             pose = PoseStamped()
-            pose.header.stamp.sec, pose.header.stamp.nanosec = sec, nsec
+            set_stamp(pose.header, out.stamp_ns)
             pose.header.frame_id = 'platform_neutral'
-            pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = \
-                (float(v) for v in st.pose[:3])
-            q = pose.pose.orientation
-            q.x, q.y, q.z, q.w = (float(v) for v in quaternion_from_rpy(st.pose[3:]))
+            set_pose(pose, st.pose[:3], st.pose[3:])
             self.pub_pose.publish(pose)
         acc = AccelStamped()
-        acc.header.stamp.sec, acc.header.stamp.nanosec = sec, nsec
+        set_stamp(acc.header, out.stamp_ns)
         acc.header.frame_id = 'cab'
-        acc.accel.linear.x, acc.accel.linear.y, acc.accel.linear.z = \
-            (float(v) for v in out.head_accel)
-        acc.accel.angular.x, acc.accel.angular.y, acc.accel.angular.z = \
-            (float(v) for v in out.head_angular_accel)
+        set_xyz(acc.accel.linear, out.head_accel)
+        set_xyz(acc.accel.angular, out.head_angular_accel)
         self.pub_head.publish(acc)
 
     def _diagnose(self) -> None:

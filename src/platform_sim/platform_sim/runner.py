@@ -12,10 +12,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motion_common.constants import ACTUATOR_NAMES as NAMES  # the order of h (6,)
+from motion_common.refusal import Refusal, RefusalKind
+
 from .head import HeadSensor, specific_force
 from .tiers import Platform, PlatformState
-
-NAMES = tuple(f'actuator_{i}' for i in range(1, 7))
 
 
 @dataclass
@@ -47,26 +48,28 @@ class PlatformRunner:
         self._last_tick_wall: float | None = None
         self.sensor = HeadSensor(self.head_minus_cor, 1e-3)
 
-    def parse(self, names: list[str], positions: list[float]) -> tuple[np.ndarray | None, str | None]:
+    def parse(self, names: list[str], positions: list[float]
+              ) -> tuple[np.ndarray | None, Refusal | None]:
         """Six extensions in actuator order from a JointState's names and positions."""
         if len(positions) != len(names) or sorted(names) != sorted(NAMES):
-            return None, f'expected the joints {", ".join(NAMES)} with one position each'
+            return None, Refusal(RefusalKind.WRONG_JOINTS, f'expected {", ".join(NAMES)} '
+                                 'with one position each')
         h = np.array([positions[names.index(n)] for n in NAMES], dtype=float)
         if not np.all(np.isfinite(h)):
-            return None, 'command contains NaN or infinity'
+            return None, Refusal(RefusalKind.NOT_FINITE)
         return h, None
 
     def on_command(self, stamp_ns: int, h: np.ndarray, wall: float
-                   ) -> tuple[Output | None, str | None]:
+                   ) -> tuple[Output | None, Refusal | None]:
         stroke = self.platform.hexapod.geometry.stroke
         note = None
         if np.any(h < 0.0) or np.any(h > stroke):
             self.clipped += 1
-            note = 'command outside the stroke: clipped'
+            note = Refusal(RefusalKind.OUTSIDE_STROKE, 'clipped')
             h = np.clip(h, 0.0, stroke)
         if self._cmd_stamp_ns is not None and stamp_ns <= self._cmd_stamp_ns:
             self.refused += 1
-            return None, 'stamp does not advance'
+            return None, Refusal(RefusalKind.STAMP_NOT_ADVANCING)
         self._cmd_stamp_ns = stamp_ns
         self._last_cmd_wall = wall
         self.returning = False

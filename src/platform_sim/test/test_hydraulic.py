@@ -7,7 +7,7 @@ from scipy.signal import lsim
 
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from platform_sim.head import G
+from motion_common.constants import G
 from platform_sim.hydraulic import HydraulicParams, HydraulicPlatform
 from platform_sim.runner import PlatformRunner
 from platform_sim.tiers import Platform

@@ -8,7 +8,9 @@ from hypothesis import strategies as st
 
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from platform_sim.head import G, head_signals_series
+from motion_common.constants import G
+from motion_common.refusal import RefusalKind
+from platform_sim.head import head_signals_series
 from platform_sim.runner import PlatformRunner
 from platform_sim.tiers import LinearActuator, Platform, linear_batch
 
@@ -122,7 +124,7 @@ def test_commands_after_idle_steps_are_not_refused():
     out, reason = r.on_command(10 * 10_000_000, h, 1.5)   # the stream goes on
     assert out is not None and reason is None and not r.returning
     out, reason = r.on_command(10 * 10_000_000, h, 1.51)  # but a repeat is refused
-    assert out is None and 'stamp' in reason
+    assert out is None and reason.kind is RefusalKind.STAMP_NOT_ADVANCING
 
 
 @pytest.mark.parametrize('zeta', [0.3, 0.70, 1.0, 1.6])

@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from motion_common.refusal import Refusal, RefusalKind
+
 from .metrics import fidelity
 from .models import REID_NAHON, VestibularParams
 from .perception import StreamingPerception
@@ -26,14 +28,14 @@ class Source:
     samples: int = 0
     refused: int = 0
 
-    def update(self, stamp_ns: int, a: np.ndarray, alpha: np.ndarray) -> str | None:
+    def update(self, stamp_ns: int, a: np.ndarray, alpha: np.ndarray) -> Refusal | None:
         u = np.concatenate([a, alpha]).astype(float)
         if not np.all(np.isfinite(u)):
             self.refused += 1
-            return 'sample contains NaN or infinity'
+            return Refusal(RefusalKind.NOT_FINITE)
         if self.stamp_ns is not None and stamp_ns <= self.stamp_ns:
             self.refused += 1
-            return 'stamp does not advance'
+            return Refusal(RefusalKind.STAMP_NOT_ADVANCING)
         dt = 0.0 if self.stamp_ns is None else (stamp_ns - self.stamp_ns) * 1e-9
         pa, pw = self.perception.step(dt, u[:3], u[3:])
         self.stamp_ns, self.raw, self.samples = stamp_ns, u, self.samples + 1
@@ -62,10 +64,10 @@ class Monitor:
         t = self.thresholds
         return np.array([t.translational_acceleration] * 3 + [t.angular_velocity] * 3)
 
-    def on_vehicle(self, stamp_ns: int, a, alpha) -> str | None:
+    def on_vehicle(self, stamp_ns: int, a, alpha) -> Refusal | None:
         return self.vehicle.update(stamp_ns, np.asarray(a), np.asarray(alpha))
 
-    def on_platform(self, stamp_ns: int, a, alpha) -> str | None:
+    def on_platform(self, stamp_ns: int, a, alpha) -> Refusal | None:
         """A platform sample; paired with the latest vehicle sample (zero-order hold)."""
         reason = self.platform.update(stamp_ns, np.asarray(a), np.asarray(alpha))
         if reason is not None or self.vehicle.stamp_ns is None:

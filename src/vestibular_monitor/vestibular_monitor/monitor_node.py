@@ -10,49 +10,47 @@ Parameters  parameter_set (reid_nahon | telban_cardullo), threshold_* (Table 1),
 """
 from __future__ import annotations
 
-import os
+import motion_common.ros.blas  # noqa: F401  (one BLAS thread; before numpy)
 
-# Small matrices only: OpenBLAS worker threads would spin between calls and take a whole
-# core per node (measured: the platform node idle at 115 % CPU with two threads, 30 %
-# with one).  Set before numpy is imported; a user's own setting wins.
-os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+from collections.abc import Sequence
 
-import math
-
-import numpy as np
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import AccelStamped, Vector3Stamped
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
-from rclpy._rclpy_pybind11 import RCLError
-from rclpy.executors import ExternalShutdownException
+from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+from motion_common.ros.messages import accel_of, set_xyz, stamp_ns
+from motion_common.ros.params import described, float_range
+from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
+from motion_common.ros.runner import run_nodes
 
 from .models import PARAMETER_SETS
 from .monitor_core import AXES, Monitor
 from .thresholds import Thresholds
 
 
-def _range(desc: str, low: float, high: float) -> ParameterDescriptor:
-    return ParameterDescriptor(description=desc, read_only=True, floating_point_range=[
-        FloatingPointRange(from_value=low, to_value=high)])
+def _range(desc: str, low: float, high: float, unit: str = '') -> ParameterDescriptor:
+    return float_range(desc, low, high, unit, read_only=True)
 
 
 class MonitorNode(Node):
     def __init__(self) -> None:
         super().__init__('monitor')
-        self.declare_parameter('parameter_set', 'reid_nahon', ParameterDescriptor(
-            description='vestibular model parameters: ' + ', '.join(sorted(PARAMETER_SETS)),
+        self.declare_parameter('parameter_set', 'reid_nahon', described(
+            'vestibular model parameters: ' + ', '.join(sorted(PARAMETER_SETS)),
             read_only=True))
-        self.declare_parameter('threshold_translational_acceleration', 0.1,
-                               _range('Table 1 threshold [m/s^2]', 1e-4, 10.0))
-        self.declare_parameter('threshold_angular_velocity', math.radians(3.0),
-                               _range('Table 1 threshold [rad/s]', 1e-5, 1.0))
-        self.declare_parameter('threshold_angular_acceleration', math.radians(0.3),
-                               _range('Table 1 threshold [rad/s^2]', 1e-5, 1.0))
-        self.declare_parameter('window', 10.0, _range('metrics window [s]', 0.5, 600.0))
-        self.declare_parameter('diagnostics_period', 1.0, _range('[s]', 0.05, 60.0))
+        table1 = Thresholds()
+        self.declare_parameter('threshold_translational_acceleration',
+                               table1.translational_acceleration,
+                               _range('perception threshold (Table 1)', 1e-4, 10.0, 'm/s^2'))
+        self.declare_parameter('threshold_angular_velocity', table1.angular_velocity,
+                               _range('perception threshold (Table 1)', 1e-5, 1.0, 'rad/s'))
+        self.declare_parameter('threshold_angular_acceleration', table1.angular_acceleration,
+                               _range('perception threshold (Table 1)', 1e-5, 1.0,
+                                      'rad/s^2'))
+        self.declare_parameter('window', 10.0, _range('metrics window', 0.5, 600.0, 's'))
+        self.declare_parameter('diagnostics_period', 1.0,
+                               _range('period of /diagnostics reports', 0.05, 60.0, 's'))
         name = self.get_parameter('parameter_set').value
         if name not in PARAMETER_SETS:
             raise ValueError(f'unknown parameter_set {name!r}: one of '
@@ -63,11 +61,12 @@ class MonitorNode(Node):
             angular_velocity=self.get_parameter('threshold_angular_velocity').value,
             angular_acceleration=self.get_parameter('threshold_angular_acceleration').value),
             self.get_parameter('window').value)
-        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        qos = CHAIN_QOS
         self.pubs = {(src, what): self.create_publisher(
             Vector3Stamped, f'/vestibular/{src}/{what}', qos)
             for src in ('vehicle', 'platform') for what in ('specific_force', 'angular_velocity')}
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
+                                              DIAGNOSTICS_DEPTH)
         self.create_subscription(AccelStamped, '/vehicle/accel',
                                  lambda m: self._on(m, 'vehicle'), qos)
         self.create_subscription(AccelStamped, '/platform/head_accel',
@@ -76,11 +75,9 @@ class MonitorNode(Node):
         self.get_logger().info(f'monitor ready ({PARAMETER_SETS[name].citation})')
 
     def _on(self, msg: AccelStamped, source: str) -> None:
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-        a = np.array([msg.accel.linear.x, msg.accel.linear.y, msg.accel.linear.z])
-        w = np.array([msg.accel.angular.x, msg.accel.angular.y, msg.accel.angular.z])
+        u = accel_of(msg)
         fn = self.core.on_vehicle if source == 'vehicle' else self.core.on_platform
-        reason = fn(stamp, a, w)
+        reason = fn(stamp_ns(msg), u[:3], u[3:])
         if reason is not None:
             self.get_logger().warn(f'{source} sample refused: {reason}',
                                    throttle_duration_sec=1.0)
@@ -92,7 +89,7 @@ class MonitorNode(Node):
                           ('angular_velocity', src.perceived[3:])):
             out = Vector3Stamped()
             out.header = msg.header
-            out.vector.x, out.vector.y, out.vector.z = (float(v) for v in vec)
+            set_xyz(out.vector, vec)
             self.pubs[(source, what)].publish(out)
 
     def summary(self) -> list[tuple[str, str]]:
@@ -124,23 +121,11 @@ class MonitorNode(Node):
         self.pub_diag.publish(arr)
 
 
+def _print_summary(nodes: Sequence[MonitorNode]) -> None:
+    # printed, not logged: the context may be shut down already (SIGINT)
+    print('monitor summary: ' + ', '.join(f'{k}={v}' for k, v in nodes[0].summary()),
+          flush=True)
+
+
 def main(args: list[str] | None = None) -> None:
-    rclpy.init(args=args)
-    try:
-        node = MonitorNode()
-    except ValueError as exc:
-        print(f'monitor: error: {exc}')
-        rclpy.try_shutdown()
-        raise SystemExit(2)
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RCLError:
-        if node.context.ok():
-            raise
-    finally:
-        print('monitor summary: ' + ', '.join(f'{k}={v}' for k, v in node.summary()),
-              flush=True)
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_nodes(MonitorNode, 'monitor', finish=_print_summary, args=args)

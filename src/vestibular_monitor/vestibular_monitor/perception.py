@@ -10,11 +10,10 @@ the constant offset passes the unit-DC-gain otolith unchanged) and angular accel
 """
 from __future__ import annotations
 
-from collections import OrderedDict
-
 import numpy as np
-from scipy.linalg import expm
 from scipy.signal import lsim, tf2ss
+
+from motion_common.lti import FohMatrices, StepCache, foh_discretise
 
 from .models import REID_NAHON, VestibularParams
 
@@ -46,26 +45,11 @@ class StreamingPerception:
         self._cont = _systems(params)
         self._x = [np.zeros(a.shape[0]) for a, *_ in self._cont]
         self._u_prev: np.ndarray | None = None
-        self._cache: OrderedDict[float, list] = OrderedDict()
-        self._cache_size = cache_size
+        self._cache: StepCache[list[FohMatrices]] = StepCache(self._discretise, cache_size)
 
-    def _discrete(self, dt: float) -> list:
-        """(Φ, Γ0, Γ1) of each system: x⁺ = Φx + Γ0 u_k + Γ1 (u_{k+1} − u_k)/dt."""
-        d = self._cache.get(dt)
-        if d is None:
-            d = []
-            for a, b, _, _ in self._cont:
-                n = a.shape[0]
-                m = np.zeros((n + 2, n + 2))
-                m[:n, :n] = a
-                m[:n, n] = b[:, 0]
-                m[n, n + 1] = 1.0
-                e = expm(m * dt)
-                d.append((e[:n, :n], e[:n, n], e[:n, n + 1]))
-            self._cache[dt] = d
-            if len(self._cache) > self._cache_size:
-                self._cache.popitem(last=False)
-        return d
+    def _discretise(self, dt: float) -> list[FohMatrices]:
+        """Each system's x⁺ = Φx + Γ0 u_k + Γ1 (u_{k+1} − u_k)/dt for the step dt."""
+        return [foh_discretise(a, b[:, 0], dt) for a, b, _, _ in self._cont]
 
     def step(self, dt: float, accel: np.ndarray, angular_accel: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
@@ -74,9 +58,9 @@ class StreamingPerception:
         if self._u_prev is not None:
             if not np.isfinite(dt) or dt <= 0.0:
                 raise ValueError(f'dt must be positive and finite, got {dt!r}')
-            for i, (phi, g0, g1) in enumerate(self._discrete(float(dt))):
-                self._x[i] = phi @ self._x[i] + g0 * self._u_prev[i] \
-                    + g1 * (u[i] - self._u_prev[i]) / dt
+            for i, m in enumerate(self._cache.get(float(dt))):
+                self._x[i] = m.phi @ self._x[i] + m.gamma0 * self._u_prev[i] \
+                    + m.gamma1 * (u[i] - self._u_prev[i]) / dt
         self._u_prev = u
         y = np.array([c[0] @ x + d[0, 0] * u[i]
                       for i, ((_, _, c, d), x) in enumerate(zip(self._cont, self._x))])

@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# Table 1 (Groen & Jongkees 1948; Telban et al. 2000; Jamson 2010), SI units.
-ANGULAR_ACCELERATION = math.radians(0.3)   # rad/s²
-ANGULAR_VELOCITY = math.radians(3.0)       # rad/s
-TRANSLATIONAL_ACCELERATION = 0.1           # m/s²
+from motion_common.constants import (ANGULAR_ACCELERATION_THRESHOLD as ANGULAR_ACCELERATION,
+                                     ANGULAR_VELOCITY_THRESHOLD as ANGULAR_VELOCITY,
+                                     TRANSLATIONAL_ACCELERATION_THRESHOLD as
+                                     TRANSLATIONAL_ACCELERATION)
 
 
 @dataclass(frozen=True)

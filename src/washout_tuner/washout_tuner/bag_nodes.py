@@ -21,15 +21,13 @@ from pathlib import Path
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import Writer
 
-from hexapod_kinematics.node_runner import run_nodes
+from motion_common.ros.qos import TOOL_QOS as QOS
+from motion_common.ros.runner import run_nodes
 
 from .bags import TYPESTORE
-
-QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 
 
 def message_class(msgtype: str):

@@ -18,16 +18,17 @@ from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import Writer
 from rosbags.typesys import Stores, get_typestore
 
-G = 9.80665
+from motion_common.constants import G
+from motion_common.frames import matrix_from_quaternion
+from motion_common.ros.messages import NS_PER_S, quaternion_of, stamp_ns
+
+from .errors import BagError  # readers raise it; re-exported
+
 ACCEL = 'geometry_msgs/msg/AccelStamped'
 IMU = 'sensor_msgs/msg/Imu'
 ODOM = 'nav_msgs/msg/Odometry'
 SUPPORTED = (ACCEL, IMU, ODOM)
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
-
-
-class BagError(Exception):
-    """A bag that cannot be used, with a one-line reason."""
 
 
 def write_accel_bag(path: str | Path, t: np.ndarray, u: np.ndarray,
@@ -46,24 +47,18 @@ def write_accel_bag(path: str | Path, t: np.ndarray, u: np.ndarray,
         conn = writer.add_connection(topic, ACCEL, typestore=TYPESTORE)
         for tk, uk in zip(t, u):
             ns = t0_ns + int(round(tk * 1e9))
-            sec, nsec = divmod(ns, 1_000_000_000)
+            sec, nsec = divmod(ns, NS_PER_S)
             msg = accel_t(header=header_t(stamp=time_t(sec=sec, nanosec=nsec), frame_id='cab'),
                           accel=accel_msg_t(linear=vec_t(*map(float, uk[:3])),
                                             angular=vec_t(*map(float, uk[3:]))))
             writer.write(conn, ns, TYPESTORE.serialize_cdr(msg, ACCEL))
 
 
-def _stamp(msg) -> int:
-    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-
-
 def _rotation_t(q) -> np.ndarray:
-    x, y, z, w = q.x, q.y, q.z, q.w
+    """Rᵀ of a geometry_msgs Quaternion (normalised first): world → body."""
+    x, y, z, w = quaternion_of(q)
     n = np.sqrt(x * x + y * y + z * z + w * w)
-    x, y, z, w = x / n, y / n, z / n, w / n
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)],
-                     [2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)],
-                     [2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)]])
+    return matrix_from_quaternion(np.array([x / n, y / n, z / n, w / n])).T
 
 
 def read_scenario(path: str | Path, topic: str | None = None
@@ -93,7 +88,7 @@ def read_scenario(path: str | Path, topic: str | None = None
             rows, stamps = [], []
             for c, _, raw in reader.messages(connections=[conn]):
                 msg = reader.deserialize(raw, c.msgtype)
-                stamps.append(_stamp(msg))
+                stamps.append(stamp_ns(msg))
                 rows.append(msg)
     except BagError:
         raise

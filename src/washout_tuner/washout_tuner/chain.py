@@ -28,19 +28,18 @@ remove (1 − scale), and the GA ranks feasibility first (Deb's rules).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from hexapod_kinematics.kinematics import Hexapod
+from motion_common.constants import (ANGULAR_VELOCITY_THRESHOLD as TILT_RATE_THRESHOLD,
+                                     TRANSLATIONAL_ACCELERATION_THRESHOLD as ACCEL_THRESHOLD)
 from motion_cueing.params import WashoutParams
 from motion_cueing.washout import run_batch, tanh_scale
 from platform_sim.head import head_signals_series
 from platform_sim.tiers import LinearActuator, Platform, linear_batch
 
-TILT_RATE_THRESHOLD = math.radians(3.0)     # rad/s, Table 1
-ACCEL_THRESHOLD = 0.1                       # m/s², Table 1
 TIERS = ('ideal', 'linear', 'hydraulic')
 
 
@@ -68,6 +67,38 @@ class BatchResult:
 def integrate(y: np.ndarray, dt: float) -> np.ndarray:
     """∫ y dt over the last axis (trapezoid)."""
     return dt * (np.sum(y, axis=-1) - 0.5 * (y[..., 0] + y[..., -1]))
+
+
+@dataclass(frozen=True)
+class Scores:
+    """J and its three parts (eqs. 8-10), each (...) over the leading dimensions."""
+
+    j: np.ndarray
+    j_a: np.ndarray
+    j_jerk: np.ndarray
+    j_ear: np.ndarray
+
+
+def score_series(a: np.ndarray, a_out: np.ndarray, tilt: np.ndarray,
+                 platform_accel: np.ndarray, dt: float, weights: Weights = Weights()
+                 ) -> Scores:
+    """J of one series (..., T, ·) sampled every dt s: the one formula of the fitness.
+
+    a, a_out (..., T, 3): desired and reproduced acceleration (m/s²); tilt (..., T, ≥2):
+    the tilt-coordination roll and pitch (rad); platform_accel (..., T, 3): the washout's
+    translational acceleration (m/s²).  Offline and live scoring both call this.
+    """
+    err = a - a_out
+    j_a = integrate(np.sum(err * err, axis=-1), dt)
+    derr = np.gradient(err, dt, axis=-2)
+    j_jerk = integrate(np.sum(np.maximum(derr, 0.0) ** 2, axis=-1), dt)
+    tilt_rate = np.gradient(tilt[..., :2], dt, axis=-2)
+    over_rate = np.maximum(np.abs(tilt_rate) - TILT_RATE_THRESHOLD, 0.0) / TILT_RATE_THRESHOLD
+    ret = np.where(platform_accel * a < 0.0, np.abs(platform_accel), 0.0)
+    over_acc = np.maximum(ret - ACCEL_THRESHOLD, 0.0) / ACCEL_THRESHOLD
+    j_ear = integrate(np.sum(over_rate ** 2, axis=-1) + np.sum(over_acc ** 2, axis=-1), dt)
+    j = weights.q1 * j_a + weights.q2 * j_jerk + weights.q3 * j_ear
+    return Scores(j, j_a, j_jerk, j_ear)
 
 
 def evaluate_batch(params: WashoutParams, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
@@ -101,22 +132,13 @@ def evaluate_batch(params: WashoutParams, t: np.ndarray, u: np.ndarray, hexapod:
     a_out, w_b, _ = head_signals_series(t, pose, np.zeros(3))
     a = out.desired[..., :3] if reference is None else \
         np.broadcast_to(tanh_scale(u[:, :3], reference.a_max), a_out.shape)
-    err = a - a_out                                             # (N, T, 3)
-    j_a = integrate(np.sum(err * err, axis=-1), dt)
-    derr = np.gradient(err, dt, axis=-2)
-    j_jerk = integrate(np.sum(np.maximum(derr, 0.0) ** 2, axis=-1), dt)
-    tilt_rate = np.gradient(out.tilt[..., :2], dt, axis=-2)
-    over_rate = np.maximum(np.abs(tilt_rate) - TILT_RATE_THRESHOLD, 0.0) / TILT_RATE_THRESHOLD
-    ret = np.where(out.accel * a < 0.0, np.abs(out.accel), 0.0)
-    over_acc = np.maximum(ret - ACCEL_THRESHOLD, 0.0) / ACCEL_THRESHOLD
-    j_ear = integrate(np.sum(over_rate ** 2, axis=-1) + np.sum(over_acc ** 2, axis=-1), dt)
-    j = weights.q1 * j_a + weights.q2 * j_jerk + weights.q3 * j_ear
+    sc = score_series(a, a_out, out.tilt, out.accel, dt, weights)
     series = None
     if keep_series:
         series = {'t': t, 'a_in': u, 'a': a, 'a_out': a_out, 'pose_cmd': pose_cmd,
                   'pose': pose, 'h': h, 'scale': scale, 'omega_head': w_b,
-                  'tilt': out.tilt}
-    nan = np.full(j.shape, np.nan)
-    return BatchResult(j, j_a, j_jerk, j_ear, violation,
+                  'tilt': out.tilt, 'platform_accel': out.accel}
+    nan = np.full(sc.j.shape, np.nan)
+    return BatchResult(sc.j, sc.j_a, sc.j_jerk, sc.j_ear, violation,
                        nan if h is None else h.max(axis=(-2, -1)),
                        nan if h is None else h.min(axis=(-2, -1)), series)

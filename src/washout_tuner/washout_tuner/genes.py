@@ -59,9 +59,7 @@ def decode(genes: tuple[Gene, ...], population: np.ndarray, base: WashoutParams
     population = np.atleast_2d(population)
     values = {g.name: g.decode(population[:, i]) for i, g in enumerate(genes)}
     cor = values.pop('centre_of_rotation.z', None)
-    sets = [base.with_values({k: float(v[n]) for k, v in values.items()})
-            for n in range(population.shape[0])]
-    return WashoutParams.stack(sets), cor
+    return base.repeat(population.shape[0]).with_values(values), cor
 
 
 def encode(genes: tuple[Gene, ...], params: WashoutParams, cor_z: float | None = None

@@ -11,16 +11,15 @@ middleware alone cost on the machine: no node that does work can be faster.
 from __future__ import annotations
 
 import argparse
-import sys
 
 from geometry_msgs.msg import AccelStamped, PoseStamped
-from hexapod_kinematics.node_runner import run_nodes
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
-QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)   # as the nodes'
-NAMES = [f'actuator_{i}' for i in range(1, 7)]
+from motion_common.constants import ACTUATOR_NAMES
+from motion_common.ros.cli import split_ros_args
+from motion_common.ros.qos import CHAIN_QOS as QOS   # as the nodes'
+from motion_common.ros.runner import run_nodes
 
 
 def _relay(stage: str) -> Node:
@@ -34,7 +33,7 @@ def _relay(stage: str) -> Node:
             pose.header.stamp = msg.header.stamp
             pose.pose.orientation.w = 1.0
             pose_pub.publish(pose)
-            js = JointState(name=NAMES, position=[0.375] * 6)
+            js = JointState(name=list(ACTUATOR_NAMES), position=[0.375] * 6)
             js.header.stamp = msg.header.stamp
             cmd_pub.publish(js)
         node.create_subscription(AccelStamped, '/vehicle/accel', on_accel, QOS)
@@ -51,10 +50,9 @@ def _relay(stage: str) -> Node:
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    ros_args = argv[argv.index('--ros-args'):] if '--ros-args' in argv else []
+    own, ros_args = split_ros_args(argv)
     ap = argparse.ArgumentParser(prog='latency_relay', description=__doc__)
     ap.add_argument('--stage', choices=('cueing', 'platform'), required=True)
-    args = ap.parse_args(argv[:len(argv) - len(ros_args)])
+    args = ap.parse_args(own)
     run_nodes(lambda: _relay(args.stage), 'latency_relay', args=['latency_relay'] + ros_args)
     return 0

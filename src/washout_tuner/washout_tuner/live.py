@@ -15,35 +15,31 @@ The live head sensor differentiates causally (backward differences), so its valu
 sample k describes sample k − 1; the series is shifted back by one sample before scoring.
 J_ear is a property of the washout's output (tilt rate, return acceleration), which is
 checked to equal the offline washout's (the largest pose-command difference is reported);
-it is taken from the offline washout run of the same parameters.
+it is taken from one offline run of the same parameters, which also gives the workspace
+violation (the nodes never pass an unreachable pose on, so it cannot be measured live).
 """
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 from geometry_msgs.msg import AccelStamped, PoseStamped
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-from hexapod_kinematics.kinematics import Hexapod, rpy_from_quaternion
-from hexapod_kinematics.node_runner import make_executor
+from hexapod_kinematics.kinematics import Hexapod
+from motion_common.ros.messages import pose_of, set_accel, set_stamp, stamp_ns, xyz
+from motion_common.ros.qos import TOOL_QOS as QOS
+from motion_common.ros.runner import make_executor
 from motion_cueing.params import WashoutParams
-from motion_cueing.washout import run_batch, tanh_scale
+from motion_cueing.washout import tanh_scale
 
-from .chain import Weights, evaluate_batch, integrate
-
-QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-
-
-class LiveError(Exception):
-    pass
-
-
-def _stamp(msg) -> int:
-    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+from .chain import Scores, Weights, evaluate_batch, score_series
+from .errors import LiveError
+from .genes import Gene, decode
+from .problem import Problem
 
 
 class LiveGraph(Node):
@@ -72,25 +68,21 @@ class LiveGraph(Node):
         super().destroy_node()
 
     def _on_head(self, m: AccelStamped) -> None:
-        s = _stamp(m)
+        s = stamp_ns(m)
         self.last_stamp = max(self.last_stamp, s)
-        self.head[s] = np.array([m.accel.linear.x, m.accel.linear.y, m.accel.linear.z])
+        self.head[s] = xyz(m.accel.linear)
 
     def _on_cmd(self, m: PoseStamped) -> None:
-        s = _stamp(m)
+        s = stamp_ns(m)
         self.last_stamp = max(self.last_stamp, s)
-        o = m.pose.orientation
-        self.cmd[s] = np.concatenate([[m.pose.position.x, m.pose.position.y, m.pose.position.z],
-                                      rpy_from_quaternion(np.array([o.x, o.y, o.z, o.w]))])
+        self.cmd[s] = pose_of(m)
 
     def _on_pose(self, m: PoseStamped) -> None:
-        self.last_stamp = max(self.last_stamp, _stamp(m))
-        if _stamp(m) in self.cmd:
+        s = stamp_ns(m)
+        self.last_stamp = max(self.last_stamp, s)
+        if s in self.cmd:
             self.chain_ok = True
-        o = m.pose.orientation
-        self.platform_pose = np.concatenate(
-            [[m.pose.position.x, m.pose.position.y, m.pose.position.z],
-             rpy_from_quaternion(np.array([o.x, o.y, o.z, o.w]))])
+        self.platform_pose = pose_of(m)
 
     def spin_until(self, done, timeout: float, what: str) -> None:
         end = time.monotonic() + timeout
@@ -152,10 +144,9 @@ class LiveGraph(Node):
                 self.spin_until(lambda: need in self.head, timeout,
                                 f'/platform/head_accel of sample {k - window}')
             msg = AccelStamped()
-            msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(int(s), 1_000_000_000)
+            set_stamp(msg.header, int(s))
             msg.header.frame_id = 'cab'
-            (msg.accel.linear.x, msg.accel.linear.y, msg.accel.linear.z,
-             msg.accel.angular.x, msg.accel.angular.y, msg.accel.angular.z) = map(float, uk)
+            set_accel(msg, uk)
             self.pub.publish(msg)
             self.spin_once(timeout_sec=0.0)
         last = int(stamps[-1])
@@ -168,10 +159,27 @@ class LiveGraph(Node):
                 np.array([self.cmd[int(s)] for s in stamps]))
 
 
+@dataclass(frozen=True)
+class LiveRun:
+    """One candidate through the graph: J and its parts, the series, and how it ran."""
+
+    scores: Scores
+    violation: float                 # from the offline limiter (0 = feasible)
+    pose_cmd_max_difference_to_offline: float
+    samples: int
+    wall_seconds: float
+    a: np.ndarray                    # (T, 3) desired
+    a_out: np.ndarray                # (T, 3) reproduced, the sensor's lag removed
+
+    @property
+    def samples_per_second(self) -> float:
+        return self.samples / self.wall_seconds
+
+
 def evaluate_live(graph: LiveGraph, params: WashoutParams, t: np.ndarray, u: np.ndarray,
                   hexapod: Hexapod, weights: Weights = Weights(),
-                  reference: WashoutParams | None = None) -> dict:
-    """One candidate through the graph: J and its parts, and the series."""
+                  reference: WashoutParams | None = None) -> LiveRun:
+    """One candidate through the graph, scored by the offline chain's own formula."""
     graph.set_parameters(params)
     graph.wait_at_rest()
     t0 = time.monotonic()
@@ -179,18 +187,45 @@ def evaluate_live(graph: LiveGraph, params: WashoutParams, t: np.ndarray, u: np.
     wall = time.monotonic() - t0
     a_out = np.vstack([head[1:], head[-1:]])          # the sensor's one-sample lag
     dt = float(t[1] - t[0])
-    ref = params if reference is None else reference
-    a = tanh_scale(u[:, :3], ref.a_max)
-    err = a - a_out
-    j_a = float(integrate(np.sum(err * err, axis=-1), dt))
-    derr = np.gradient(err, dt, axis=0)
-    j_jerk = float(integrate(np.sum(np.maximum(derr, 0.0) ** 2, axis=-1), dt))
+    a = tanh_scale(u[:, :3], (params if reference is None else reference).a_max)
     off = evaluate_batch(WashoutParams.stack([params]), t, u, hexapod, 'ideal', weights,
-                         reference=reference)
-    wo = run_batch(params, t, u)
-    offline_cmd = np.concatenate([wo.position, wo.rpy], axis=-1)
-    j = weights.q1 * j_a + weights.q2 * j_jerk + weights.q3 * float(off.j_ear[0])
-    return {'J': j, 'J_a': j_a, 'J_jerk': j_jerk, 'J_ear': float(off.j_ear[0]),
-            'pose_cmd_max_difference_to_offline': float(np.abs(cmd - offline_cmd).max()),
-            'samples': int(t.size), 'wall_seconds': wall,
-            'samples_per_second': t.size / wall, 'a_out': a_out, 'a': a, 'pose_cmd': cmd}
+                         keep_series=True, reference=reference)
+    s = off.series
+    scores = score_series(a, a_out, s['tilt'][0], s['platform_accel'][0], dt, weights)
+    return LiveRun(scores, float(off.violation[0]),
+                   float(np.abs(cmd - s['pose_cmd'][0]).max()), int(t.size), wall, a, a_out)
+
+
+class LiveScorer:
+    """Scores a population through the running graph, one candidate after the other (the
+    PopulationScorer of ``tune --live``)."""
+
+    workers = 1
+
+    def __init__(self, problem: Problem, genes: tuple[Gene, ...]) -> None:
+        import rclpy
+        self.problem, self.genes = problem, genes
+        rclpy.init()
+        self.graph = LiveGraph()
+        self.graph.wait_for_graph()
+        self.hexapod = Hexapod(problem.geometry)
+
+    def __call__(self, population: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        params, _ = decode(self.genes, population, self.problem.base)
+        n, n_s = population.shape[0], len(self.problem.scenarios)
+        per = np.zeros((n, n_s))
+        violation = np.zeros(n)
+        for i in range(n):
+            cand = params.candidate(i)
+            for k, sc in enumerate(self.problem.scenarios):
+                run = evaluate_live(self.graph, cand, sc.t, sc.u, self.hexapod,
+                                    self.problem.weights, self.problem.base)
+                violation[i] = max(violation[i], run.violation)
+                per[i, k] = float(run.scores.j)
+        return violation, per.sum(axis=1), per
+
+    def close(self) -> None:
+        import rclpy
+        self.graph.destroy_node()
+        rclpy.try_shutdown()

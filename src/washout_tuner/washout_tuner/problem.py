@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from multiprocessing import get_context
+from typing import Protocol
 
 import numpy as np
 
@@ -55,6 +56,22 @@ class Problem:
                 per[idx, s] = r.j
                 violation[idx] = np.maximum(violation[idx], r.violation)
         return violation, per.sum(axis=1), per
+
+
+class PopulationScorer(Protocol):
+    """What the GA asks of an evaluator: in-process or pool (Evaluator), a Dask cluster
+    (DaskEvaluator) or the running graph (live.LiveScorer)."""
+
+    workers: int   # how many candidates it scores at once (reported)
+
+    def __call__(self, population: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(violation (N,), J (N,), J per scenario (N, S)) of a population (N, genes)."""
+        ...
+
+    def close(self) -> None:
+        """Release processes, clients or nodes."""
+        ...
 
 
 _WORKER: dict = {}

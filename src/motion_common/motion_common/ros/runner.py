@@ -1,15 +1,14 @@
-"""The lifecycle every executable of this project shares: init, create the node(s), spin
-until told to stop, clean up.
+"""The lifecycle every node executable of this project shares: init, create the node(s),
+spin until told to stop, clean up.
 
-It lives here because hexapod_kinematics is the package the other node packages
-(motion_cueing, platform_sim, washout_tuner) already depend on; vestibular_monitor keeps
-its own ~15 lines rather than depend on kinematics for this.
+A bad parameter or file at start is one ``NAME: error: …`` line on stderr and exit 2
+(cli.fail); SIGINT and SIGTERM stop cleanly, after ``finish`` has saved what the user
+made (a recorder's bag, a monitor's summary).
 """
 from __future__ import annotations
 
 import faulthandler
 import os
-import sys
 from collections.abc import Callable, Sequence
 
 import rclpy
@@ -18,7 +17,8 @@ from rclpy.exceptions import ParameterException
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
-from hexapod_kinematics.lean_executor import LeanExecutor
+from .cli import fail
+from .executor import LeanExecutor
 
 # what a node constructor raises for a bad parameter (out of its declared range or of the
 # wrong type, too) or file: one line and exit 2
@@ -58,16 +58,14 @@ def run_nodes(factory: Callable[[], Node | Sequence[Node]], name: str,
     the process is told to stop (SIGINT, SIGTERM), then ``finish`` and shut down."""
     choice = os.environ.get('MC_EXECUTOR', 'lean')
     if choice not in EXECUTORS:
-        print(f"{name}: error: MC_EXECUTOR must be one of {', '.join(EXECUTORS)}, "
-              f"got '{choice}'", file=sys.stderr)
-        raise SystemExit(2)
+        raise SystemExit(fail(name, f"MC_EXECUTOR must be one of {', '.join(EXECUTORS)}, "
+                                    f"got '{choice}'"))
     rclpy.init(args=args)
     try:
         made = factory()
     except SETUP_ERRORS as exc:
-        print(f'{name}: error: {exc}', file=sys.stderr)
         rclpy.try_shutdown()
-        raise SystemExit(2)
+        raise SystemExit(fail(name, exc))
     nodes = [made] if isinstance(made, Node) else list(made)
     try:
         (body or _spin_all)(nodes)

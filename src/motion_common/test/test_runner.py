@@ -14,7 +14,7 @@ import time
 CHILD = textwrap.dedent('''
     import time
     from rclpy.node import Node
-    from hexapod_kinematics import node_runner
+    from motion_common.ros import runner as node_runner
 
     node_runner.DESTROY_TIMEOUT = 0.5
 

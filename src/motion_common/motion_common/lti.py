@@ -1,7 +1,7 @@
-"""Exact discretisation of the washout's linear parts.
+"""Exact discretisation of linear time-invariant systems: the one place that calls expm.
 
-Every linear block of the washout (the first-order filters of eqs. 1 and 4 and the
-critically damped second-order filters of eqs. 1 and 5) is advanced from one sample to the
+Every linear block of the chain (the washout's first- and second-order filters of eqs. 1,
+4 and 5, the vestibular transfer functions) is advanced from one sample to the
 next with the *exact* solution of its ODE for an input that varies linearly between the two
 samples (first-order hold, FOH).  For an input that is constant over the step this is the
 exact zero-order-hold solution, so the step response of each part equals its closed form to
@@ -19,7 +19,10 @@ dimensions so that the tuner discretises many candidates at once.
 """
 from __future__ import annotations
 
+from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Generic, TypeVar
 
 import numpy as np
 from scipy.linalg import expm
@@ -111,49 +114,36 @@ class FohGrid:
             j += 1
         return foh_blocks(e, h)
 
-def first_order_lowpass(omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """A, B of dy/dt + ω y = ω u (eqs. 1 and 4): state y."""
-    omega = np.asarray(omega, dtype=float)
-    a = -omega[..., None, None]
-    b = omega[..., None]
-    return a, b
+
+T = TypeVar('T')
 
 
-def critically_damped(omega: np.ndarray, gain: np.ndarray | float = 1.0
-                      ) -> tuple[np.ndarray, np.ndarray]:
-    """A, B of ÿ + 2ω ẏ + ω² y = gain·ω² u (ζ = 1, eqs. 1, 2, 5, 6): state (y, ẏ)."""
-    omega = np.asarray(omega, dtype=float)
-    gain = np.broadcast_to(np.asarray(gain, dtype=float), omega.shape)
-    a = np.zeros(omega.shape + (2, 2))
-    a[..., 0, 1] = 1.0
-    a[..., 1, 0] = -omega ** 2
-    a[..., 1, 1] = -2.0 * omega
-    b = np.zeros(omega.shape + (2,))
-    b[..., 1] = gain * omega ** 2
-    return a, b
+class StepCache(Generic[T]):
+    """The discretisation of some systems per step size h (s), least recently used out.
 
-
-def washout_channel(omega_hp: np.ndarray, omega_washout: np.ndarray,
-                    onset_gain: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """A, B of one translational (or angular) channel, eqs. 4 and 5 together.
-
-    State (a_fh, x, ẋ):  ȧ_fh = ω_ch (a − a_fh);
-    ẍ = −ω_cw² x − 2 ω_cw ẋ + k ω_cw² (a − a_fh).  The right-hand side's coefficient
-    k·ω_cw² = K is the onset gain: at high frequency ẍ = K·a, so K = 1 (the paper's
-    k = 1/ω_cw², in s²) reproduces the onset one to one.
+    ``get(h)`` returns ``make(h)`` for a new h and the kept value for one seen before.
+    Why: a stream's steps repeat (a simulator's fixed rate, or a jittered one quantised to
+    a grid), so each size is discretised once; the bound keeps memory finite whatever the
+    stamps do.
     """
-    omega_hp = np.asarray(omega_hp, dtype=float)
-    w = np.asarray(omega_washout, dtype=float)
-    kw2 = np.asarray(onset_gain, dtype=float)
-    shape = np.broadcast_shapes(omega_hp.shape, w.shape, kw2.shape)
-    omega_hp, w, kw2 = (np.broadcast_to(v, shape) for v in (omega_hp, w, kw2))
-    a = np.zeros(shape + (3, 3))
-    a[..., 0, 0] = -omega_hp
-    a[..., 1, 2] = 1.0
-    a[..., 2, 0] = -kw2
-    a[..., 2, 1] = -w ** 2
-    a[..., 2, 2] = -2.0 * w
-    b = np.zeros(shape + (3,))
-    b[..., 0] = omega_hp
-    b[..., 2] = kw2
-    return a, b
+
+    def __init__(self, make: Callable[[float], T], size: int) -> None:
+        if size < 1:
+            raise ValueError(f'a step cache needs room for at least one step, got {size}')
+        self._make = make
+        self._size = int(size)
+        self._kept: OrderedDict[float, T] = OrderedDict()
+
+    def get(self, h: float) -> T:
+        value = self._kept.get(h)
+        if value is None:
+            value = self._make(h)
+            self._kept[h] = value
+            if len(self._kept) > self._size:
+                self._kept.popitem(last=False)
+        else:
+            self._kept.move_to_end(h)
+        return value
+
+    def __len__(self) -> int:
+        return len(self._kept)

@@ -12,7 +12,7 @@ import time
 
 import pytest
 import rclpy
-from hexapod_kinematics.lean_executor import LeanExecutor
+from motion_common.ros.executor import LeanExecutor
 from rcl_interfaces.srv import SetParameters
 from rclpy.context import Context
 from rclpy.event_handler import SubscriptionEventCallbacks

@@ -1,0 +1,10 @@
+"""The ground floor of the motion cueing packages (no rclpy outside ``motion_common.ros``).
+
+constants  gravity, the perception thresholds of the paper's Table 1, actuator names
+frames     the project's one rotation convention: matrices, quaternions, Euler rates,
+           specific force
+lti        exact first-order-hold discretisation of linear systems, and its caches
+refusal    typed reasons for refusing an input sample
+ros        executor, node runner, message and stamp helpers, QoS, parameter descriptors,
+           the BLAS guard, command-line helpers
+"""

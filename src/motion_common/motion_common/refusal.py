@@ -1,0 +1,34 @@
+"""Why a node did not take an input sample as it came: a kind to count and throttle by,
+and a sentence for the log.
+
+Every core returns a :class:`Refusal` (or None) beside its result instead of a string, so
+that a node warns once a second per *kind* and /diagnostics can count kinds, without
+parsing text.  (In the manner of rosbags' error classes: one type, the kind as data.)
+"""
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+
+class RefusalKind(enum.Enum):
+    """What was wrong with a sample; the value is the log's wording."""
+
+    WRONG_SHAPE = 'wrong number of components'
+    NOT_FINITE = 'NaN or infinity'
+    TOO_LARGE = 'absurdly large'
+    STAMP_NOT_ADVANCING = 'stamp does not advance (went backwards or repeated)'
+    INPUT_GAP = 'gap between stamps: treated as loss of input'
+    ZERO_QUATERNION = 'zero quaternion'
+    OUTSIDE_WORKSPACE = 'outside the workspace'
+    WRONG_JOINTS = 'wrong joint names'
+    OUTSIDE_STROKE = 'outside the stroke'
+
+
+@dataclass(frozen=True)
+class Refusal:
+    kind: RefusalKind
+    detail: str = ''       # the figures of this case, e.g. 'linear acceleration 1e6 m/s^2'
+
+    def __str__(self) -> str:
+        return f'{self.kind.value}: {self.detail}' if self.detail else self.kind.value

@@ -1,0 +1,33 @@
+"""What every command-line tool and node executable does with its arguments and errors.
+
+No rclpy here: the offline tools use it too.
+"""
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+
+ROS_ARGS = '--ros-args'
+
+
+def split_ros_args(argv: Sequence[str] | None = None) -> tuple[list[str], list[str]]:
+    """(the tool's own arguments, ``--ros-args`` and what follows it) of argv (default:
+    sys.argv[1:]).  ``ros2 run`` may pass ROS arguments to any executable."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if ROS_ARGS in argv:
+        i = argv.index(ROS_ARGS)
+        return argv[:i], argv[i:]
+    return argv, []
+
+
+def own_args(argv: Sequence[str] | None = None) -> list[str]:
+    """argv without its ``--ros-args`` part."""
+    return split_ros_args(argv)[0]
+
+
+def fail(prog: str, what: object) -> int:
+    """Print ``PROG: error: WHAT`` (its first line) on stderr; return the exit status 2."""
+    text = str(what).strip()
+    line = text.splitlines()[0] if text else type(what).__name__
+    print(f'{prog}: error: {line}', file=sys.stderr)
+    return 2

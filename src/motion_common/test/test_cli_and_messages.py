@@ -1,0 +1,34 @@
+"""Argument splitting, the one-line error, and message conversions (duck-typed)."""
+from types import SimpleNamespace as NS
+
+import numpy as np
+
+from motion_common.refusal import Refusal, RefusalKind
+from motion_common.ros.cli import fail, own_args, split_ros_args
+from motion_common.ros.messages import pose_of, set_pose, set_stamp, stamp_ns
+
+
+def test_ros_arguments_are_split_off():
+    assert split_ros_args(['--x', '1', '--ros-args', '-p', 'a:=1']) == \
+        (['--x', '1'], ['--ros-args', '-p', 'a:=1'])
+    assert own_args(['a', 'b']) == ['a', 'b']
+
+
+def test_fail_prints_one_line_and_returns_2(capsys):
+    assert fail('tool', ValueError('first line\nsecond line')) == 2
+    assert capsys.readouterr().err == 'tool: error: first line\n'
+    assert fail('tool', Refusal(RefusalKind.NOT_FINITE)) == 2
+    assert capsys.readouterr().err == 'tool: error: NaN or infinity\n'
+
+
+def test_stamps_round_trip_in_integer_nanoseconds():
+    msg = NS(header=NS(stamp=NS(sec=0, nanosec=0)))
+    set_stamp(msg.header, 1_700_000_123_456_789_012)
+    assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (1_700_000_123, 456_789_012)
+    assert stamp_ns(msg) == 1_700_000_123_456_789_012
+
+
+def test_pose_round_trip():
+    msg = NS(pose=NS(position=NS(x=0, y=0, z=0), orientation=NS(x=0, y=0, z=0, w=1)))
+    set_pose(msg, [0.1, -0.2, 0.05], [0.1, -0.05, 0.3])
+    np.testing.assert_allclose(pose_of(msg), [0.1, -0.2, 0.05, 0.1, -0.05, 0.3], atol=1e-14)

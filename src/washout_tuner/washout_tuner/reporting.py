@@ -1,0 +1,194 @@
+"""What the tuner's tools write: per-bag reports, tables, CSV, plots, and the atomic output
+folder they go into.  No argument parsing here (cli.py) and no ROS."""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from hexapod_kinematics.kinematics import Hexapod
+from motion_cueing.params import WashoutParams
+from vestibular_monitor.metrics import fidelity
+from vestibular_monitor.perception import perceive_series
+
+from .chain import Weights, evaluate_batch
+from .problem import Scenario
+
+AXES = ('x', 'y', 'z')
+POSE_AXES = ('x', 'y', 'z', 'roll', 'pitch', 'yaw')
+MAX_DELAY = 2.0   # s, the delay search range of the fidelity metrics
+
+
+class Output:
+    """Files go to a hidden folder inside ``out`` first and move into place only when the
+    ``with`` block completes; on an error they are discarded, so a failed run leaves
+    nothing that looks like a result (and nothing a user made is touched)."""
+
+    def __init__(self, out: str) -> None:
+        self.out = Path(out)
+        self.out.mkdir(parents=True, exist_ok=True)
+        self.tmp = Path(tempfile.mkdtemp(prefix='.partial-', dir=self.out))
+        self.written: list[Path] = []
+
+    def path(self, name: str) -> Path:
+        return self.tmp / name
+
+    def write_json(self, name: str, data: dict) -> None:
+        with open(self.path(name), 'w', encoding='utf-8') as f:
+            json.dump(data, f, indent=2)
+
+    def __enter__(self) -> 'Output':
+        return self
+
+    def __exit__(self, kind, exc, tb) -> None:
+        if kind is not None:
+            shutil.rmtree(self.tmp, ignore_errors=True)
+            return
+        for p in sorted(self.tmp.iterdir()):
+            os.replace(p, self.out / p.name)
+            self.written.append(self.out / p.name)
+        self.tmp.rmdir()
+
+
+def scenario_report(params: WashoutParams, sc: Scenario, hx: Hexapod, tier: str,
+                    weights: Weights, reference: WashoutParams | None = None
+                    ) -> tuple[dict, dict]:
+    r = evaluate_batch(WashoutParams.stack([params]), sc.t, sc.u, hx, tier, weights,
+                       keep_series=True, reference=reference)
+    s = {k: (v[0] if isinstance(v, np.ndarray) and v.ndim >= 2 and k != 'a_in' else v)
+         for k, v in r.series.items()}
+    dt = float(sc.t[1] - sc.t[0])
+    pa_v, _ = perceive_series(sc.t, s['a'], np.zeros_like(s['a']))
+    pa_p, _ = perceive_series(sc.t, s['a_out'], np.zeros_like(s['a_out']))
+    axes = {}
+    for i, ax in enumerate(AXES):
+        raw = fidelity(s['a'][:, i], s['a_out'][:, i], dt, max_delay=MAX_DELAY)
+        per = fidelity(pa_v[:, i], pa_p[:, i], dt, max_delay=MAX_DELAY)
+        axes[ax] = {'rms_error': raw.rms_error, 'correlation': raw.correlation,
+                    'delay': raw.delay, 'perceived_rms_error': per.rms_error,
+                    'perceived_correlation': per.correlation, 'perceived_delay': per.delay}
+    pose = s['pose']
+    report = {'J': float(r.j[0]), 'J_a': float(r.j_a[0]), 'J_jerk': float(r.j_jerk[0]),
+              'J_ear': float(r.j_ear[0]), 'feasible': bool(r.violation[0] == 0.0),
+              'violation': float(r.violation[0]),
+              'largest_extension': float(r.max_extension[0]),
+              'smallest_extension': float(r.min_extension[0]),
+              'stroke': float(hx.geometry.stroke.min()),
+              'largest_excursion': {name: float(np.abs(pose[:, i]).max())
+                                    for i, name in enumerate(POSE_AXES)},
+              'axes': axes, 'duration': float(sc.t[-1]), 'dt': dt}
+    return report, s
+
+
+def write_timeseries(path: Path, rows: list[tuple[str, dict]]) -> None:
+    cols = (['bag', 't'] + [f'a_in_{a}' for a in AXES] + [f'a_{a}' for a in AXES]
+            + [f'a_out_{a}' for a in AXES] + ['x', 'y', 'z', 'roll', 'pitch', 'yaw']
+            + [f'h_{i}' for i in range(1, 7)])
+    with open(path, 'w', newline='', encoding='utf-8') as f:
+        w = csv.writer(f)
+        w.writerow(cols)
+        for name, s in rows:
+            data = np.column_stack([s['t'], s['a_in'][:, :3], s['a'], s['a_out'], s['pose'],
+                                    s['h']])
+            for row in data:
+                w.writerow([name] + [f'{v:.9g}' for v in row])
+
+
+def plot_series(path: Path, name: str, s: dict, title_extra: str = '') -> None:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, axs = plt.subplots(4, 1, figsize=(10, 10), sharex=True)
+    for i, ax in enumerate(AXES):
+        axs[i].plot(s['t'], s['a_in'][:, i], 'k:', lw=1, label='a_in')
+        axs[i].plot(s['t'], s['a'][:, i], 'k--', lw=1, label='a (scaled)')
+        axs[i].plot(s['t'], s['a_out'][:, i], 'C0', lw=1.5, label='a_out')
+        axs[i].set_ylabel(f'{ax} (m/s²)')
+        axs[i].grid(True, alpha=0.3)
+    axs[0].legend(loc='upper right')
+    axs[0].set_title(f'{name} {title_extra}')
+    axs[3].plot(s['t'], s['h'])
+    axs[3].set_ylabel('extension h (m)')
+    axs[3].set_xlabel('time (s)')
+    axs[3].grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def tune_report(default: WashoutParams, tuned: WashoutParams, geometry, tuned_geometry,
+                 scenarios, validation, tier, weights) -> dict:
+    hx, hx_t = Hexapod(geometry), Hexapod(tuned_geometry)
+    bags = {}
+    for sc, is_val in [(s, False) for s in scenarios] + [(s, True) for s in validation]:
+        # both scored against the same target: the starting parameters' scaling
+        d, _ = scenario_report(default, sc, hx, tier, weights, reference=default)
+        t, _ = scenario_report(tuned, sc, hx_t, tier, weights, reference=default)
+        bags[sc.name] = {'validation': is_val, 'default': d, 'tuned': t}
+    tuned_on = [b for b in bags.values() if not b['validation']]
+    return {'default_J': sum(b['default']['J'] for b in tuned_on),
+            'tuned_J': sum(b['tuned']['J'] for b in tuned_on),
+            'default_params': default.as_dict(), 'tuned_params': tuned.as_dict(),
+            'platform': tier, 'bags': bags}
+
+
+def write_report_md(path: Path, report: dict) -> None:
+    lines = ['# Tuned against default washout parameters', '',
+             f'Platform tier: {report["platform"]}; {report["evaluations"]} evaluations in '
+             f'{report["seconds"]:.1f} s.', '',
+             '| bag | role | J default | J tuned | feasible (tuned) | largest extension tuned (m) '
+             '| corr x default | corr x tuned |', '|---|---|---|---|---|---|---|---|']
+    for name, b in report['bags'].items():
+        d, t = b['default'], b['tuned']
+        lines.append(f'| {name} | {"validation" if b["validation"] else "tuned on"} | '
+                     f'{d["J"]:.4g} | {t["J"]:.4g} | {t["feasible"]} | '
+                     f'{t["largest_extension"]:.3f} | {d["axes"]["x"]["correlation"]:.3f} | '
+                     f'{t["axes"]["x"]["correlation"]:.3f} |')
+    lines += ['', '| parameter | default | tuned |', '|---|---|---|']
+    for k, v in report['tuned_params'].items():
+        dv = report['default_params'][k]
+        if abs(v - dv) > 1e-12:
+            lines.append(f'| {k} | {dv:.4g} | {v:.4g} |')
+    path.write_text('\n'.join(lines) + '\n', encoding='utf-8')
+
+
+def plot_convergence(path: Path, logs) -> None:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    g = [l.generation for l in logs]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.plot(g, [l.best_j for l in logs], 'C0o-', ms=3, label='best J')
+    ax.plot(g, [l.mean_j for l in logs], 'C1.-', ms=3, label='mean J (feasible)')
+    ax.set_xlabel('generation')
+    ax.set_ylabel('fitness J')
+    ax.set_yscale('log')
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    ax.set_title('Genetic algorithm convergence (cf. the paper\'s Figure 7)')
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def live_bag_report(run, offline: dict) -> dict:
+    """The report of one bag evaluated through the graph (a live.LiveRun), beside the
+    offline chain's report of the same bag and parameters."""
+    axes = {}
+    for i, ax in enumerate(AXES):
+        f = fidelity(run.a[:, i], run.a_out[:, i], offline['dt'])
+        axes[ax] = {'rms_error': f.rms_error, 'correlation': f.correlation,
+                    'delay': f.delay}
+    s = run.scores
+    return {'J': float(s.j), 'J_a': float(s.j_a), 'J_jerk': float(s.j_jerk),
+            'J_ear': float(s.j_ear), 'axes': axes, 'samples': run.samples,
+            'samples_per_second': run.samples_per_second,
+            'pose_cmd_max_difference_to_offline': run.pose_cmd_max_difference_to_offline,
+            'offline': {k: offline[k] for k in ('J', 'J_a', 'J_jerk', 'J_ear', 'axes')},
+            'J_relative_difference_to_offline':
+                abs(float(s.j) - offline['J']) / max(offline['J'], 1e-12)}
