@@ -18,7 +18,8 @@ class RefusalKind(enum.Enum):
     NOT_FINITE = 'NaN or infinity'
     TOO_LARGE = 'absurdly large'
     STAMP_NOT_ADVANCING = 'stamp does not advance (went backwards or repeated)'
-    INPUT_GAP = 'gap between stamps: treated as loss of input'
+    INPUT_GAP = 'gap between stamps: cueing goes on from the current pose'
+    NEW_TIME_BASE = 'new time base'     # not refused: an earlier stamp after silence
     ZERO_QUATERNION = 'zero quaternion'
     OUTSIDE_WORKSPACE = 'outside the workspace'
     WRONG_JOINTS = 'wrong joint names'

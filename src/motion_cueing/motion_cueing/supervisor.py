@@ -2,8 +2,13 @@
 
 Modes: ``ACTIVE`` (the washout follows the input), ``RETURNING`` (input lost, invalid, or
 neutral requested: a sub-threshold return, neutral_return.py) and ``NEUTRAL`` (at rest).
-From NEUTRAL the next valid input restarts the washout from neutral, unless neutral was
-requested, which holds until ``resume()``.  Stamps are in integer nanoseconds (ROS header
+From NEUTRAL the next valid input restarts the washout from neutral; valid input that
+comes back during a return resumes cueing at once from the current pose and velocity
+(``WashoutFilter.resume_from``: a stall of a few hundred ms must not cost the driver the
+seconds a sub-threshold return takes).  Neutral requested (``request_neutral``) holds
+until ``resume()``.  A stamp earlier than the last one after ``input_timeout`` of silence
+starts a new time base (a bag played again, a simulator restarted: motion_common.timebase);
+inside a running stream it is refused.  Stamps are in integer nanoseconds (ROS header
 stamps); wall time for the watchdog is a monotonic clock in seconds, passed in so that
 the logic is testable without a clock.
 """
@@ -16,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from motion_common.refusal import Refusal, RefusalKind
+from motion_common.timebase import Arrival, StreamClock
 
 from .neutral_return import NeutralReturn, ReturnLimits
 from .params import WashoutParams
@@ -60,7 +66,8 @@ class CueingSupervisor:
     def __init__(self, params: WashoutParams | None = None,
                  settings: SupervisorSettings = SupervisorSettings()) -> None:
         settings.validate()
-        self.settings = settings
+        self.clock = StreamClock(settings.input_timeout)
+        self._settings = settings
         # Steps are on the 10 µs grid (_quantised_dt), so a new step size is discretised
         # from powers (~50 µs, not an expm's ~1.5 ms: with jittered stamps nearly every
         # sample has a new size) and every size up to max_dt stays cached (at most
@@ -71,8 +78,6 @@ class CueingSupervisor:
         self.mode = Mode.NEUTRAL
         self.hold = False                 # neutral requested: stay until resume()
         self._returner: NeutralReturn | None = None
-        self._last_stamp_ns: int | None = None
-        self._last_valid_wall: float | None = None
         self._last_tick_wall: float | None = None
         self._last_pose = np.zeros(6)
         self._last_velocity = np.zeros(6)
@@ -81,6 +86,16 @@ class CueingSupervisor:
         self._dt_carry = 0.0
         self.filter_time = 0.0            # s of input the filter has integrated
         self._last_hold_wall: float | None = None
+
+    @property
+    def settings(self) -> SupervisorSettings:
+        return self._settings
+
+    @settings.setter
+    def settings(self, value: SupervisorSettings) -> None:
+        value.validate()
+        self._settings = value
+        self.clock.silence = value.input_timeout
 
     # -- inputs -------------------------------------------------------------------------
     def check_input(self, u: np.ndarray) -> Refusal | None:
@@ -102,34 +117,52 @@ class CueingSupervisor:
 
     def on_input(self, stamp_ns: int, u: np.ndarray, wall: float
                  ) -> tuple[PoseCommand | None, Refusal | None]:
-        """One input sample.  Returns (command or None, why it was refused or None)."""
+        """One input sample.  Returns (command or None, why it was refused or None; also a
+        note with a command: a new time base, a gap bridged)."""
         reason = self.check_input(u)
-        if reason is None and self._last_stamp_ns is not None and stamp_ns <= self._last_stamp_ns:
+        verdict = self.clock.judge(stamp_ns, wall)
+        if reason is None and verdict.arrival is Arrival.REFUSED:
             reason = Refusal(RefusalKind.STAMP_NOT_ADVANCING)
         if reason is not None:
             self.refused += 1
             return None, reason
         u = np.asarray(u, dtype=float)
-        gap = None if self._last_stamp_ns is None else (stamp_ns - self._last_stamp_ns) * 1e-9
-        self._last_stamp_ns = stamp_ns
-        self._last_valid_wall = wall
-        if self.mode is Mode.ACTIVE and gap is not None and gap > self.settings.input_timeout:
-            self._begin_return(wall)
-            return None, Refusal(RefusalKind.INPUT_GAP, f'{gap:.3f} s')
+        self.clock.accept(stamp_ns, wall)
+        note = None
+        if verdict.arrival is Arrival.NEW_TIME_BASE:
+            self._last_out_stamp_ns = -1        # the commands follow the new time base
+            note = Refusal(RefusalKind.NEW_TIME_BASE, verdict.describe(stamp_ns))
+        gap = verdict.dt if verdict.arrival is Arrival.ADVANCE else None
+        if self.mode is Mode.ACTIVE and (verdict.arrival is Arrival.NEW_TIME_BASE
+                                         or (gap is not None
+                                             and gap > self.settings.input_timeout)):
+            # silence the watchdog has not seen yet: go on from where the platform is
+            return self._resume(stamp_ns, u), note or Refusal(RefusalKind.INPUT_GAP,
+                                                              f'{gap:.3f} s')
+        if self.mode is Mode.RETURNING and not self.hold:
+            return self._resume(stamp_ns, u), note
         if self.mode is Mode.NEUTRAL and not self.hold:
             self.filter.reset()
             self._dt_carry = 0.0
             self.filter.step(0.0, u)
             self.mode = Mode.ACTIVE
-            return self._command(stamp_ns, np.zeros(6), self.filter.state.u_prev), None
+            return self._command(stamp_ns, np.zeros(6), self.filter.state.u_prev), note
         if self.mode is not Mode.ACTIVE:
-            return None, None
+            return None, note
         dt = self._quantised_dt(min(gap, self.settings.max_dt))
         self.filter_time += dt
         out = self.filter.step(dt, u)
         pose = np.concatenate([out.position, out.rpy])
         self._last_velocity = np.concatenate([out.velocity, out.rpy_rate])
-        return self._command(stamp_ns, pose, out.desired), None
+        return self._command(stamp_ns, pose, out.desired), note
+
+    def _resume(self, stamp_ns: int, u: np.ndarray) -> PoseCommand:
+        """Cueing again from the current pose and velocity, continuously."""
+        self.filter.resume_from(self._last_pose, self._last_velocity, u)
+        self._dt_carry = 0.0
+        self._returner = None
+        self.mode = Mode.ACTIVE
+        return self._command(stamp_ns, self._last_pose, self.filter.state.u_prev)
 
     # -- time ---------------------------------------------------------------------------
     def on_tick(self, wall: float) -> PoseCommand | None:
@@ -138,8 +171,8 @@ class CueingSupervisor:
         dt = 0.0 if self._last_tick_wall is None else max(0.0, wall - self._last_tick_wall)
         self._last_tick_wall = wall
         if self.mode is Mode.ACTIVE:
-            if self._last_valid_wall is None or \
-                    wall - self._last_valid_wall > self.settings.input_timeout:
+            last = self.clock.last_wall
+            if last is None or wall - last > self.settings.input_timeout:
                 self._begin_return(wall)
             else:
                 return None
@@ -203,9 +236,9 @@ class CueingSupervisor:
         self._last_tick_wall = wall
 
     def _stamp_now(self, wall: float) -> int:
-        if self._last_stamp_ns is None or self._last_valid_wall is None:
+        if self.clock.last_ns is None or self.clock.last_wall is None:
             return int(wall * 1e9)
-        return self._last_stamp_ns + int(round((wall - self._last_valid_wall) * 1e9))
+        return self.clock.last_ns + int(round((wall - self.clock.last_wall) * 1e9))
 
     def _command(self, stamp_ns: int, pose: np.ndarray, desired: np.ndarray) -> PoseCommand:
         stamp_ns = max(int(stamp_ns), self._last_out_stamp_ns + 1)  # stamps always advance

@@ -157,7 +157,7 @@ class _Kernel:
         out[..., 3:] = tanh_scale(u_in[..., 3:], self._alpha_max)
         return out
 
-    def _tilt_commands(self, lowpass_x: np.ndarray, lowpass_y: np.ndarray,
+    def tilt_commands(self, lowpass_x: np.ndarray, lowpass_y: np.ndarray,
                        pitch_cue: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         s = self._sin_max
         cmd_x = np.arcsin(np.clip(lowpass_x / G, -s, s))
@@ -179,10 +179,10 @@ class _Kernel:
         rate = self._rate
         step = rate * h
         # Pitch cue first: roll's command depends on the (rate-limited) pitch cue.
-        cmd_x, _ = self._tilt_commands(lp[..., 0], lp[..., 1], state.tilt_out[..., 0])
+        cmd_x, _ = self.tilt_commands(lp[..., 0], lp[..., 1], state.tilt_out[..., 0])
         tilt_x = d.tilt_x.advance(state.tilt[..., 0, :], state.cmd_prev[..., 0], cmd_x)
         out_x = self._limit(state.tilt_out[..., 0], tilt_x[..., 0], step, rate)
-        _, cmd_y = self._tilt_commands(lp[..., 0], lp[..., 1], out_x)
+        _, cmd_y = self.tilt_commands(lp[..., 0], lp[..., 1], out_x)
         tilt_y = d.tilt_y.advance(state.tilt[..., 1, :], state.cmd_prev[..., 1], cmd_y)
         out_y = self._limit(state.tilt_out[..., 1], tilt_y[..., 0], step, rate)
         state.tilt = np.stack([tilt_x, tilt_y], axis=-2)
@@ -248,6 +248,44 @@ class WashoutFilter:
 
     def reset(self) -> None:
         self.state = WashoutState.neutral()
+
+    def resume_from(self, pose: np.ndarray, velocity: np.ndarray, u_in: np.ndarray
+                    ) -> WashoutOutput:
+        """Restart the filter so that it continues from where the platform is.
+
+        pose, velocity (6,): x, y, z (m, m/s) and roll, pitch, yaw (rad, rad/s) now (e.g.
+        part-way through a return to neutral); u_in (6,): the input now.  The filter state
+        is set so that its output is exactly ``pose`` and its rates ``velocity``: roll and
+        pitch go to the tilt filters (up to the largest tilt angle; the rest, and yaw, to
+        the angular washout), translations to the translational washout.  The input is
+        taken as already sustained (every high-pass part a − a_fh starts at zero, the tilt
+        low-pass at the input): it was there before, so cueing its onset again would be a
+        false cue; the tilt then moves towards the input's steady tilt at its rate limit.
+        """
+        p = self._kernel.params
+        pose = np.asarray(pose, dtype=float)
+        velocity = np.asarray(velocity, dtype=float)
+        u = self._kernel.scale(np.asarray(u_in, dtype=float))
+        st = WashoutState.neutral()
+        st.wash[:, 0] = u
+        st.wash[:, 1] = pose
+        st.wash[:, 2] = velocity
+        angle = np.array([-pose[4], pose[3]])        # (θ_c, φ): pitch = −θ_c, roll = +φ
+        rate = np.array([-velocity[4], velocity[3]])
+        held = np.clip(angle, -p.tilt_max_angle, p.tilt_max_angle)
+        whole = held == angle                        # the tilt filter takes angle and rate
+        st.tilt[:, 0] = held
+        st.tilt[:, 1] = np.where(whole, rate, 0.0)
+        st.tilt_out = held.copy()
+        st.wash[3, 1] = angle[1] - held[1]           # what the tilt cannot hold: onset part
+        st.wash[4, 1] = -(angle[0] - held[0])
+        st.wash[3:5, 2] = np.where(whole[::-1], 0.0, velocity[3:5])
+        st.lowpass[:, 0] = u[:2]
+        st.cmd_prev = np.stack(self._kernel.tilt_commands(u[0], u[1], held[0]))
+        st.u_prev = u
+        st.started = True
+        self.state = st
+        return self._kernel.output(st, st.tilt_out, 0.0)
 
     def step(self, dt: float, u_in: np.ndarray) -> WashoutOutput:
         """Advance by dt (s) to the input u_in (6,) = (a_x, a_y, a_z, α_x, α_y, α_z).

@@ -24,7 +24,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from std_srvs.srv import Trigger
 
-from motion_common.refusal import Refusal
+from motion_common.refusal import Refusal, RefusalKind
 from motion_common.ros.messages import accel_of, set_accel, set_pose, set_stamp, stamp_ns
 from motion_common.ros.params import described, float_range
 from motion_common.ros.qos import CHAIN_QOS
@@ -124,7 +124,11 @@ class WashoutNode(Node):
     # -- callbacks ------------------------------------------------------------------------
     def _on_accel(self, msg: AccelStamped) -> None:
         cmd, reason = self.sup.on_input(stamp_ns(msg), accel_of(msg), time.monotonic())
-        if reason is not None:
+        if reason is not None and reason.kind is RefusalKind.NEW_TIME_BASE:
+            self.get_logger().info(f'/vehicle/accel: {reason}')
+        elif reason is not None and cmd is not None:
+            self.get_logger().warn(f'/vehicle/accel: {reason}', throttle_duration_sec=1.0)
+        elif reason is not None:
             self._warn(reason)
         if cmd is not None:
             self._publish(cmd)

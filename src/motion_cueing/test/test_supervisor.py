@@ -145,3 +145,63 @@ def test_jittered_stamps_keep_filter_time_with_the_stamps():
     for k in range(100):
         sup.on_input(k * NS, STEP, k * 0.01)
     assert sup.filter_time == pytest.approx(0.99, abs=1e-12)
+
+
+def _pose(cmd):
+    return np.concatenate([cmd.position, cmd.rpy])
+
+
+def _cue_and_stall(sup, n=300, stall=0.4, u=STEP):
+    """n samples at 100 Hz, then no input for ``stall`` s while the watchdog ticks."""
+    cmds = drive(sup, n, u=u)
+    wall = (n - 1) * 0.01
+    k = 0
+    while k * 0.01 < stall:
+        k += 1
+        c = sup.on_tick(wall + k * 0.01)
+        if c is not None:
+            cmds.append(c)
+    return cmds, wall + stall, n - 1 + k
+
+
+def test_input_returning_during_a_return_resumes_cueing_at_once_and_continuously():
+    """A 0.4 s stall while tilted: the return starts, and the first sample that comes
+    back resumes cueing from the current pose (no step), not after the whole return."""
+    sway = np.array([0.0, 2.0, 0.0, 0.0, 0.0, 0.0])
+    sup = CueingSupervisor()
+    cmds, wall, k = _cue_and_stall(sup, u=sway)
+    assert sup.mode is Mode.RETURNING
+    last = _pose(cmds[-1])
+    assert abs(last[3]) > math.radians(3.0)          # the cab is rolled several degrees
+    cmd, note = sup.on_input((k + 1) * NS, sway, wall + 0.01)
+    assert sup.mode is Mode.ACTIVE and cmd is not None and note is None
+    np.testing.assert_allclose(_pose(cmd), last, atol=1e-12)   # exactly where it was
+    after = [cmd] + drive(sup, 200, u=sway, t0=(k + 2) * NS, wall0=wall + 0.02)
+    p = np.array([_pose(c) for c in after])
+    steps = np.abs(np.diff(p, axis=0)).max(axis=1)
+    typical = np.abs(np.diff(np.array([_pose(c) for c in cmds[-40:-20]]), axis=0)).max()
+    assert steps.max() <= 3 * typical + 1e-6, (steps.max(), typical)
+    # and cueing goes on: the roll heads back to the sustained tilt of the sway
+    steady = math.asin(sup.filter.state.u_prev[1] / 9.80665)
+    assert abs(p[-1, 3] - steady) < abs(last[3] - steady)
+
+
+def test_a_bag_played_again_starts_a_new_time_base_and_cues_again():
+    sup = CueingSupervisor()
+    drive(sup, 200)                                  # the first play, stamps 0 … 1.99 s
+    sup.on_tick(2.5)                                 # silence → returning
+    for k in range(10):
+        sup.on_tick(2.5 + 0.01 * k)
+    cmd, note = sup.on_input(0, STEP, 2.7)           # the same bag again: stamp 0
+    assert note is not None and note.kind is RefusalKind.NEW_TIME_BASE
+    assert cmd is not None and sup.mode is Mode.ACTIVE and cmd.stamp_ns == 0
+    later = drive(sup, 50, t0=NS, wall0=2.71)
+    assert all(c is not None for c in later)
+    assert [c.stamp_ns for c in later] == [k * NS for k in range(1, 51)]
+
+
+def test_a_stamp_from_the_past_inside_a_running_stream_is_still_refused():
+    sup = CueingSupervisor()
+    drive(sup, 100)
+    cmd, reason = sup.on_input(50 * NS, STEP, 1.0)   # 0.5 s back, no silence
+    assert cmd is None and reason.kind is RefusalKind.STAMP_NOT_ADVANCING

@@ -28,6 +28,7 @@ from sensor_msgs.msg import JointState
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_common.constants import ACTUATOR_NAMES
+from motion_common.refusal import RefusalKind
 from motion_common.ros.messages import doubles, set_pose, set_stamp, set_xyz, stamp_ns
 from motion_common.ros.params import described, float_range
 from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
@@ -86,7 +87,9 @@ class PlatformNode(Node):
                                    throttle_duration_sec=1.0)
             return
         out, note = self.runner.on_command(stamp_ns(msg), h, time.monotonic())
-        if note:
+        if note is not None and note.kind is RefusalKind.NEW_TIME_BASE:
+            self.get_logger().info(f'/platform/actuator_cmd: {note}')
+        elif note is not None:
             self.get_logger().warn(f'actuator command: {note}', throttle_duration_sec=1.0)
         if out is not None:
             self._publish(out)

@@ -4,7 +4,11 @@ Commands drive the simulation: each valid command advances the model by the time
 its stamp and the previous one (bounded by ``max_dt``), so the simulated time follows the
 stamps as the offline evaluation does.  Without commands for ``command_timeout`` the
 runner steps on wall time and moves the actuator targets back to their neutral extensions
-at ``return_speed`` (a controlled return, not a jump).
+at ``return_speed`` (a controlled return, not a jump).  A command stamp earlier than the
+last one starts a new time base after ``command_timeout`` of silence, or when it lies more
+than ``command_timeout`` behind (the washout refuses glitches in its own input and its
+commands only go back when its time starts again: motion_common.timebase); a repeated or
+slightly earlier stamp is refused.
 """
 from __future__ import annotations
 
@@ -14,6 +18,7 @@ import numpy as np
 
 from motion_common.constants import ACTUATOR_NAMES as NAMES  # the order of h (6,)
 from motion_common.refusal import Refusal, RefusalKind
+from motion_common.timebase import Arrival, StreamClock
 
 from .head import HeadSensor, specific_force
 from .tiers import Platform, PlatformState
@@ -43,8 +48,7 @@ class PlatformRunner:
         self.refused = 0
         self.returning = False
         self._stamp_ns: int | None = None       # the model's time (commands and idle steps)
-        self._cmd_stamp_ns: int | None = None   # the last command's stamp
-        self._last_cmd_wall: float | None = None
+        self.clock = StreamClock(command_timeout, jump=command_timeout)   # the commands'
         self._last_tick_wall: float | None = None
         self.sensor = HeadSensor(self.head_minus_cor, 1e-3)
 
@@ -67,13 +71,18 @@ class PlatformRunner:
             self.clipped += 1
             note = Refusal(RefusalKind.OUTSIDE_STROKE, 'clipped')
             h = np.clip(h, 0.0, stroke)
-        if self._cmd_stamp_ns is not None and stamp_ns <= self._cmd_stamp_ns:
+        verdict = self.clock.judge(stamp_ns, wall)
+        if verdict.arrival is Arrival.REFUSED:
             self.refused += 1
             return None, Refusal(RefusalKind.STAMP_NOT_ADVANCING)
-        self._cmd_stamp_ns = stamp_ns
-        self._last_cmd_wall = wall
+        self.clock.accept(stamp_ns, wall)
         self.returning = False
         self.target = h
+        if verdict.arrival is Arrival.NEW_TIME_BASE:
+            # the model goes on from its state; its clock takes the new stamps
+            self._stamp_ns = stamp_ns
+            note = Refusal(RefusalKind.NEW_TIME_BASE, verdict.describe(stamp_ns))
+            return self._output(stamp_ns, self.platform.step(1e-3, h), 1e-3), note
         if self._stamp_ns is None:
             self._stamp_ns = stamp_ns
             return self._output(stamp_ns, self.platform.state, 0.0), note
@@ -87,7 +96,8 @@ class PlatformRunner:
     def on_tick(self, wall: float) -> Output | None:
         """Watchdog: after the timeout, step on wall time towards neutral."""
         last_tick, self._last_tick_wall = self._last_tick_wall, wall
-        if self._last_cmd_wall is not None and wall - self._last_cmd_wall <= self.command_timeout:
+        last = self.clock.last_wall
+        if last is not None and wall - last <= self.command_timeout:
             return None
         if last_tick is None:
             return None

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_common.constants import G
+from motion_common.ros.messages import NS_PER_S
 from motion_common.refusal import RefusalKind
 from platform_sim.head import head_signals_series
 from platform_sim.runner import PlatformRunner
@@ -140,3 +141,22 @@ def test_linear_actuator_closed_form_equals_the_matrix_exponential(zeta, dt):
     phi, gam = act.matrices(dt)
     np.testing.assert_allclose(phi, e[:2, :2], rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(gam, e[:2, 2], rtol=1e-9, atol=1e-12)
+
+
+def test_commands_from_a_new_time_base_are_taken_and_the_motion_stays_continuous():
+    """The washout's commands go back in time only when its own time starts again (a bag
+    played again); the platform then re-anchors its clock and goes on from its state."""
+    hx = Hexapod(truck_cab_hexapod())
+    r = PlatformRunner(Platform(hx, 'linear'), np.zeros(3))
+    h0 = hx.extensions(np.zeros(6))
+    for k in range(100):
+        r.on_command(10 * NS_PER_S + k * 10_000_000, h0 + 0.01, k * 0.01)
+    before = r.platform.state.extension.copy()
+    out, note = r.on_command(NS_PER_S, h0 + 0.01, 1.0)       # 9 s back, no silence
+    assert out is not None and note.kind is RefusalKind.NEW_TIME_BASE
+    assert out.stamp_ns == NS_PER_S
+    assert np.abs(out.state.extension - before).max() < 1e-4
+    out, note = r.on_command(NS_PER_S + 10_000_000, h0 + 0.01, 1.01)
+    assert out is not None and note is None
+    out, note = r.on_command(NS_PER_S - 50_000_000, h0, 1.02)  # 60 ms back: a glitch
+    assert out is None and note.kind is RefusalKind.STAMP_NOT_ADVANCING

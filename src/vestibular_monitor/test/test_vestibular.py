@@ -118,11 +118,11 @@ def test_monitor_core_counts_and_metrics():
     dt_ns = 10_000_000
     for k in range(1500):
         a = np.array([0.5 * math.sin(0.01 * k), 0, 0])
-        m.on_vehicle(k * dt_ns, a, np.zeros(3))
+        m.on_vehicle(k * dt_ns, a, np.zeros(3), k * 0.01)
         # the platform reproduces the surge 0.2 s late and reverses the sway
         ap = np.array([0.5 * math.sin(0.01 * (k - 20)), 0.0, 0])
-        m.on_platform(k * dt_ns, ap, np.zeros(3))
-    assert m.on_platform(5, [np.nan, 0, 0], [0, 0, 0]) is not None
+        m.on_platform(k * dt_ns, ap, np.zeros(3), k * 0.01)
+    assert m.on_platform(5, [np.nan, 0, 0], [0, 0, 0], 10.0) is not None
     metrics = m.metrics()
     assert metrics['raw.x']['delay'] == pytest.approx(0.2, abs=0.011)
     assert m.crossings['translational_acceleration'] > 0

@@ -1,5 +1,10 @@
 """The monitor node's logic without ROS: perceive both streams, pair them, count
-threshold crossings and false cues, and keep running fidelity metrics over a window."""
+threshold crossings and false cues, and keep running fidelity metrics over a window.
+
+Each stream has its own time base (motion_common.timebase): an earlier stamp after
+``TIME_BASE_SILENCE`` of silence starts a new one (the vehicle's: a bag played again), and
+so does one further back than that on the platform's stream, which only goes back when
+the washout's time starts again.  Perception state is kept across it."""
 from __future__ import annotations
 
 from collections import deque
@@ -8,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from motion_common.refusal import Refusal, RefusalKind
+from motion_common.timebase import Arrival, StreamClock
 
 from .metrics import fidelity
 from .models import REID_NAHON, VestibularParams
@@ -15,6 +21,7 @@ from .perception import StreamingPerception
 from .thresholds import FALSE_CUE_KINDS, Thresholds, above, false_cues
 
 AXES = ('x', 'y', 'z', 'roll', 'pitch', 'yaw')
+TIME_BASE_SILENCE = 0.5   # s
 
 
 @dataclass
@@ -22,25 +29,36 @@ class Source:
     """One signal source (vehicle or platform): its perception state and last sample."""
 
     perception: StreamingPerception
+    clock: StreamClock
     stamp_ns: int | None = None
     raw: np.ndarray = field(default_factory=lambda: np.zeros(6))        # a (3), α (3)
     perceived: np.ndarray = field(default_factory=lambda: np.zeros(6))  # â (3), ω̂ (3)
     samples: int = 0
     refused: int = 0
 
-    def update(self, stamp_ns: int, a: np.ndarray, alpha: np.ndarray) -> Refusal | None:
+    def update(self, stamp_ns: int, a: np.ndarray, alpha: np.ndarray, wall: float
+               ) -> Refusal | None:
+        """One sample at wall time ``wall`` (monotonic s); None, why it was refused, or
+        the note of a new time base."""
         u = np.concatenate([a, alpha]).astype(float)
         if not np.all(np.isfinite(u)):
             self.refused += 1
             return Refusal(RefusalKind.NOT_FINITE)
-        if self.stamp_ns is not None and stamp_ns <= self.stamp_ns:
+        verdict = self.clock.judge(stamp_ns, wall)
+        if verdict.arrival is Arrival.REFUSED:
             self.refused += 1
             return Refusal(RefusalKind.STAMP_NOT_ADVANCING)
-        dt = 0.0 if self.stamp_ns is None else (stamp_ns - self.stamp_ns) * 1e-9
-        pa, pw = self.perception.step(dt, u[:3], u[3:])
+        self.clock.accept(stamp_ns, wall)
+        note = None
+        if verdict.arrival is Arrival.ADVANCE:
+            pa, pw = self.perception.step(verdict.dt, u[:3], u[3:])
+        else:   # first sample, or a new time base: the perception goes on from its state
+            pa, pw = self.perception.restart(u[:3], u[3:])
+            if verdict.arrival is Arrival.NEW_TIME_BASE:
+                note = Refusal(RefusalKind.NEW_TIME_BASE, verdict.describe(stamp_ns))
         self.stamp_ns, self.raw, self.samples = stamp_ns, u, self.samples + 1
         self.perceived = np.concatenate([pa, pw])
-        return None
+        return note
 
 
 class Monitor:
@@ -49,8 +67,9 @@ class Monitor:
                  max_pair_gap: float = 0.05) -> None:
         thresholds.validate()
         self.thresholds = thresholds
-        self.vehicle = Source(StreamingPerception(params))
-        self.platform = Source(StreamingPerception(params))
+        self.vehicle = Source(StreamingPerception(params), StreamClock(TIME_BASE_SILENCE))
+        self.platform = Source(StreamingPerception(params),
+                               StreamClock(TIME_BASE_SILENCE, jump=TIME_BASE_SILENCE))
         self.window = window
         self._rows: deque = deque()   # (stamp_ns, vehicle raw+perceived, platform raw+perceived)
         self.crossings = {'translational_acceleration': 0, 'angular_velocity': 0,
@@ -64,16 +83,17 @@ class Monitor:
         t = self.thresholds
         return np.array([t.translational_acceleration] * 3 + [t.angular_velocity] * 3)
 
-    def on_vehicle(self, stamp_ns: int, a, alpha) -> Refusal | None:
-        return self.vehicle.update(stamp_ns, np.asarray(a), np.asarray(alpha))
+    def on_vehicle(self, stamp_ns: int, a, alpha, wall: float) -> Refusal | None:
+        return self.vehicle.update(stamp_ns, np.asarray(a), np.asarray(alpha), wall)
 
-    def on_platform(self, stamp_ns: int, a, alpha) -> Refusal | None:
+    def on_platform(self, stamp_ns: int, a, alpha, wall: float) -> Refusal | None:
         """A platform sample; paired with the latest vehicle sample (zero-order hold)."""
-        reason = self.platform.update(stamp_ns, np.asarray(a), np.asarray(alpha))
-        if reason is not None or self.vehicle.stamp_ns is None:
+        reason = self.platform.update(stamp_ns, np.asarray(a), np.asarray(alpha), wall)
+        if (reason is not None and reason.kind is not RefusalKind.NEW_TIME_BASE) \
+                or self.vehicle.stamp_ns is None:
             return reason
         if abs(stamp_ns - self.vehicle.stamp_ns) > self.max_pair_gap * 1e9:
-            return None                      # perceived, but nothing current to compare
+            return reason                    # perceived, but nothing current to compare
         p, v = self.platform, self.vehicle
         thr = self._thr()
         t = self.thresholds
@@ -88,9 +108,10 @@ class Monitor:
         self.paired += 1
         self._rows.append((stamp_ns, np.concatenate([v.raw, v.perceived]),
                            np.concatenate([p.raw, p.perceived])))
-        while self._rows and stamp_ns - self._rows[0][0] > self.window * 1e9:
-            self._rows.popleft()
-        return None
+        while self._rows and (stamp_ns - self._rows[0][0] > self.window * 1e9
+                              or stamp_ns < self._rows[0][0]):
+            self._rows.popleft()     # older than the window, or of an earlier time base
+        return reason
 
     def metrics(self) -> dict[str, dict[str, float]]:
         """Per axis, for raw (a vs a_out, and α) and perceived signals, over the window."""

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import motion_common.ros.blas  # noqa: F401  (one BLAS thread; before numpy)
 
+import time
 from collections.abc import Sequence
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -19,6 +20,7 @@ from geometry_msgs.msg import AccelStamped, Vector3Stamped
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 
+from motion_common.refusal import RefusalKind
 from motion_common.ros.messages import accel_of, set_xyz, stamp_ns
 from motion_common.ros.params import described, float_range
 from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
@@ -77,8 +79,10 @@ class MonitorNode(Node):
     def _on(self, msg: AccelStamped, source: str) -> None:
         u = accel_of(msg)
         fn = self.core.on_vehicle if source == 'vehicle' else self.core.on_platform
-        reason = fn(stamp_ns(msg), u[:3], u[3:])
-        if reason is not None:
+        reason = fn(stamp_ns(msg), u[:3], u[3:], time.monotonic())
+        if reason is not None and reason.kind is RefusalKind.NEW_TIME_BASE:
+            self.get_logger().info(f'{source}: {reason}')
+        elif reason is not None:
             self.get_logger().warn(f'{source} sample refused: {reason}',
                                    throttle_duration_sec=1.0)
             return

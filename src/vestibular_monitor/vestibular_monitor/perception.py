@@ -51,6 +51,13 @@ class StreamingPerception:
         """Each system's x⁺ = Φx + Γ0 u_k + Γ1 (u_{k+1} − u_k)/dt for the step dt."""
         return [foh_discretise(a, b[:, 0], dt) for a, b, _, _ in self._cont]
 
+    def restart(self, accel: np.ndarray, angular_accel: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """Take the input without elapsed time (the first sample, or the first of a new
+        time base): the state is kept, the input becomes the start of the next step."""
+        self._u_prev = None
+        return self.step(0.0, accel, angular_accel)
+
     def step(self, dt: float, accel: np.ndarray, angular_accel: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
         """Advance by dt (s) to the new input; the first call only sets the input."""
