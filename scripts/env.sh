@@ -18,6 +18,15 @@ source "$_mc_root/.venv/bin/activate"
 source "$_mc_root/install/setup.bash"
 [ "$_mc_nounset" = 1 ] && set -u
 unset _mc_nounset
+# With ROS 2 from PyPI wheels the message packages (geometry_msgs, …) live in the venv's
+# prefix; put it on AMENT_PREFIX_PATH after the workspace's install, so that the ament
+# index (`ros2 pkg list`, `ros2 interface show` with ros2cli) sees them.
+if [ -d "$_mc_root/.venv/share/ament_index" ]; then
+  case ":${AMENT_PREFIX_PATH:-}:" in
+    *":$_mc_root/.venv:"*) ;;
+    *) export AMENT_PREFIX_PATH="${AMENT_PREFIX_PATH:+$AMENT_PREFIX_PATH:}$_mc_root/.venv" ;;
+  esac
+fi
 
 # Fast DDS: shared memory only, no UDP sockets at all, unless the user chose otherwise.
 export FASTDDS_BUILTIN_TRANSPORTS="${FASTDDS_BUILTIN_TRANSPORTS:-SHM}"

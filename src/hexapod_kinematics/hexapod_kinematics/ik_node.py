@@ -20,7 +20,7 @@ from sensor_msgs.msg import JointState
 from motion_common.constants import ACTUATOR_NAMES
 from motion_common.refusal import Refusal
 from motion_common.ros.messages import doubles, quaternion_of, stamp_ns, xyz
-from motion_common.ros.params import described, float_range
+from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
 from motion_common.ros.runner import run_nodes
 
@@ -37,8 +37,8 @@ class InverseKinematicsNode(Node):
         self.declare_parameter('geometry_file', '', described(
             'YAML file of the hexapod geometry (see hexapod_kinematics/geometry.py); empty '
             '= the default truck-cab hexapod', read_only=True))
-        self.declare_parameter('diagnostics_period', 1.0, float_range(
-            'period of /diagnostics reports', 0.05, 60.0, 's', read_only=True))
+        period = declare_float(self, 'diagnostics_period', 1.0, 'period of /diagnostics '
+                               'reports', 0.05, 60.0, 's', read_only=True)
         path = self.get_parameter('geometry_file').value
         geometry = HexapodGeometry.from_yaml(path) if path else truck_cab_hexapod()
         hexapod = Hexapod(geometry)
@@ -50,7 +50,7 @@ class InverseKinematicsNode(Node):
         if subscribe:
             self.create_subscription(PoseStamped, '/platform/pose_cmd', self.handle_pose,
                                      CHAIN_QOS)
-        self.create_timer(self.get_parameter('diagnostics_period').value, self._diagnose)
+        self.create_timer(period, self._diagnose)
         # problems seen since the last periodic report: kind → latest one
         self._problems: dict[object, Refusal] = {}
         self.get_logger().info(

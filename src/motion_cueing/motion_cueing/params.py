@@ -15,6 +15,7 @@ eqs. 2 and 6 and is not a parameter.
 """
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass, field, fields, replace
 from typing import Any, Iterable, Mapping
@@ -22,7 +23,9 @@ from typing import Any, Iterable, Mapping
 import numpy as np
 import yaml
 
-from motion_common.constants import ANGULAR_VELOCITY_THRESHOLD
+from motion_common.constants import (ANGULAR_ACCELERATION_THRESHOLD,
+                                     ANGULAR_VELOCITY_THRESHOLD,
+                                     TRANSLATIONAL_ACCELERATION_THRESHOLD)
 
 TRANSLATION_AXES = ('x', 'y', 'z')
 ROTATION_AXES = ('roll', 'pitch', 'yaw')
@@ -187,22 +190,132 @@ class WashoutParams:
                                 for f in fields(WashoutParams)})
 
 
+@dataclass(frozen=True)
+class SettingSpec:
+    """A setting of the washout node that is not a filter parameter."""
+
+    name: str
+    default: float
+    low: float
+    high: float
+    unit: str
+    description: str
+    read_only: bool = False
+
+
+# Defaults of the return to neutral: Table 1 with a 10 % margin (neutral_return.py)
+SETTINGS: tuple[SettingSpec, ...] = (
+    SettingSpec('input_timeout', 0.2, 0.01, 10.0, 's', 'no valid input for this long → '
+                'smooth return to neutral; input that comes back resumes cueing at once'),
+    SettingSpec('max_dt', 0.05, 0.001, 1.0, 's', 'largest time step taken from stamps; '
+                'longer steps are clipped (must not exceed input_timeout)'),
+    SettingSpec('max_input_accel', 50.0, 1.0, 1000.0, 'm/s^2', 'linear accelerations '
+                'above this are refused as absurd'),
+    SettingSpec('max_input_angular_accel', 50.0, 1.0, 1000.0, 'rad/s^2', 'angular '
+                'accelerations above this are refused as absurd'),
+    SettingSpec('return_max_accel', 0.9 * TRANSLATIONAL_ACCELERATION_THRESHOLD, 0.001, 2.0,
+                'm/s^2', 'largest acceleration of the return to neutral; 0.1 m/s^2 is the '
+                'perception threshold'),
+    SettingSpec('return_max_angular_accel', 0.9 * ANGULAR_ACCELERATION_THRESHOLD, 1e-4, 1.0,
+                'rad/s^2', 'largest angular acceleration of the return to neutral'),
+    SettingSpec('return_omega', 1.0, 0.01, 10.0, '1/s', 'final approach rate of the return '
+                'to neutral'),
+    SettingSpec('neutral_rate', 100.0, 1.0, 1000.0, 'Hz', 'rate of the watchdog and of the '
+                'commands published while returning (holding neutral: every 50 ms)',
+                read_only=True),
+)
+SETTING_BY_NAME: dict[str, SettingSpec] = {s.name: s for s in SETTINGS}
+# Settings that are not numbers (read at start)
+TEXT_SETTINGS = {'frame_id': 'platform_neutral'}
+# What ``ros2 param dump`` writes for every node besides its own parameters
+ROS_OWN_KEYS = ('use_sim_time', 'start_type_description_service')
+KNOWN = tuple(p.name for p in SPECS) + tuple(SETTING_BY_NAME) + tuple(TEXT_SETTINGS)
+
+
+def is_ros_own(name: str) -> bool:
+    return name in ROS_OWN_KEYS or name.startswith('qos_overrides.')
+
+
+def closest_name(name: str) -> str | None:
+    """The known parameter a misspelt ``name`` most likely meant."""
+    found = difflib.get_close_matches(name, KNOWN, n=1, cutoff=0.6)
+    return found[0] if found else None
+
+
+def unknown_message(names: Iterable[str]) -> str:
+    """'unknown parameter(s): a (did you mean b?), …'."""
+    parts = []
+    for n in sorted(names):
+        c = closest_name(n)
+        parts.append(f'{n} (did you mean {c}?)' if c else n)
+    return 'unknown washout parameter(s): ' + ', '.join(parts)
+
+
+def as_float(name: str, value: Any) -> float:
+    """A number for a double parameter: an integer is taken as it is (2 → 2.0)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f'{name} must be a number (e.g. 2.0), got {value!r}')
+    return float(value)
+
+
+def check_settings(values: Mapping[str, float]) -> None:
+    """Raise ValueError naming the first node setting out of range or inconsistent."""
+    for name, v in values.items():
+        s = SETTING_BY_NAME[name]
+        if not (math.isfinite(v) and s.low <= v <= s.high):
+            raise ValueError(f'{name} = {v:g} {s.unit} is outside [{s.low:g}, {s.high:g}] '
+                             f'{s.unit}')
+    timeout = values.get('input_timeout', SETTING_BY_NAME['input_timeout'].default)
+    if values.get('max_dt', SETTING_BY_NAME['max_dt'].default) > timeout:
+        raise ValueError('max_dt must not exceed input_timeout')
+
+
+def validate(values: Mapping[str, Any], base: WashoutParams | None = None
+             ) -> tuple[WashoutParams, dict[str, float]]:
+    """The one validation of washout parameters, for the node and the tools alike.
+
+    values: {ROS name: value} of filter parameters and node settings (not the text
+    settings); ROS's own keys (``ros2 param dump``) are ignored; any other unknown name is
+    an error naming the closest known one.  Returns the filter parameters (``base`` with
+    the changes) and every numeric node setting (defaults where not given).
+    """
+    unknown = [k for k in values if k not in SPEC_BY_NAME and k not in SETTING_BY_NAME
+               and k not in TEXT_SETTINGS and not is_ros_own(k)]
+    if unknown:
+        raise ValueError(unknown_message(unknown))
+    nums = {k: as_float(k, v) for k, v in values.items()
+            if k in SPEC_BY_NAME or k in SETTING_BY_NAME}
+    params = (base or WashoutParams()).with_values(
+        {k: v for k, v in nums.items() if k in SPEC_BY_NAME})
+    settings = {s.name: nums.get(s.name, s.default) for s in SETTINGS}
+    check_settings(settings)
+    return params, settings
+
+
 def load_params_file(path: str, node_name: str = 'washout') -> WashoutParams:
     """Washout parameters from a ROS 2 parameter file (the ``--params-file`` format).
 
     Accepts ``{node_name: {ros__parameters: {...}}}`` (also with ``/**`` or a namespaced
-    node name as key) with nested or dotted keys.  Keys that are not washout parameters
-    but are node settings (see ``NODE_SETTINGS``) are ignored; any other key is an error,
-    so that a typo never silently leaves a default in place.
+    node name as key, and what ``ros2 param dump`` writes) with nested or dotted keys.  The
+    node's settings are checked as the node checks them (range, max_dt <= input_timeout)
+    and then ignored; an unknown key is an error naming the closest known one, so that a
+    typo never silently leaves a default in place.
     """
-    with open(path, encoding='utf-8') as f:
-        doc = yaml.safe_load(f)
-    values = ros_parameters_of(doc, node_name, path)
-    unknown = [k for k in values if k not in SPEC_BY_NAME and k not in NODE_SETTINGS]
-    if unknown:
-        raise ValueError(f'{path}: unknown washout parameter(s): {", ".join(sorted(unknown))}')
-    return WashoutParams().with_values({k: float(v) for k, v in values.items()
-                                        if k in SPEC_BY_NAME})
+    return load_params_and_settings(path, node_name)[0]
+
+
+def load_params_and_settings(path: str, node_name: str = 'washout'
+                             ) -> tuple[WashoutParams, dict[str, float]]:
+    """load_params_file with the node settings too."""
+    try:
+        with open(path, encoding='utf-8') as f:
+            doc = yaml.safe_load(f)
+    except yaml.YAMLError as exc:
+        raise ValueError(f'{path}: not valid YAML ({str(exc).splitlines()[0]})') from exc
+    try:
+        return validate(ros_parameters_of(doc, node_name, path))
+    except (ValueError, KeyError) as exc:
+        raise ValueError(f'{path}: {exc}') from exc
 
 
 def ros_parameters_of(doc: Any, node_name: str, path: str = '<yaml>') -> dict[str, Any]:
@@ -237,9 +350,3 @@ def write_params_file(path: str, params: WashoutParams, node_name: str = 'washou
         if header:
             f.write(''.join(f'# {line}\n' for line in header.splitlines()))
         yaml.safe_dump(body, f, sort_keys=False)
-
-
-# Settings of the washout node that are not filter parameters (see washout_node.py).
-NODE_SETTINGS = ('input_timeout', 'max_dt', 'max_input_accel', 'max_input_angular_accel',
-                 'return_max_accel', 'return_max_angular_accel', 'return_omega',
-                 'neutral_rate', 'frame_id')

@@ -31,29 +31,18 @@ from motion_common.ros.qos import CHAIN_QOS
 from motion_common.ros.runner import run_nodes
 
 from .neutral_return import ReturnLimits
-from .params import SPECS, WashoutParams
+from .params import SETTING_BY_NAME, SETTINGS, SPEC_BY_NAME, SPECS, TEXT_SETTINGS, validate
 from .supervisor import CueingSupervisor, Mode, PoseCommand, SupervisorSettings
 
-_RETURN = ReturnLimits()
-# name: (default, low, high, description)
-SETTINGS = {
-    'input_timeout': (0.2, 0.01, 10.0, 'no valid input for this long (s) → smooth return '
-                      'to neutral'),
-    'max_dt': (0.05, 0.001, 1.0, 'largest time step (s) taken from stamps; longer steps '
-               'are clipped (must not exceed input_timeout)'),
-    'max_input_accel': (50.0, 1.0, 1000.0, 'linear accelerations above this (m/s^2) are '
-                        'refused as absurd'),
-    'max_input_angular_accel': (50.0, 1.0, 1000.0, 'angular accelerations above this '
-                                '(rad/s^2) are refused as absurd'),
-    'return_max_accel': (_RETURN.max_accel, 0.001, 2.0, 'largest acceleration (m/s^2) of the return to '
-                         'neutral; 0.1 m/s^2 is the perception threshold'),
-    'return_max_angular_accel': (_RETURN.max_angular_accel, 1e-4, 1.0, 'largest angular '
-                                 'acceleration (rad/s^2) of the return to neutral'),
-    'return_omega': (_RETURN.omega, 0.01, 10.0, 'final approach rate (1/s) of the return to neutral'),
-    'neutral_rate': (100.0, 1.0, 1000.0, 'rate (Hz) of the watchdog and of the commands '
-                     'published while returning (holding neutral: every 50 ms); read at '
-                     'start'),
-}
+def supervisor_settings(v: dict[str, float]) -> SupervisorSettings:
+    """The supervisor's settings from the node settings (params.SETTINGS, validated)."""
+    return SupervisorSettings(
+        input_timeout=v['input_timeout'], max_dt=v['max_dt'],
+        max_input_accel=v['max_input_accel'],
+        max_input_angular_accel=v['max_input_angular_accel'],
+        limits=ReturnLimits(max_accel=v['return_max_accel'],
+                            max_angular_accel=v['return_max_angular_accel'],
+                            omega=v['return_omega']))
 
 
 class WashoutNode(Node):
@@ -65,14 +54,14 @@ class WashoutNode(Node):
         for p in SPECS:
             self.declare_parameter(p.name, p.default, float_range(p.description, p.low,
                                                                     p.high, p.unit))
-        for name, (default, low, high, desc) in SETTINGS.items():
-            self.declare_parameter(name, default, float_range(desc, low, high))
-        self.declare_parameter('frame_id', 'platform_neutral', described(
+        for st in SETTINGS:
+            self.declare_parameter(st.name, st.default, float_range(
+                st.description, st.low, st.high, st.unit, read_only=st.read_only))
+        self.declare_parameter('frame_id', TEXT_SETTINGS['frame_id'], described(
             'frame_id of the published pose command (the neutral pose of the centre of '
-            'rotation)'))
-        params = WashoutParams().with_values(
-            {p.name: self.get_parameter(p.name).value for p in SPECS})
-        self.sup = CueingSupervisor(params, self._settings({}))
+            'rotation)', read_only=True))
+        params, settings = validate(self._values())      # the tools' validation too
+        self.sup = CueingSupervisor(params, supervisor_settings(settings))
         self.frame_id = self.get_parameter('frame_id').value
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
@@ -82,7 +71,7 @@ class WashoutNode(Node):
         self.create_subscription(AccelStamped, '/vehicle/accel', self._on_accel, qos)
         self.create_service(Trigger, '~/return_to_neutral', self._on_return_to_neutral)
         self.create_service(Trigger, '~/resume', self._on_resume)
-        self._tick_period = 1.0 / self.get_parameter('neutral_rate').value
+        self._tick_period = 1.0 / settings['neutral_rate']
         self._timer = self.create_timer(self._tick_period, self._on_tick)
         self._timer_period = self._tick_period
         self._last_mode = self.sup.mode
@@ -90,35 +79,24 @@ class WashoutNode(Node):
         self.get_logger().info('washout ready: /vehicle/accel → /platform/pose_cmd')
 
     # -- parameters -----------------------------------------------------------------------
-    def _settings(self, overrides: dict[str, float]) -> SupervisorSettings:
-        v = {n: overrides.get(n, self.get_parameter(n).value) for n in SETTINGS}
-        return SupervisorSettings(
-            input_timeout=v['input_timeout'], max_dt=v['max_dt'],
-            max_input_accel=v['max_input_accel'],
-            max_input_angular_accel=v['max_input_angular_accel'],
-            limits=ReturnLimits(max_accel=v['return_max_accel'],
-                                max_angular_accel=v['return_max_angular_accel'],
-                                omega=v['return_omega']))
+    def _values(self) -> dict[str, object]:
+        return {n: self.get_parameter(n).value for n in
+                [p.name for p in SPECS] + [st.name for st in SETTINGS]}
 
     def _on_set_parameters(self, changed: list[Parameter]) -> SetParametersResult:
-        washout = {p.name: p.value for p in changed if p.name in {s.name for s in SPECS}}
-        settings = {p.name: p.value for p in changed if p.name in SETTINGS}
+        """A live change: validated as a whole (as at start and in the tools); the filter
+        keeps its state, so the pose stays continuous.  Read-only ones rclpy refuses."""
+        mine = {p.name: p.value for p in changed if p.name in SPEC_BY_NAME
+                or p.name in SETTING_BY_NAME}
         try:
-            for name, value in {**washout, **settings}.items():
-                if not isinstance(value, float):
-                    raise ValueError(f'{name} must be a double, got {value!r}')
-            if any(p.name in ('neutral_rate', 'frame_id') for p in changed):
-                raise ValueError('neutral_rate and frame_id are read at start only')
-            params = self.sup.filter.params.with_values(washout)
-            new_settings = self._settings(settings)
-            new_settings.validate()
+            params, settings = validate({**self._values(), **mine})
         except (ValueError, KeyError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         self.sup.set_params(params)
-        self.sup.settings = new_settings
-        if washout or settings:
+        self.sup.settings = supervisor_settings(settings)
+        if mine:
             self.get_logger().info('parameters changed: ' + ', '.join(
-                f'{k}={v:g}' for k, v in {**washout, **settings}.items()))
+                f'{k}={v}' for k, v in mine.items()))
         return SetParametersResult(successful=True)
 
     # -- callbacks ------------------------------------------------------------------------

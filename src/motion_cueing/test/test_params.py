@@ -3,8 +3,8 @@ import math
 
 import pytest
 
-from motion_cueing.params import (SPEC_BY_NAME, WashoutParams, load_params_file,
-                                  write_params_file)
+from motion_cueing.params import (SPEC_BY_NAME, WashoutParams, load_params_and_settings,
+                                  load_params_file, validate, write_params_file)
 
 
 def test_defaults_are_within_their_ranges_and_rate_limit_is_table_1():
@@ -40,3 +40,42 @@ def test_params_file_with_unknown_key_is_an_error(tmp_path):
     path.write_text('other:\n  ros__parameters: {}\n')
     with pytest.raises(ValueError, match='no "washout: ros__parameters:"'):
         load_params_file(str(path))
+
+
+def test_a_ros2_param_dump_file_is_taken_and_its_own_keys_ignored(tmp_path):
+    """What `ros2 param dump /washout` writes: every parameter, integers where a user
+    wrote them, and ROS's own use_sim_time and start_type_description_service."""
+    path = tmp_path / 'dump.yaml'
+    path.write_text('/washout:\n  ros__parameters:\n    frame_id: platform_neutral\n'
+                    '    input_timeout: 1\n    max_dt: 0.05\n    neutral_rate: 100\n'
+                    '    start_type_description_service: true\n    use_sim_time: false\n'
+                    '    qos_overrides:\n      /parameter_events:\n        publisher:\n'
+                    '          depth: 1000\n'
+                    '    translation:\n      x:\n        a_max: 3\n')
+    params, settings = load_params_and_settings(str(path))
+    assert params.get('translation.x.a_max') == 3.0 and settings['input_timeout'] == 1.0
+
+
+def test_tools_refuse_what_the_node_refuses(tmp_path):
+    path = tmp_path / 'bad.yaml'
+    path.write_text('washout:\n  ros__parameters:\n    input_timeout: 0.02\n'
+                    '    max_dt: 0.05\n')
+    with pytest.raises(ValueError, match='max_dt must not exceed input_timeout'):
+        load_params_file(str(path))
+    path.write_text('washout:\n  ros__parameters:\n    tilt:\n      x:\n        omega: fast\n')
+    with pytest.raises(ValueError, match='tilt.x.omega must be a number'):
+        load_params_file(str(path))
+    path.write_text('washout:\n  ros__parameters:\n    input_timout: 1.0\n')
+    with pytest.raises(ValueError, match=r'did you mean input_timeout\?'):
+        load_params_file(str(path))
+    path.write_text('washout: {ros__parameters: [\n')
+    with pytest.raises(ValueError, match='not valid YAML'):
+        load_params_file(str(path))
+
+
+def test_one_validation_for_node_and_tools():
+    params, settings = validate({'translation.y.a_max': 2, 'return_omega': 0.5})
+    assert params.get('translation.y.a_max') == 2.0 and settings['return_omega'] == 0.5
+    assert settings['input_timeout'] == 0.2                 # defaults where not given
+    with pytest.raises(ValueError, match='outside'):
+        validate({'return_omega': 50.0})

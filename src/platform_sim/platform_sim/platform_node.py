@@ -30,7 +30,7 @@ from hexapod_kinematics.kinematics import Hexapod
 from motion_common.constants import ACTUATOR_NAMES
 from motion_common.refusal import RefusalKind
 from motion_common.ros.messages import doubles, set_pose, set_stamp, set_xyz, stamp_ns
-from motion_common.ros.params import described, float_range
+from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
 from motion_common.ros.runner import run_nodes
 
@@ -46,12 +46,11 @@ class PlatformNode(Node):
             'model tier: ' + ', '.join(TIERS), read_only=True))
         self.declare_parameter('geometry_file', '', described(
             'hexapod geometry YAML; empty = the default', read_only=True))
-        for name, default, low, high, desc, unit in (
+        v = {name: declare_float(self, name, default, desc, low, high, unit, read_only=True)
+             for name, default, low, high, desc, unit in (
                 ('command_timeout', 0.2, 0.01, 10.0, 'no command this long → return', 's'),
                 ('return_speed', 0.05, 0.001, 1.0, 'actuator speed of the return', 'm/s'),
-                ('idle_rate', 100.0, 1.0, 1000.0, 'watchdog/return step rate', 'Hz')):
-            self.declare_parameter(name, default, float_range(desc, low, high, unit,
-                                                              read_only=True))
+                ('idle_rate', 100.0, 1.0, 1000.0, 'watchdog/return step rate', 'Hz'))}
         self.declare_parameter('head_position', [0.0, 0.0, 0.0], described(
             'driver head in the upper frame [m]; all zeros = the centre of rotation',
             read_only=True))
@@ -59,13 +58,17 @@ class PlatformNode(Node):
         path = self.get_parameter('geometry_file').value
         geometry = HexapodGeometry.from_yaml(path) if path else truck_cab_hexapod()
         head = np.array(self.get_parameter('head_position').value, dtype=float)
+        if head.shape != (3,) or not np.all(np.isfinite(head)):
+            raise ValueError(f'parameter head_position must be three numbers (m), got '
+                             f'{self.get_parameter("head_position").value!r}')
+        if tier not in TIERS:
+            raise ValueError(f'parameter tier must be one of {", ".join(TIERS)}, got {tier!r}')
         offset = np.zeros(3) if not np.any(head) else head - geometry.centre_of_rotation
         hexapod = Hexapod(geometry)
         hexapod.warm_up()              # compile before the first command arrives
         self.runner = PlatformRunner(
             Platform(hexapod, tier), offset,
-            command_timeout=self.get_parameter('command_timeout').value,
-            return_speed=self.get_parameter('return_speed').value)
+            command_timeout=v['command_timeout'], return_speed=v['return_speed'])
         qos = CHAIN_QOS
         self.pub_state = self.create_publisher(JointState, '/platform/actuator_state', qos)
         self.pub_pose = self.create_publisher(PoseStamped, '/platform/pose', qos)
@@ -73,7 +76,7 @@ class PlatformNode(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
                                               DIAGNOSTICS_DEPTH)
         self.create_subscription(JointState, '/platform/actuator_cmd', self._on_cmd, qos)
-        self._idle_period = 1.0 / self.get_parameter('idle_rate').value
+        self._idle_period = 1.0 / v['idle_rate']
         self._timer = self.create_timer(self._idle_period, self._on_tick)
         self._timer_period = self._idle_period
         self.create_timer(1.0, self._diagnose)

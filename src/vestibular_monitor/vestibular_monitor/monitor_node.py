@@ -17,22 +17,17 @@ from collections.abc import Sequence
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import AccelStamped, Vector3Stamped
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 
 from motion_common.refusal import RefusalKind
 from motion_common.ros.messages import accel_of, set_xyz, stamp_ns
-from motion_common.ros.params import described, float_range
+from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
 from motion_common.ros.runner import run_nodes
 
 from .models import PARAMETER_SETS
 from .monitor_core import AXES, Monitor
 from .thresholds import Thresholds
-
-
-def _range(desc: str, low: float, high: float, unit: str = '') -> ParameterDescriptor:
-    return float_range(desc, low, high, unit, read_only=True)
 
 
 class MonitorNode(Node):
@@ -42,27 +37,25 @@ class MonitorNode(Node):
             'vestibular model parameters: ' + ', '.join(sorted(PARAMETER_SETS)),
             read_only=True))
         table1 = Thresholds()
-        self.declare_parameter('threshold_translational_acceleration',
-                               table1.translational_acceleration,
-                               _range('perception threshold (Table 1)', 1e-4, 10.0, 'm/s^2'))
-        self.declare_parameter('threshold_angular_velocity', table1.angular_velocity,
-                               _range('perception threshold (Table 1)', 1e-5, 1.0, 'rad/s'))
-        self.declare_parameter('threshold_angular_acceleration', table1.angular_acceleration,
-                               _range('perception threshold (Table 1)', 1e-5, 1.0,
-                                      'rad/s^2'))
-        self.declare_parameter('window', 10.0, _range('metrics window', 0.5, 600.0, 's'))
-        self.declare_parameter('diagnostics_period', 1.0,
-                               _range('period of /diagnostics reports', 0.05, 60.0, 's'))
+        v = {name: declare_float(self, name, default, desc, low, high, unit, read_only=True)
+             for name, default, desc, low, high, unit in (
+                ('threshold_translational_acceleration', table1.translational_acceleration,
+                 'perception threshold (Table 1)', 1e-4, 10.0, 'm/s^2'),
+                ('threshold_angular_velocity', table1.angular_velocity,
+                 'perception threshold (Table 1)', 1e-5, 1.0, 'rad/s'),
+                ('threshold_angular_acceleration', table1.angular_acceleration,
+                 'perception threshold (Table 1)', 1e-5, 1.0, 'rad/s^2'),
+                ('window', 10.0, 'metrics window', 0.5, 600.0, 's'),
+                ('diagnostics_period', 1.0, 'period of /diagnostics reports', 0.05, 60.0,
+                 's'))}
         name = self.get_parameter('parameter_set').value
         if name not in PARAMETER_SETS:
             raise ValueError(f'unknown parameter_set {name!r}: one of '
                              + ', '.join(sorted(PARAMETER_SETS)))
         self.core = Monitor(PARAMETER_SETS[name], Thresholds(
-            translational_acceleration=self.get_parameter(
-                'threshold_translational_acceleration').value,
-            angular_velocity=self.get_parameter('threshold_angular_velocity').value,
-            angular_acceleration=self.get_parameter('threshold_angular_acceleration').value),
-            self.get_parameter('window').value)
+            translational_acceleration=v['threshold_translational_acceleration'],
+            angular_velocity=v['threshold_angular_velocity'],
+            angular_acceleration=v['threshold_angular_acceleration']), v['window'])
         qos = CHAIN_QOS
         self.pubs = {(src, what): self.create_publisher(
             Vector3Stamped, f'/vestibular/{src}/{what}', qos)
@@ -73,7 +66,7 @@ class MonitorNode(Node):
                                  lambda m: self._on(m, 'vehicle'), qos)
         self.create_subscription(AccelStamped, '/platform/head_accel',
                                  lambda m: self._on(m, 'platform'), qos)
-        self.create_timer(self.get_parameter('diagnostics_period').value, self._diagnose)
+        self.create_timer(v['diagnostics_period'], self._diagnose)
         self.get_logger().info(f'monitor ready ({PARAMETER_SETS[name].citation})')
 
     def _on(self, msg: AccelStamped, source: str) -> None:

@@ -1,33 +1,42 @@
 """ROS 2 nodes ``play`` and ``record``: bags to topics and topics to bags, without ros2cli.
 
-``play --ros-args -p bag:=DIR [-p rate:=1.0] [-p loop:=false] [-p start_offset:=0.0]
-[-p topics:=[...]] [-p wait_for_subscribers:=1]``: publishes every message of the bag (or
-of the chosen topics) as it was recorded (the serialized CDR bytes, so any message type
-the ROS installation knows), spaced as the bag's receive times divided by ``rate``, first
-waiting up to ``wait_timeout`` s for that many subscribers on each topic.  Exits when done
-(unless looping).
+``play BAG [--rate R] [--loop] [--loop-pause P] [--start-offset S] [--topic T …]`` (as
+``ros2 bag play``; or ``--ros-args -p bag:=DIR -p rate:=1.0 …``) publishes every message of
+the bag (or of the chosen topics) as it was recorded (the serialized CDR bytes, so any
+message type the ROS installation knows), spaced as the bag's receive times divided by
+the rate, first waiting up to ``wait_timeout`` s for ``wait_for_subscribers`` subscribers
+on each topic.  Exits when done unless looping; each pass of a loop starts after
+``loop_pause`` s of silence, so that the graph takes its stamps as a new time base.  A
+bag without a vehicle acceleration topic, or with nothing left to play, is one error line.
 
-``record --ros-args -p bag:=DIR -p topics:=[/a,/b] [-p types:=[...]]``: writes the topics
-(types looked up on the graph unless given), as received
-(serialized), into a new rosbag2 bag (sqlite3, the format ``ros2 bag`` reads) until
-SIGINT/SIGTERM; the bag is closed properly on the way out.
+``record --ros-args -p bag:=DIR -p topics:=[/a,/b] [-p types:=[...]] [-p storage:=mcap]``
+writes the topics (types looked up on the graph unless given), as received (serialized),
+into a new rosbag2 bag, MCAP by default as ``ros2 bag record`` on Jazzy (or sqlite3),
+until SIGINT/SIGTERM; the bag is closed properly on the way out.
 """
 from __future__ import annotations
 
+import argparse
 import importlib
+import sys
 import time
 from pathlib import Path
 
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rosbags.highlevel import AnyReader
-from rosbags.rosbag2 import Writer
+from rosbags.rosbag2 import StoragePlugin, Writer
 
+from motion_common.ros.cli import split_ros_args
+from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import TOOL_QOS as QOS
 from motion_common.ros.runner import run_nodes
 
-from .bags import TYPESTORE
+from .bags import SUPPORTED, TYPESTORE
+
+
+STORAGE = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 
 
 def message_class(msgtype: str):
@@ -37,33 +46,53 @@ def message_class(msgtype: str):
 
 
 class Player(Node):
-    def __init__(self) -> None:
-        super().__init__('play')
-        self.declare_parameter('bag', '', ParameterDescriptor(description='bag folder'))
-        self.declare_parameter('rate', 1.0, ParameterDescriptor(description='speed factor'))
-        self.declare_parameter('loop', False, ParameterDescriptor(description='replay forever'))
-        self.declare_parameter('start_offset', 0.0, ParameterDescriptor(
-            description='skip this many seconds at the start [s]'))
-        self.declare_parameter('topics', [''], ParameterDescriptor(
-            description='topics to play (default: all)'))
-        self.declare_parameter('wait_for_subscribers', 1, ParameterDescriptor(
-            description='subscribers to wait for on each topic before playing'))
-        self.declare_parameter('wait_timeout', 20.0, ParameterDescriptor(
-            description='longest wait for subscribers [s]'))
+    """Publishes a bag's messages with their recorded spacing (see the module text)."""
+
+    def __init__(self, overrides: list[Parameter] | None = None) -> None:
+        super().__init__('play', parameter_overrides=overrides or [])
+        self.declare_parameter('bag', '', described('bag folder (rosbag2: MCAP or sqlite3)'))
+        self.rate = declare_float(self, 'rate', 1.0, 'speed factor', 1e-3, 1e3)
+        self.declare_parameter('loop', False, described('replay forever (each pass after '
+                                                         'loop_pause: a new time base)'))
+        offset = declare_float(self, 'start_offset', 0.0, 'skip this many seconds at the '
+                               'start', 0.0, 1e9, 's')
+        self.loop_pause = declare_float(self, 'loop_pause', 1.0, 'silence between passes '
+                                        'of a loop; must exceed the washout\'s '
+                                        'input_timeout', 0.0, 600.0, 's')
+        self.declare_parameter('topics', [''], described('topics to play (default: all)'))
+        self.declare_parameter('wait_for_subscribers', 1, described(
+            'subscribers to wait for on each topic before playing'))
+        self.wait_timeout = declare_float(self, 'wait_timeout', 20.0, 'longest wait for '
+                                          'subscribers', 0.0, 3600.0, 's')
         bag = self.get_parameter('bag').value
-        self.rate = float(self.get_parameter('rate').value)
         if not bag or not Path(bag).exists():
-            raise ValueError(f'no bag at {bag!r} (set -p bag:=DIR)')
-        if not self.rate > 0:
-            raise ValueError('rate must be positive')
+            raise ValueError(f'no bag at {bag!r} (ros2 run washout_tuner play BAG)')
         topics = [t for t in self.get_parameter('topics').value if t]
-        offset_ns = int(self.get_parameter('start_offset').value * 1e9)
-        self.messages = []
-        self.pubs = {}
-        with AnyReader([Path(bag)], default_typestore=TYPESTORE) as reader:
+        self.messages, self.pubs = [], {}
+        try:
+            self._read(Path(bag), topics, int(offset * 1e9))
+        except (ValueError, KeyError):
+            raise
+        except Exception as exc:   # rosbags raises several types for unreadable bags
+            raise ValueError(f'{bag}: cannot read the bag ({type(exc).__name__}: {exc})'
+                             ) from exc
+        if not self.messages:
+            raise ValueError(f'{bag}: nothing to play (start_offset {offset:g} s is past '
+                             'the end, or the topics have no messages)')
+        self.get_logger().info(f'play: {len(self.messages)} messages on '
+                               f'{", ".join(sorted(self.pubs))} at rate {self.rate:g}')
+
+    def _read(self, bag: Path, topics: list[str], offset_ns: int) -> None:
+        with AnyReader([bag], default_typestore=TYPESTORE) as reader:
             conns = [c for c in reader.connections if not topics or c.topic in topics]
-            if not conns:
-                raise ValueError(f'{bag}: none of the topics {topics} is in the bag')
+            if topics and not conns:
+                raise ValueError(f'{bag}: none of the topics {topics} is in the bag (has: '
+                                 + ', '.join(sorted({c.topic for c in reader.connections}))
+                                 + ')')
+            if not any(c.msgtype in SUPPORTED for c in conns):
+                raise ValueError(f'{bag}: no vehicle acceleration to play (no topic of type '
+                                 + ', '.join(SUPPORTED) + '; has: ' + ', '.join(sorted(
+                                     f'{c.topic} [{c.msgtype}]' for c in conns)) + ')')
             for c in conns:
                 if c.topic not in self.pubs:
                     self.pubs[c.topic] = self.create_publisher(message_class(c.msgtype),
@@ -73,18 +102,17 @@ class Player(Node):
                 start = ns if start is None else start
                 if ns - start >= offset_ns:
                     self.messages.append((ns, c.topic, bytes(raw)))
-        self.get_logger().info(f'play: {len(self.messages)} messages on '
-                               f'{", ".join(sorted(self.pubs))} at rate {self.rate:g}')
 
     def wait(self) -> None:
         need = int(self.get_parameter('wait_for_subscribers').value)
-        end = time.monotonic() + float(self.get_parameter('wait_timeout').value)
+        end = time.monotonic() + self.wait_timeout
         while time.monotonic() < end and any(
                 p.get_subscription_count() < need for p in self.pubs.values()):
             rclpy.spin_once(self, timeout_sec=0.05)
         time.sleep(0.5)   # matched is not yet connected: give discovery a moment
 
     def play(self) -> int:
+        """Publish every message (again and again when looping); the number sent."""
         sent = 0
         while True:
             t0_bag, t0 = self.messages[0][0], time.monotonic()
@@ -97,20 +125,28 @@ class Player(Node):
                 sent += 1
             if not self.get_parameter('loop').value:
                 return sent
+            # The stamps start again from the bag's first: after this silence every node
+            # of the graph takes them as a new time base (motion_common.timebase).
+            time.sleep(self.loop_pause)
 
 
 class Recorder(Node):
     def __init__(self) -> None:
         super().__init__('record')
-        self.declare_parameter('bag', '', ParameterDescriptor(description='new bag folder'))
-        self.declare_parameter('topics', [''], ParameterDescriptor(
-            description='topics to record'))
-        self.declare_parameter('types', [''], ParameterDescriptor(
-            description='message types, one per topic (pkg/msg/Type); empty = look them '
-                        'up on the graph (waits up to discovery_timeout for each topic)'))
-        self.declare_parameter('discovery_timeout', 10.0, ParameterDescriptor(
-            description='how long to wait for the topics to appear when types are not '
-                        'given [s]'))
+        self.declare_parameter('bag', '', described('new bag folder'))
+        self.declare_parameter('topics', [''], described('topics to record'))
+        self.declare_parameter('types', [''], described(
+            'message types, one per topic (pkg/msg/Type); empty = look them up on the graph '
+            '(waits up to discovery_timeout for each topic)'))
+        discovery = declare_float(self, 'discovery_timeout', 10.0, 'how long to wait for '
+                                  'the topics to appear when types are not given', 0.0,
+                                  3600.0, 's')
+        self.declare_parameter('storage', 'mcap', described('bag format: mcap (as ros2 bag '
+                                                            'record on Jazzy) or sqlite3'))
+        storage = self.get_parameter('storage').value
+        if storage not in STORAGE:
+            raise ValueError(f'parameter storage must be one of {", ".join(STORAGE)}, got '
+                             f'{storage!r}')
         bag = self.get_parameter('bag').value
         topics = [t for t in self.get_parameter('topics').value if t]
         types = [t for t in self.get_parameter('types').value if t]
@@ -120,8 +156,8 @@ class Recorder(Node):
         if Path(bag).exists():
             raise ValueError(f'{bag} exists: not overwriting it')
         if not types:
-            types = self._discover(topics, float(self.get_parameter('discovery_timeout').value))
-        self.writer = Writer(Path(bag), version=8)
+            types = self._discover(topics, discovery)
+        self.writer = Writer(Path(bag), version=8, storage_plugin=STORAGE[storage])
         self.writer.open()
         self.count = 0
         for topic, msgtype in zip(topics, types):
@@ -163,8 +199,32 @@ def _play(nodes: list[Player]) -> None:
     time.sleep(0.5)
 
 
+def _play_arguments(argv: list[str]) -> tuple[list[Parameter], list[str]]:
+    """``play BAG [--rate R] [--loop] [--start-offset S] [--topic T …]`` (as ``ros2 bag
+    play``) → parameter overrides; the ``-p`` form after --ros-args still works."""
+    own, ros_args = split_ros_args(argv[1:])
+    ap = argparse.ArgumentParser(prog='play', description=__doc__.split('\n\n')[1],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('bag', nargs='?', help='bag folder (or -p bag:=DIR)')
+    ap.add_argument('--rate', type=float, help='speed factor (default 1)')
+    ap.add_argument('--loop', action='store_true', help='play again and again')
+    ap.add_argument('--loop-pause', type=float, help='silence between passes, s (default 1; '
+                    "must exceed the washout's input_timeout)")
+    ap.add_argument('--start-offset', type=float, help='skip this many seconds, s')
+    ap.add_argument('--topic', action='append', help='a topic to play (repeatable)')
+    args = ap.parse_args(own)
+    overrides = []
+    for name, value in (('bag', args.bag), ('rate', args.rate), ('loop_pause',
+                        args.loop_pause), ('start_offset', args.start_offset),
+                        ('topics', args.topic), ('loop', True if args.loop else None)):
+        if value is not None:
+            overrides.append(Parameter(name, value=value))
+    return overrides, [argv[0]] + ros_args
+
+
 def play_main(args=None) -> None:
-    run_nodes(Player, 'play', _play, args=args)
+    overrides, ros_argv = _play_arguments(list(sys.argv if args is None else args))
+    run_nodes(lambda: Player(overrides), 'play', _play, args=ros_argv)
 
 
 def record_main(args=None) -> None:
