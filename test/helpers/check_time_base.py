@@ -1,0 +1,55 @@
+"""Checks on what time_base_probe.py recorded.
+
+  passes FILE N        the accel stamps form N passes (each a new time base: stamps go
+                       back); in every pass at least 97 % of the input samples come back
+                       as /platform/pose_cmd and /platform/head_accel with their stamps
+  stall FILE           after the pause, every sample sent gets a pose command with its
+                       stamp at once, and the commands do not jump across the pause"""
+import json
+import sys
+
+import numpy as np
+
+
+def passes(got: dict, n: int) -> None:
+    acc = np.array(got['accel'], dtype=np.int64)
+    starts = np.flatnonzero(np.diff(acc) < 0) + 1
+    groups = np.split(acc, starts)
+    groups = [g for g in groups if g.size > 50]
+    print(f'{len(groups)} passes of {[g.size for g in groups]} input samples')
+    assert len(groups) >= n, f'expected {n} passes, got {len(groups)}'
+    cmd, head = set(got['pose_cmd']), set(got['head_accel'])
+    for i, g in enumerate(groups[:n]):
+        c = np.mean([s in cmd for s in g])
+        h = np.mean([s in head for s in g])
+        print(f'pass {i + 1}: {100 * c:.1f} % of the samples commanded, {100 * h:.1f} % '
+              'reproduced by the platform')
+        assert c >= 0.97 and h >= 0.97, f'pass {i + 1}: the graph did not follow'
+
+
+def stall(got: dict) -> None:
+    sent = np.array(got['sent'], dtype=np.int64)
+    gap = int(np.argmax(np.diff(sent))) + 1
+    pause = (sent[gap] - sent[gap - 1]) * 1e-9
+    after = sent[gap:]
+    cmd = set(got['pose_cmd'])
+    first = next((i for i, s in enumerate(after) if s in cmd), None)
+    taken = np.mean([s in cmd for s in after])
+    print(f'pause {pause:.2f} s; after it the first sample commanded is sample {first}, '
+          f'{100 * taken:.1f} % of the {after.size} samples after the pause commanded')
+    assert first == 0, 'cueing did not resume with the first sample after the stall'
+    assert taken >= 0.97
+    poses = np.array(got['poses'])
+    poses = poses[np.argsort(poses[:, 0], kind='stable')]
+    steps = np.abs(np.diff(poses[:, 1:], axis=0)).max(axis=1)
+    near = (poses[1:, 0] >= sent[gap - 1] - 200_000_000) & (poses[1:, 0] <= sent[gap] + 200_000_000)
+    typical = np.percentile(steps[~near], 99)
+    print(f'largest command step around the stall {steps[near].max():.2e} '
+          f'(p99 elsewhere {typical:.2e}); roll at the stall '
+          f'{np.degrees(poses[np.searchsorted(poses[:, 0], sent[gap]), 4]):.2f} deg')
+    assert steps[near].max() <= 3 * typical + 1e-5, 'a jump in the commands'
+
+
+if __name__ == '__main__':
+    data = json.load(open(sys.argv[2], encoding='utf-8'))
+    passes(data, int(sys.argv[3])) if sys.argv[1] == 'passes' else stall(data)

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Time starts again, as it does on a simulator: the graph must follow every time.
+# 1. a bag played twice, and with --loop;  2. a bag after live input;
+# 3. the washout restarted alone;  4. a 0.4 s stall while the cab is rolled: cueing
+# resumes with the first sample back, without a jump.
+source "$(dirname "$0")/lib.sh"
+bag="$MC_ROOT/bags/lane_change"
+start washout ros2 run motion_cueing washout; w=$LAST_PID
+start ik ros2 run hexapod_kinematics inverse_kinematics; k=$LAST_PID
+start platform ros2 run platform_sim platform; p=$LAST_PID
+start monitor ros2 run vestibular_monitor monitor; m=$LAST_PID
+for n in washout ik platform monitor; do wait_log "$n" "ready"; done
+
+log "1. the same bag twice (a new time base for each play), then with --loop"
+start listen python3 "$HELPERS/time_base_probe.py" listen "$WORK/twice.json" --seconds 24
+l1=$LAST_PID
+wait_log listen listening
+ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 > "$WORK/play1.log" 2>&1 \
+  || fail "play 1"
+sleep 1
+ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 > "$WORK/play2.log" 2>&1 \
+  || fail "play 2"
+wait "$l1" || fail "listener"
+python3 "$HELPERS/check_time_base.py" passes "$WORK/twice.json" 2 || fail "bag played twice"
+grep -q "new time base" "$WORK/washout.log" || fail "the washout logged no new time base"
+grep -q "new time base" "$WORK/platform.log" || fail "the platform logged no new time base"
+start listen2 python3 "$HELPERS/time_base_probe.py" listen "$WORK/loop.json" --seconds 16
+l2=$LAST_PID
+wait_log listen2 listening
+start loop ros2 run washout_tuner play "$bag" --rate 2 --start-offset 9 --loop --loop-pause 1
+lp=$LAST_PID
+wait "$l2" || fail "listener (loop)"
+stop "$lp" || true
+python3 "$HELPERS/check_time_base.py" passes "$WORK/loop.json" 3 || fail "play --loop"
+
+log "2. live input (wall-clock stamps), then a bag with older stamps"
+python3 "$HELPERS/time_base_probe.py" live "$WORK/live.json" --seconds 2 > "$WORK/live.log" 2>&1 \
+  || { cat "$WORK/live.log"; fail "live stream"; }
+start listen3 python3 "$HELPERS/time_base_probe.py" listen "$WORK/after_live.json" --seconds 8
+l3=$LAST_PID
+wait_log listen3 listening
+sleep 0.5
+ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 > "$WORK/play3.log" 2>&1 || fail "play 3"
+wait "$l3" || fail "listener 3"
+python3 "$HELPERS/check_time_base.py" passes "$WORK/after_live.json" 1 || fail "a bag after live input"
+
+log "3. the washout restarted alone (a tuned file, say), then the bag again"
+stop "$w" || fail "washout did not stop cleanly"
+start washout2 ros2 run motion_cueing washout --ros-args \
+  --params-file "$MC_ROOT/src/motion_cueing/config/washout.yaml"
+w=$LAST_PID
+wait_log washout2 ready
+start listen4 python3 "$HELPERS/time_base_probe.py" listen "$WORK/restart.json" --seconds 8
+l4=$LAST_PID
+wait_log listen4 listening
+sleep 0.5
+ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 > "$WORK/play4.log" 2>&1 || fail "play 4"
+wait "$l4" || fail "listener 4"
+python3 "$HELPERS/check_time_base.py" passes "$WORK/restart.json" 1 || fail "after a washout restart"
+
+log "4. a 0.4 s stall in /vehicle/accel while the cab is rolled"
+python3 "$HELPERS/time_base_probe.py" stall "$WORK/stall.json" --before 5 --pause 0.4 --after 3 \
+  > "$WORK/stall.log" 2>&1 || { cat "$WORK/stall.log"; fail "stall stream"; }
+python3 "$HELPERS/check_time_base.py" stall "$WORK/stall.json" || fail "the stall cost motion"
+grep -q "returning → active" "$WORK/washout2.log" || fail "the washout did not resume from its return"
+for pid in $w $k $p $m; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
+log "PASS"
