@@ -20,5 +20,9 @@ setup(
     maintainer_email='maintainers@motion-cueing.org',
     description='Classical washout motion cueing (tanh scaling, tilt coordination, translational and angular washout) after Thondel.',
     license='Apache-2.0',
-    entry_points={'console_scripts': ['washout = motion_cueing.washout_node:main', 'cueing_pipeline = motion_cueing.pipeline_node:main', 'step_response = motion_cueing.step_response:main']},
+    entry_points={'console_scripts': [
+        'washout = motion_cueing.washout_node:main',
+        'vehicle_input = motion_cueing.vehicle_input_node:main',
+        'cueing_pipeline = motion_cueing.pipeline_node:main',
+        'step_response = motion_cueing.step_response:main']},
 )

@@ -7,7 +7,9 @@ Accepted input topics (one is picked by ``--topic`` or found by type):
   removed from z); α = d(angular_velocity)/dt;
 - nav_msgs/msg/Odometry: a = d(v_body)/dt + ω × v_body (the body-frame velocity's
   derivative plus the transport term), α = d(ω)/dt, with v_body = twist.twist.linear.
-Derivatives are central differences on the stamps.  Stamps are header stamps.
+Derivatives are central differences on the stamps.  Stamps are header stamps.  With a
+head offset, Imu and Odometry input is moved to the driver's head (a + α × r + ω × (ω × r)).
+The conversions are motion_common.vehicle's, which the live vehicle_input node uses too.
 """
 from __future__ import annotations
 
@@ -18,9 +20,9 @@ from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import Writer
 from rosbags.typesys import Stores, get_typestore
 
-from motion_common.constants import G
-from motion_common.frames import matrix_from_quaternion
-from motion_common.ros.messages import NS_PER_S, quaternion_of, stamp_ns
+from motion_common.constants import G  # noqa: F401  (re-exported for the tests)
+from motion_common.ros.messages import NS_PER_S, accel_of, quaternion_of, stamp_ns, xyz
+from motion_common.vehicle import accel_from_imu, accel_from_odometry, at_head, series_rate
 
 from .errors import BagError  # readers raise it; re-exported
 
@@ -54,16 +56,13 @@ def write_accel_bag(path: str | Path, t: np.ndarray, u: np.ndarray,
             writer.write(conn, ns, TYPESTORE.serialize_cdr(msg, ACCEL))
 
 
-def _rotation_t(q) -> np.ndarray:
-    """Rᵀ of a geometry_msgs Quaternion (normalised first): world → body."""
-    x, y, z, w = quaternion_of(q)
-    n = np.sqrt(x * x + y * y + z * z + w * w)
-    return matrix_from_quaternion(np.array([x / n, y / n, z / n, w / n])).T
-
-
-def read_scenario(path: str | Path, topic: str | None = None
+def read_scenario(path: str | Path, topic: str | None = None,
+                  head_offset: np.ndarray = np.zeros(3)
                   ) -> tuple[np.ndarray, np.ndarray, str]:
-    """(t (T,) s from the first stamp, u (T, 6), source description) of one bag."""
+    """(t (T,) s from the first stamp, u (T, 6), source description) of one bag.
+
+    head_offset (3,) m: from an Imu's or an Odometry's frame to the driver's head (body
+    frame); an AccelStamped is at the head already (the topic contract)."""
     path = Path(path)
     if not path.exists():
         raise BagError(f'{path}: no such bag')
@@ -104,41 +103,32 @@ def read_scenario(path: str | Path, topic: str | None = None
     stamps_a = stamps_a[keep]
     rows = [r for r, k in zip(rows, keep) if k]
     t = (stamps_a - stamps_a[0]) * 1e-9
-    u = _to_accel(conn.msgtype, rows, t)
+    u = _to_accel(conn.msgtype, rows, t, np.asarray(head_offset, dtype=float))
     if not np.all(np.isfinite(u)):
         bad = int(np.sum(~np.all(np.isfinite(u), axis=1)))
         raise BagError(f'{path}: {conn.topic} has {bad} samples with NaN or infinity')
     return t, u, f'{path.name}:{conn.topic} [{conn.msgtype}]'
 
 
-def _to_accel(msgtype: str, rows: list, t: np.ndarray) -> np.ndarray:
-    n = len(rows)
-    u = np.zeros((n, 6))
+def _to_accel(msgtype: str, rows: list, t: np.ndarray, head_offset: np.ndarray
+              ) -> np.ndarray:
+    """(T, 6) input at the driver's head from the messages (motion_common.vehicle)."""
     if msgtype == ACCEL:
-        for i, m in enumerate(rows):
-            a, w = m.accel.linear, m.accel.angular
-            u[i] = (a.x, a.y, a.z, w.x, w.y, w.z)
-        return u
+        return np.array([accel_of(m) for m in rows])
     if msgtype == IMU:
-        w = np.zeros((n, 3))
-        for i, m in enumerate(rows):
-            f = np.array([m.linear_acceleration.x, m.linear_acceleration.y,
-                          m.linear_acceleration.z])
-            if m.orientation_covariance[0] != -1.0:
-                g_body = _rotation_t(m.orientation) @ np.array([0.0, 0.0, G])
-            else:
-                g_body = np.array([0.0, 0.0, G])
-            u[i, :3] = f - g_body
-            w[i] = (m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z)
-        u[:, 3:] = np.gradient(w, t, axis=0)
-        return u
-    v = np.array([(m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.linear.z)
-                  for m in rows])
-    w = np.array([(m.twist.twist.angular.x, m.twist.twist.angular.y, m.twist.twist.angular.z)
-                  for m in rows])
-    u[:, :3] = np.gradient(v, t, axis=0) + np.cross(w, v)
-    u[:, 3:] = np.gradient(w, t, axis=0)
-    return u
+        f = np.array([xyz(m.linear_acceleration) for m in rows])
+        w = np.array([xyz(m.angular_velocity) for m in rows])
+        known = np.array([m.orientation_covariance[0] != -1.0 for m in rows])
+        a = accel_from_imu(f, None)              # where no orientation is given: level
+        if known.any():
+            q = np.array([quaternion_of(m.orientation) for m in rows])
+            a[known] = accel_from_imu(f[known], q[known])
+    else:
+        v = np.array([xyz(m.twist.twist.linear) for m in rows])
+        w = np.array([xyz(m.twist.twist.angular) for m in rows])
+        a = accel_from_odometry(v, w, series_rate(t, v))
+    alpha = series_rate(t, w)
+    return np.concatenate([at_head(a, w, alpha, head_offset), alpha], axis=1)
 
 
 def uniform(t: np.ndarray, u: np.ndarray, dt: float | None = None

@@ -1,0 +1,130 @@
+"""ROS 2 node ``vehicle_input``: a running vehicle model's sensors → /vehicle/accel.
+
+Subscribes  ``input_topic`` (sensor_msgs/Imu with ``source:=imu``, nav_msgs/Odometry with
+            ``source:=odometry``), as CARLA's, Gazebo's or Autoware's bridges publish them.
+Publishes   /vehicle/accel (geometry_msgs/AccelStamped, the topic contract: acceleration
+            at the driver's head, gravity excluded, m/s², and angular acceleration, rad/s²,
+            cab frame), under the input's stamp.
+Parameters  source, input_topic (empty = /imu or /odom), head_offset (sensor → driver's
+            head in the vehicle frame, m).
+
+The conversion is motion_common.vehicle's, the one the offline bag readers use: gravity
+removed with the orientation (a level sensor when the Imu gives none), the transport term
+for odometry, the lever arm to the head through ω and α.  Rates are backward differences
+of the stamps (offline: central), so α and an odometry's dv/dt are half a sample late.
+Samples with NaN or stamps that do not advance are refused (a new time base after 0.5 s
+of silence restarts the differences).
+"""
+from __future__ import annotations
+
+import motion_common.ros.blas  # noqa: F401  (one BLAS thread; before numpy)
+
+import time
+
+import numpy as np
+from geometry_msgs.msg import AccelStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from sensor_msgs.msg import Imu
+
+from motion_common.refusal import Refusal, RefusalKind
+from motion_common.ros.messages import quaternion_of, set_accel, stamp_ns, xyz
+from motion_common.ros.params import described
+from motion_common.ros.qos import CHAIN_QOS
+from motion_common.ros.runner import run_nodes
+from motion_common.timebase import Arrival, StreamClock
+from motion_common.vehicle import (Differentiator, accel_from_imu, accel_from_odometry,
+                                   at_head)
+
+SOURCES = {'imu': (Imu, '/imu'), 'odometry': (Odometry, '/odom')}
+SILENCE = 0.5   # s without input: an earlier stamp then starts a new time base
+
+
+class VehicleInput:
+    """The node's logic without ROS: one sensor sample → (u (6,) or None, refusal)."""
+
+    def __init__(self, source: str, head_offset: np.ndarray) -> None:
+        self.source = source
+        self.offset = np.asarray(head_offset, dtype=float)
+        self.clock = StreamClock(SILENCE)
+        self._rate_w = Differentiator()
+        self._rate_v = Differentiator()
+
+    def convert(self, stamp: int, wall: float, f_or_v: np.ndarray, w: np.ndarray,
+                q: np.ndarray | None) -> tuple[np.ndarray | None, Refusal | None]:
+        """f (Imu: specific force) or v (Odometry: body velocity), ω, orientation."""
+        if not (np.all(np.isfinite(f_or_v)) and np.all(np.isfinite(w))
+                and (q is None or np.all(np.isfinite(q)))):
+            return None, Refusal(RefusalKind.NOT_FINITE)
+        verdict = self.clock.judge(stamp, wall)
+        if verdict.arrival is Arrival.REFUSED:
+            return None, Refusal(RefusalKind.STAMP_NOT_ADVANCING)
+        self.clock.accept(stamp, wall)
+        note = None
+        if verdict.arrival is Arrival.NEW_TIME_BASE:
+            self._rate_w.reset()
+            self._rate_v.reset()
+            note = Refusal(RefusalKind.NEW_TIME_BASE, verdict.describe(stamp))
+        t = stamp * 1e-9
+        alpha = self._rate_w(t, w)
+        if self.source == 'imu':
+            a = accel_from_imu(f_or_v, q)
+        else:
+            a = accel_from_odometry(f_or_v, w, self._rate_v(t, f_or_v))
+        return np.concatenate([at_head(a, w, alpha, self.offset), alpha]), note
+
+
+class VehicleInputNode(Node):
+    def __init__(self) -> None:
+        super().__init__('vehicle_input')
+        self.declare_parameter('source', 'imu', described(
+            'what the vehicle model publishes: imu (sensor_msgs/Imu) or odometry '
+            '(nav_msgs/Odometry)', read_only=True))
+        self.declare_parameter('input_topic', '', described(
+            'topic of the sensor (empty: /imu or /odom)', read_only=True))
+        self.declare_parameter('head_offset', [0.0, 0.0, 0.0], described(
+            'from the sensor to the driver\'s head in the vehicle frame (x forward, y left, '
+            'z up) [m]', read_only=True))
+        source = self.get_parameter('source').value
+        if source not in SOURCES:
+            raise ValueError(f'parameter source must be one of {", ".join(SOURCES)}, got '
+                             f'{source!r}')
+        offset = np.array(self.get_parameter('head_offset').value, dtype=float)
+        if offset.shape != (3,) or not np.all(np.isfinite(offset)):
+            raise ValueError('parameter head_offset must be three numbers (m)')
+        kind, default_topic = SOURCES[source]
+        topic = self.get_parameter('input_topic').value or default_topic
+        self.core = VehicleInput(source, offset)
+        self.pub = self.create_publisher(AccelStamped, '/vehicle/accel', CHAIN_QOS)
+        self.create_subscription(kind, topic, self._on_imu if source == 'imu'
+                                 else self._on_odometry, CHAIN_QOS)
+        self.get_logger().info(f'vehicle_input ready: {topic} [{source}] → /vehicle/accel '
+                               f'(head offset {offset.tolist()} m)')
+
+    def _on_imu(self, m: Imu) -> None:
+        q = None if m.orientation_covariance[0] == -1.0 else quaternion_of(m.orientation)
+        self._forward(m, xyz(m.linear_acceleration), xyz(m.angular_velocity), q)
+
+    def _on_odometry(self, m: Odometry) -> None:
+        self._forward(m, xyz(m.twist.twist.linear), xyz(m.twist.twist.angular), None)
+
+    def _forward(self, m, f_or_v: np.ndarray, w: np.ndarray, q: np.ndarray | None) -> None:
+        u, reason = self.core.convert(stamp_ns(m), time.monotonic(), f_or_v, w, q)
+        if reason is not None and reason.kind is RefusalKind.NEW_TIME_BASE:
+            self.get_logger().info(f'input: {reason}')
+        elif reason is not None:
+            self.get_logger().warn(f'input sample refused: {reason}',
+                                   throttle_duration_sec=1.0)
+        if u is None or not self.context.ok():
+            return
+        out = AccelStamped()
+        out.header.stamp = m.header.stamp
+        out.header.frame_id = 'cab'
+        set_accel(out, u)
+        self.pub.publish(out)
+
+
+def main(args: list[str] | None = None) -> None:
+    run_nodes(VehicleInputNode, 'vehicle_input', args=args,
+              description='A running vehicle model\'s Imu or Odometry → /vehicle/accel '
+                          'at the driver\'s head.')

@@ -1,0 +1,61 @@
+"""Publish sensor_msgs/Imu as a vehicle model would (level, 1 m/s² forward, yawing at
+0.2 rad/s) and check what vehicle_input makes of it on /vehicle/accel, and that the
+washout cues it: with the head 0.5 m to the left of the sensor the chain's input is
+a = (1, 0, 0) + ω × (ω × r) = (1, −0.02, 0) m/s² (no angular acceleration)."""
+import json
+import math
+import sys
+import time
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import AccelStamped, PoseStamped
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Imu
+
+from common import set_stamp, spin_for, spin_until, stamp_ns
+
+QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+G = 9.80665
+
+
+def main() -> int:
+    rclpy.init()
+    node = rclpy.create_node('imu_source')
+    pub = node.create_publisher(Imu, '/imu', QOS)
+    accel, poses = {}, {}
+    node.create_subscription(AccelStamped, '/vehicle/accel', lambda m: accel.__setitem__(
+        stamp_ns(m), [m.accel.linear.x, m.accel.linear.y, m.accel.linear.z,
+                      m.accel.angular.z]), QOS)
+    node.create_subscription(PoseStamped, '/platform/pose_cmd',
+                             lambda m: poses.__setitem__(stamp_ns(m), m.pose.position.x), QOS)
+    spin_until(node, lambda: pub.get_subscription_count() > 0, 30.0, 'vehicle_input')
+    spin_until(node, lambda: node.count_publishers('/platform/pose_cmd') > 0, 30.0, 'washout')
+    spin_for(node, 1.0)
+    t0, sent = time.time_ns(), []
+    for k in range(200):
+        m = Imu()
+        ns = t0 + k * 10_000_000
+        set_stamp(m.header, ns)
+        yaw = 0.2 * k * 0.01                     # the orientation turns with the yaw rate
+        m.orientation.z, m.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        m.linear_acceleration.x, m.linear_acceleration.z = 1.0, G
+        m.angular_velocity.z = 0.2
+        pub.publish(m)
+        sent.append(ns)
+        spin_for(node, 0.01)
+    spin_for(node, 1.0)
+    got = np.array([accel[s] for s in sent if s in accel])
+    err = np.abs(got[1:] - [1.0, -0.02, 0.0, 0.0]).max() if len(got) > 1 else math.inf
+    out = {'sent': len(sent), 'converted': int(len(got)), 'largest_error': float(err),
+           'commanded': int(sum(s in poses for s in sent)),
+           'largest_x_cue': float(max(poses.values(), default=0.0))}
+    print(json.dumps(out))
+    node.destroy_node()
+    rclpy.shutdown()
+    ok = out['converted'] == len(sent) and err < 1e-9 and out['commanded'] >= 0.97 * len(sent)
+    return 0 if ok and out['largest_x_cue'] > 0 else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# A live vehicle model's Imu feeding the graph through vehicle_input: gravity removed with
+# the orientation, the lever arm to the driver's head, and the washout cues it.
+source "$(dirname "$0")/lib.sh"
+start vehicle_input ros2 run motion_cueing vehicle_input --ros-args -p source:=imu \
+  -p "head_offset:=[0.0, 0.5, 0.0]"
+v=$LAST_PID
+start washout ros2 run motion_cueing washout; w=$LAST_PID
+for n in vehicle_input washout; do wait_log "$n" ready; done
+python3 "$HELPERS/imu_source.py" > "$WORK/imu.json" 2> "$WORK/imu.err" \
+  || { cat "$WORK/imu.json" "$WORK/imu.err"; fail "Imu → /vehicle/accel → washout"; }
+cat "$WORK/imu.json"
+rc=0; timeout 60 ros2 run motion_cueing vehicle_input --ros-args -p source:=gps \
+  > "$WORK/bad.log" 2>&1 || rc=$?
+[ "$rc" = 2 ] && grep -q "vehicle_input: error: parameter source" "$WORK/bad.log" \
+  || { cat "$WORK/bad.log"; fail "a bad source is not one error line (exit $rc)"; }
+for pid in $v $w; do stop "$pid" || fail "a node did not stop cleanly"; done
+log "PASS"
