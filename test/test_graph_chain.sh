@@ -38,6 +38,7 @@ wait "$play_pid" || fail "play failed"
 sleep 1.5
 stop "$rec_pid" || fail "record did not stop cleanly"
 for p in "${pids[@]}"; do kill -0 "$p" || fail "a node died during the run (pid $p)"; done
+ls "$WORK"/recorded/*.mcap > /dev/null 2>&1 || fail "record did not write MCAP (the default, as ros2 bag record on Jazzy)"
 python3 "$HELPERS/check_chain.py" "$WORK/recorded" "$bag" "$geometry" > "$WORK/check.log" 2>&1 \
   || { cat "$WORK/check.log"; fail "chain check failed"; }
 cat "$WORK/check.log"

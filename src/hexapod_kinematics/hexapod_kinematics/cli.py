@@ -6,12 +6,11 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import sys
 
 import numpy as np
 
-from motion_common.ros.cli import fail, own_args
+from motion_common.ros.cli import fail, own_args, plot_path_problem
 
 from .geometry import HexapodGeometry, truck_cab_hexapod
 from .kinematics import Hexapod
@@ -153,9 +152,8 @@ def _workspace(argv: list[str] | None) -> int:
                       'combined, and a plot.', argv, add)
     if args.samples < 1:
         raise _Refused(f'--samples must be at least 1, got {args.samples}')
-    out_dir = os.path.dirname(os.path.abspath(args.out))
-    if not os.path.isdir(out_dir):
-        raise _Refused(f'--out: no folder {out_dir}')
+    if plot_path_problem(args.out):
+        raise _Refused(plot_path_problem(args.out))
     ranges = axis_ranges(hx)
     print('range of each axis alone (others at neutral):')
     for i, name in enumerate(AXES):

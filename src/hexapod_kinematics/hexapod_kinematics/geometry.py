@@ -119,7 +119,11 @@ class HexapodGeometry:
     @staticmethod
     def from_yaml(path: str) -> 'HexapodGeometry':
         with open(path, encoding='utf-8') as f:
-            doc = yaml.safe_load(f)
+            try:
+                doc = yaml.safe_load(f)
+            except yaml.YAMLError as exc:
+                raise ValueError(f'{path}: not valid YAML '
+                                 f'({str(exc).splitlines()[0]})') from exc
         if isinstance(doc, dict) and 'hexapod' in doc:
             doc = doc['hexapod']
         return HexapodGeometry.from_dict(doc, path)

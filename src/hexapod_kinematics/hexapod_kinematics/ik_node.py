@@ -108,4 +108,5 @@ class InverseKinematicsNode(Node):
 
 
 def main(args: list[str] | None = None) -> None:
-    run_nodes(InverseKinematicsNode, 'inverse_kinematics', args=args)
+    run_nodes(InverseKinematicsNode, 'inverse_kinematics', args=args,
+              description=__doc__.split('\n\n')[0])

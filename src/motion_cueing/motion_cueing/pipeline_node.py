@@ -32,4 +32,5 @@ def _compose() -> list[Node]:
 
 
 def main(args: list[str] | None = None) -> None:
-    run_nodes(_compose, 'cueing_pipeline', args=args)
+    run_nodes(_compose, 'cueing_pipeline', args=args,
+              description=__doc__.split('\n\n')[0])

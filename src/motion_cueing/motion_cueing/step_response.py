@@ -15,7 +15,7 @@ import numpy as np
 
 from motion_common.constants import G
 from motion_common.frames import specific_force
-from motion_common.ros.cli import fail, own_args
+from motion_common.ros.cli import fail, own_args, plot_path_problem
 
 from .params import TRANSLATION_AXES, WashoutParams, load_params_file
 from .washout import run_batch
@@ -105,6 +105,8 @@ def main(argv: list[str] | None = None) -> int:
         params = load_params_file(args.params_file) if args.params_file else WashoutParams()
     except (OSError, ValueError) as exc:
         return fail('step_response', exc)
+    if plot_path_problem(args.out):
+        return fail('step_response', plot_path_problem(args.out))
     if not (0.0 < args.dt <= 0.1 and args.duration > args.dt and abs(args.amplitude) < G):
         return fail('step_response', 'need 0 < dt <= 0.1 s, duration > dt and |amplitude| < g')
     series = simulate(params, TRANSLATION_AXES.index(args.axis), args.amplitude,

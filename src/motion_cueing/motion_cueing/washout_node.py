@@ -186,4 +186,5 @@ class WashoutNode(Node):
 
 
 def main(args: list[str] | None = None) -> None:
-    run_nodes(WashoutNode, 'washout', args=args)
+    run_nodes(WashoutNode, 'washout', args=args,
+              description=__doc__.split('\n\n')[0])

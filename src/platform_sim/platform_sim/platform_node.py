@@ -158,4 +158,5 @@ class PlatformNode(Node):
 
 
 def main(args: list[str] | None = None) -> None:
-    run_nodes(PlatformNode, 'platform', args=args)
+    run_nodes(PlatformNode, 'platform', args=args,
+              description=__doc__.split('\n\n')[0])

@@ -125,4 +125,5 @@ def _print_summary(nodes: Sequence[MonitorNode]) -> None:
 
 
 def main(args: list[str] | None = None) -> None:
-    run_nodes(MonitorNode, 'monitor', finish=_print_summary, args=args)
+    run_nodes(MonitorNode, 'monitor', finish=_print_summary, args=args,
+              description=__doc__.split('\n\n')[0])

@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from rosbags.rosbag2 import Writer
+from rosbags.rosbag2 import StoragePlugin, Writer
 
 from washout_tuner.bags import (G, IMU, ODOM, TYPESTORE, BagError, read_scenario, uniform,
                                 write_accel_bag)
@@ -11,9 +11,13 @@ from washout_tuner.cli import evaluate_main
 from washout_tuner.scenarios import SCENARIOS, unit_step
 
 
-def test_accel_bag_round_trip(tmp_path):
+@pytest.mark.parametrize('storage', list(StoragePlugin))
+def test_accel_bag_round_trip(tmp_path, storage):
+    """Both rosbag2 formats: sqlite3 and MCAP (what ros2 bag record writes on Jazzy)."""
     t, u = SCENARIOS['lane_change']()
-    write_accel_bag(tmp_path / 'b', t, u)
+    write_accel_bag(tmp_path / 'b', t, u, storage=storage)
+    assert any(p.suffix == ('.mcap' if storage is StoragePlugin.MCAP else '.db3')
+               for p in (tmp_path / 'b').iterdir())
     t2, u2, desc = read_scenario(tmp_path / 'b')
     np.testing.assert_allclose(t2, t, atol=1e-9)
     np.testing.assert_allclose(u2, u, atol=1e-12)

@@ -228,4 +228,7 @@ def play_main(args=None) -> None:
 
 
 def record_main(args=None) -> None:
-    run_nodes(Recorder, 'record', finish=lambda nodes: nodes[0].close(), args=args)
+    run_nodes(Recorder, 'record', finish=lambda nodes: nodes[0].close(), args=args,
+              description='Record topics into a new bag until SIGINT: -p bag:=DIR '
+                          '-p topics:=[/a,/b] [-p types:=[pkg/msg/T,...]] '
+                          '[-p storage:=mcap|sqlite3] [-p discovery_timeout:=10.0]')

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 from rosbags.highlevel import AnyReader
-from rosbags.rosbag2 import Writer
+from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
 from motion_common.constants import G  # noqa: F401  (re-exported for the tests)
@@ -34,9 +34,10 @@ TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 
 
 def write_accel_bag(path: str | Path, t: np.ndarray, u: np.ndarray,
-                    topic: str = '/vehicle/accel', t0_ns: int = 1_700_000_000_000_000_000
-                    ) -> None:
-    """Write (t, u) as AccelStamped messages; the bag folder must not exist yet."""
+                    topic: str = '/vehicle/accel', t0_ns: int = 1_700_000_000_000_000_000,
+                    storage: StoragePlugin = StoragePlugin.SQLITE3) -> None:
+    """Write (t, u) as AccelStamped messages; the bag folder must not exist yet.  The
+    shipped bags are sqlite3 (readable by any rosbag2); ``storage`` MCAP also works."""
     path = Path(path)
     if path.exists():
         raise BagError(f'{path} exists already: not overwriting it')
@@ -45,7 +46,7 @@ def write_accel_bag(path: str | Path, t: np.ndarray, u: np.ndarray,
     time_t = TYPESTORE.types['builtin_interfaces/msg/Time']
     vec_t = TYPESTORE.types['geometry_msgs/msg/Vector3']
     accel_msg_t = TYPESTORE.types['geometry_msgs/msg/Accel']
-    with Writer(path, version=8) as writer:
+    with Writer(path, version=8, storage_plugin=storage) as writer:
         conn = writer.add_connection(topic, ACCEL, typestore=TYPESTORE)
         for tk, uk in zip(t, u):
             ns = t0_ns + int(round(tk * 1e9))

@@ -4,6 +4,7 @@ No rclpy here: the offline tools use it too.
 """
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Sequence
 
@@ -23,6 +24,20 @@ def split_ros_args(argv: Sequence[str] | None = None) -> tuple[list[str], list[s
 def own_args(argv: Sequence[str] | None = None) -> list[str]:
     """argv without its ``--ros-args`` part."""
     return split_ros_args(argv)[0]
+
+
+PLOT_SUFFIXES = ('.png', '.pdf', '.svg', '.jpg', '.jpeg', '.eps', '.ps', '.tif', '.tiff',
+                 '.webp', '.gif')
+
+
+def plot_path_problem(path: str) -> str | None:
+    """Why a plot cannot be written to ``path`` (its folder or its format), or None."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        return f'{path}: no folder {folder}'
+    if os.path.splitext(path)[1].lower() not in PLOT_SUFFIXES:
+        return f'{path}: a plot must end in one of {", ".join(PLOT_SUFFIXES)}'
+    return None
 
 
 def fail(prog: str, what: object) -> int:

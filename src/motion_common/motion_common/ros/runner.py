@@ -131,6 +131,10 @@ def run_nodes(factory: Callable[[], Node | Sequence[Node]], name: str,
         made = factory()
     except SETUP_ERRORS as exc:
         rclpy.try_shutdown()
+        if asked_help:   # parameters it needs are missing: say so, as help
+            print(f'usage: ros2 run <package> {name} --ros-args -p NAME:=VALUE ...\n'
+                  f'{description}\nwith no parameters given: {exc}'.replace('\n\n', '\n'))
+            raise SystemExit(0)
         raise SystemExit(fail(name, exc))
     nodes = [made] if isinstance(made, Node) else list(made)
     if asked_help:

@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# Every executable as a new user would meet it: --help works (exit 0, no traceback), and
+# bad arguments, files and values give one line `NAME: error: …` on stderr and exit 2.
+source "$(dirname "$0")/lib.sh"
+cd "$WORK"
+bag="$MC_ROOT/bags/step"
+printf 'base_joints: [[1, 2\n' > bad_geometry.yaml
+printf 'washout: {ros__parameters: [\n' > bad_params.yaml
+printf 'washout:\n  ros__parameters:\n    input_timeout: 0.02\n    max_dt: 0.05\n' > inconsistent.yaml
+printf 'washout:\n  ros__parameters:\n    tilt:\n      x:\n        omga: 2.0\n' > typo.yaml
+mkdir -p truncated empty_bag && cp -r "$bag"/. truncated/
+for f in truncated/*.db3 truncated/*.mcap; do [ -f "$f" ] && head -c 20000 "$f" > cut && mv cut "$f"; done
+python3 - "$WORK/no_accel" <<'PY'
+import sys
+from pathlib import Path
+from rosbags.rosbag2 import Writer
+from rosbags.typesys import Stores, get_typestore
+ts = get_typestore(Stores.ROS2_JAZZY)
+with Writer(Path(sys.argv[1]), version=8) as w:
+    c = w.add_connection('/chatter', 'std_msgs/msg/String', typestore=ts)
+    for k in range(5):
+        w.write(c, k, ts.serialize_cdr(ts.types['std_msgs/msg/String'](data='hi'), 'std_msgs/msg/String'))
+PY
+
+helps=(
+  "motion_cueing washout" "motion_cueing vehicle_input" "motion_cueing cueing_pipeline"
+  "motion_cueing step_response" "hexapod_kinematics inverse_kinematics" "hexapod_kinematics ik"
+  "hexapod_kinematics fk" "hexapod_kinematics workspace" "platform_sim platform"
+  "platform_sim identify" "vestibular_monitor monitor" "washout_tuner make_bags"
+  "washout_tuner evaluate" "washout_tuner tune" "washout_tuner play" "washout_tuner record"
+  "washout_tuner latency" "washout_tuner latency_relay")
+for h in "${helps[@]}"; do
+  rc=0; timeout 120 ros2 run $h --help > help.out 2>&1 || rc=$?
+  { [ "$rc" = 0 ] && ! grep -q Traceback help.out && grep -qi "usage\|parameters of" help.out; } \
+    || { cat help.out; fail "$h --help: exit $rc"; }
+done
+log "--help: exit 0 and a usage for all ${#helps[@]} executables"
+grep -q "translation.x.a_max = 4.0 \[0.05 .. 20\]" <(ros2 run motion_cueing washout --help) \
+  || fail "the washout's help does not list its parameters with ranges"
+
+# name | command line: each must end with exit 2 and exactly 'NAME: error: ' on stderr
+bad=(
+  "ik|hexapod_kinematics ik"
+  "ik|hexapod_kinematics ik 0 0 0"
+  "ik|hexapod_kinematics ik --geometry bad_geometry.yaml 0 0 0 0 0 0"
+  "fk|hexapod_kinematics fk 5 5 5 5 5 5"
+  "fk|hexapod_kinematics fk --geometry missing.yaml 0.3 0.3 0.3 0.3 0.3 0.3"
+  "workspace|hexapod_kinematics workspace --samples 0"
+  "workspace|hexapod_kinematics workspace --out missing/ws.png"
+  "step_response|motion_cueing step_response --out sr.txt"
+  "step_response|motion_cueing step_response --params-file typo.yaml"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --geometry bad_geometry.yaml"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --params-file inconsistent.yaml"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --params-file typo.yaml"
+  "evaluate|washout_tuner evaluate --bag truncated --out ev"
+  "evaluate|washout_tuner evaluate --bag no_accel --out ev"
+  "tune|washout_tuner tune --bag $bag --out tu --population 0"
+  "play|washout_tuner play"
+  "play|washout_tuner play truncated"
+  "play|washout_tuner play no_accel"
+  "play|washout_tuner play $bag --start-offset 100"
+  "play|washout_tuner play $bag --rate 0"
+  "washout|motion_cueing washout --ros-args --params-file missing.yaml"
+  "washout|motion_cueing washout --ros-args --params-file bad_params.yaml"
+  "washout|motion_cueing washout --ros-args -p max_dt:=0.5 -p input_timeout:=0.1"
+  "washout|motion_cueing washout --ros-args -p frame_id:=3"
+  "washout|motion_cueing washout stray_argument"
+  "inverse_kinematics|hexapod_kinematics inverse_kinematics --ros-args -p geometry_file:=bad_geometry.yaml"
+  "platform|platform_sim platform --ros-args -p tier:=bogus"
+  "platform|platform_sim platform --ros-args -p command_timeout:=0.0"
+  "monitor|vestibular_monitor monitor --ros-args -p window:=0.1"
+  "monitor|vestibular_monitor monitor --ros-args --params-file missing.yaml"
+  "record|washout_tuner record"
+  "identify|platform_sim identify --geometry bad_geometry.yaml"
+  "vehicle_input|motion_cueing vehicle_input --ros-args -p source:=gps"
+)
+printf '%-18s %-4s %s\n' "executable" "exit" "what it said" > table.txt
+for row in "${bad[@]}"; do
+  name=${row%%|*}; cmd=${row#*|}
+  rc=0; timeout 120 ros2 run $cmd > out.txt 2> err.txt || rc=$?
+  line=$(grep "^$name: error: " err.txt | head -1)
+  printf '%-18s %-4s %s\n' "$name" "$rc" "${line:-$(tail -1 err.txt)}" >> table.txt
+  if [ "$rc" != 2 ] || [ -z "$line" ] || grep -q Traceback err.txt out.txt; then
+    cat table.txt out.txt err.txt; fail "ros2 run $cmd: exit $rc, want 2 and one error line"
+  fi
+done
+cat table.txt
+[ ! -e ev ] || [ -z "$(ls -A ev | grep -v '^\.partial' || true)" ] || fail "a failed evaluate left output"
+log "PASS (${#bad[@]} bad invocations, each one error line and exit 2)"
