@@ -35,6 +35,10 @@ for h in "${helps[@]}"; do
     || { cat help.out; fail "$h --help: exit $rc"; }
 done
 log "--help: exit 0 and a usage for all ${#helps[@]} executables"
+# env.sh puts the venv's ROS prefix on AMENT_PREFIX_PATH: the message packages are indexed
+python3 -c "from ament_index_python import get_packages_with_prefixes as g; p = g(); \
+assert {'geometry_msgs', 'sensor_msgs', 'nav_msgs', 'motion_cueing'} <= set(p), sorted(p)" \
+  || fail "the ament index does not see the message packages"
 grep -q "translation.x.a_max = 4.0 \[0.05 .. 20\]" <(ros2 run motion_cueing washout --help) \
   || fail "the washout's help does not list its parameters with ranges"
 
@@ -71,6 +75,8 @@ bad=(
   "monitor|vestibular_monitor monitor --ros-args -p window:=0.1"
   "monitor|vestibular_monitor monitor --ros-args --params-file missing.yaml"
   "record|washout_tuner record"
+  "record|washout_tuner record -o $bag /vehicle/accel"
+  "record|washout_tuner record -o new_bag --storage zip /vehicle/accel"
   "identify|platform_sim identify --geometry bad_geometry.yaml"
   "vehicle_input|motion_cueing vehicle_input --ros-args -p source:=gps"
 )

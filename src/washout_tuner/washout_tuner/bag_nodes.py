@@ -9,8 +9,9 @@ on each topic.  Exits when done unless looping; each pass of a loop starts after
 ``loop_pause`` s of silence, so that the graph takes its stamps as a new time base.  A
 bag without a vehicle acceleration topic, or with nothing left to play, is one error line.
 
-``record --ros-args -p bag:=DIR -p topics:=[/a,/b] [-p types:=[...]] [-p storage:=mcap]``
-writes the topics (types looked up on the graph unless given), as received (serialized),
+``record -o BAG [--storage mcap|sqlite3] TOPIC …`` (as ``ros2 bag record``; or
+``--ros-args -p bag:=DIR -p topics:=[/a,/b] [-p types:=[...]] [-p storage:=mcap]``) writes
+the topics (types looked up on the graph unless given), as received (serialized),
 into a new rosbag2 bag, MCAP by default as ``ros2 bag record`` on Jazzy (or sqlite3),
 until SIGINT/SIGTERM; the bag is closed properly on the way out.
 """
@@ -131,8 +132,8 @@ class Player(Node):
 
 
 class Recorder(Node):
-    def __init__(self) -> None:
-        super().__init__('record')
+    def __init__(self, overrides: list[Parameter] | None = None) -> None:
+        super().__init__('record', parameter_overrides=overrides or [])
         self.declare_parameter('bag', '', described('new bag folder'))
         self.declare_parameter('topics', [''], described('topics to record'))
         self.declare_parameter('types', [''], described(
@@ -151,8 +152,9 @@ class Recorder(Node):
         topics = [t for t in self.get_parameter('topics').value if t]
         types = [t for t in self.get_parameter('types').value if t]
         if not bag or not topics or (types and len(types) != len(topics)):
-            raise ValueError('set -p bag:=DIR -p topics:=[...] and optionally '
-                             '-p types:=[...] (one type per topic)')
+            raise ValueError('need a bag and topics: record -o BAG TOPIC ... (or -p bag:=DIR '
+                             '-p topics:=[...] and optionally -p types:=[...], one type '
+                             'per topic)')
         if Path(bag).exists():
             raise ValueError(f'{bag} exists: not overwriting it')
         if not types:
@@ -227,8 +229,25 @@ def play_main(args=None) -> None:
     run_nodes(lambda: Player(overrides), 'play', _play, args=ros_argv)
 
 
+def _record_arguments(argv: list[str]) -> tuple[list[Parameter], list[str]]:
+    """``record -o BAG [--storage mcap|sqlite3] TOPIC …`` (as ``ros2 bag record``) →
+    parameter overrides; the ``-p`` form after --ros-args still works."""
+    own, ros_args = split_ros_args(argv[1:])
+    ap = argparse.ArgumentParser(prog='record', description='Record topics into a new '
+                                 'bag until SIGINT (or --ros-args -p bag:=DIR -p '
+                                 'topics:=[/a,/b] [-p types:=[pkg/msg/T,...]]).')
+    ap.add_argument('topics', nargs='*', help='topics to record')
+    ap.add_argument('-o', '--output', help='the new bag folder')
+    ap.add_argument('-s', '--storage', choices=sorted(STORAGE),
+                    help='bag format (default mcap, as ros2 bag record on Jazzy)')
+    args = ap.parse_args(own)
+    overrides = [Parameter(name, value=value) for name, value in (
+        ('bag', args.output), ('storage', args.storage), ('topics', args.topics or None))
+        if value is not None]
+    return overrides, [argv[0]] + ros_args
+
+
 def record_main(args=None) -> None:
-    run_nodes(Recorder, 'record', finish=lambda nodes: nodes[0].close(), args=args,
-              description='Record topics into a new bag until SIGINT: -p bag:=DIR '
-                          '-p topics:=[/a,/b] [-p types:=[pkg/msg/T,...]] '
-                          '[-p storage:=mcap|sqlite3] [-p discovery_timeout:=10.0]')
+    overrides, ros_argv = _record_arguments(list(sys.argv if args is None else args))
+    run_nodes(lambda: Recorder(overrides), 'record', finish=lambda nodes: nodes[0].close(),
+              args=ros_argv)
