@@ -11,6 +11,18 @@ start platform ros2 run platform_sim platform; p=$LAST_PID
 start monitor ros2 run vestibular_monitor monitor; m=$LAST_PID
 for n in washout ik platform monitor; do wait_log "$n" "ready"; done
 
+# played NAME WHAT: listen while the bag plays once, then check that the graph followed
+played() {
+  start "listen_$1" python3 "$HELPERS/time_base_probe.py" listen "$WORK/$1.json" --seconds 8
+  local l=$LAST_PID
+  wait_log "listen_$1" listening
+  sleep 0.5
+  ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 > "$WORK/play_$1.log" 2>&1 \
+    || fail "play ($2)"
+  wait "$l" || fail "listener ($2)"
+  python3 "$HELPERS/check_time_base.py" passes "$WORK/$1.json" 1 || fail "$2"
+}
+
 log "1. the same bag twice (a new time base for each play), then with --loop"
 start listen python3 "$HELPERS/time_base_probe.py" listen "$WORK/twice.json" --seconds 24
 l1=$LAST_PID
@@ -36,13 +48,7 @@ python3 "$HELPERS/check_time_base.py" passes "$WORK/loop.json" 3 || fail "play -
 log "2. live input (wall-clock stamps), then a bag with older stamps"
 python3 "$HELPERS/time_base_probe.py" live "$WORK/live.json" --seconds 2 > "$WORK/live.log" 2>&1 \
   || { cat "$WORK/live.log"; fail "live stream"; }
-start listen3 python3 "$HELPERS/time_base_probe.py" listen "$WORK/after_live.json" --seconds 8
-l3=$LAST_PID
-wait_log listen3 listening
-sleep 0.5
-ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 > "$WORK/play3.log" 2>&1 || fail "play 3"
-wait "$l3" || fail "listener 3"
-python3 "$HELPERS/check_time_base.py" passes "$WORK/after_live.json" 1 || fail "a bag after live input"
+played after_live "a bag after live input"
 
 log "3. the washout restarted alone (a tuned file, say), then the bag again"
 stop "$w" || fail "washout did not stop cleanly"
@@ -50,13 +56,7 @@ start washout2 ros2 run motion_cueing washout --ros-args \
   --params-file "$MC_ROOT/src/motion_cueing/config/washout.yaml"
 w=$LAST_PID
 wait_log washout2 ready
-start listen4 python3 "$HELPERS/time_base_probe.py" listen "$WORK/restart.json" --seconds 8
-l4=$LAST_PID
-wait_log listen4 listening
-sleep 0.5
-ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 > "$WORK/play4.log" 2>&1 || fail "play 4"
-wait "$l4" || fail "listener 4"
-python3 "$HELPERS/check_time_base.py" passes "$WORK/restart.json" 1 || fail "after a washout restart"
+played restart "after a washout restart"
 
 log "4. a 0.4 s stall in /vehicle/accel while the cab is rolled"
 python3 "$HELPERS/time_base_probe.py" stall "$WORK/stall.json" --before 5 --pause 0.4 --after 3 \

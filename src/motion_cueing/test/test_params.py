@@ -31,17 +31,6 @@ def test_params_file_round_trip(tmp_path):
     assert q.as_dict() == p.as_dict()
 
 
-def test_params_file_with_unknown_key_is_an_error(tmp_path):
-    path = tmp_path / 'bad.yaml'
-    path.write_text('washout:\n  ros__parameters:\n    translation:\n      x:\n'
-                    '        a_mx: 2.0\n')
-    with pytest.raises(ValueError, match='translation.x.a_mx'):
-        load_params_file(str(path))
-    path.write_text('other:\n  ros__parameters: {}\n')
-    with pytest.raises(ValueError, match='no "washout: ros__parameters:"'):
-        load_params_file(str(path))
-
-
 def test_a_ros2_param_dump_file_is_taken_and_its_own_keys_ignored(tmp_path):
     """What `ros2 param dump /washout` writes: every parameter, integers where a user
     wrote them, and ROS's own use_sim_time and start_type_description_service."""
@@ -56,20 +45,22 @@ def test_a_ros2_param_dump_file_is_taken_and_its_own_keys_ignored(tmp_path):
     assert params.get('translation.x.a_max') == 3.0 and settings['input_timeout'] == 1.0
 
 
-def test_tools_refuse_what_the_node_refuses(tmp_path):
+@pytest.mark.parametrize('text, match', [
+    ('washout:\n  ros__parameters:\n    translation:\n      x:\n        a_mx: 2.0\n',
+     r'translation.x.a_mx \(did you mean translation.x.a_max\?\)'),
+    ('other:\n  ros__parameters: {}\n', 'no "washout: ros__parameters:"'),
+    ('washout:\n  ros__parameters:\n    input_timeout: 0.02\n    max_dt: 0.05\n',
+     'max_dt must not exceed input_timeout'),
+    ('washout:\n  ros__parameters:\n    tilt:\n      x:\n        omega: fast\n',
+     'tilt.x.omega must be a number'),
+    ('washout:\n  ros__parameters:\n    input_timout: 1.0\n', r'did you mean input_timeout\?'),
+    ('washout: {ros__parameters: [\n', 'not valid YAML')])
+def test_tools_refuse_what_the_node_refuses(tmp_path, text, match):
+    """Unknown keys (with the closest known one), a missing section, inconsistent settings,
+    text for a number, bad YAML: the same reasons the node gives."""
     path = tmp_path / 'bad.yaml'
-    path.write_text('washout:\n  ros__parameters:\n    input_timeout: 0.02\n'
-                    '    max_dt: 0.05\n')
-    with pytest.raises(ValueError, match='max_dt must not exceed input_timeout'):
-        load_params_file(str(path))
-    path.write_text('washout:\n  ros__parameters:\n    tilt:\n      x:\n        omega: fast\n')
-    with pytest.raises(ValueError, match='tilt.x.omega must be a number'):
-        load_params_file(str(path))
-    path.write_text('washout:\n  ros__parameters:\n    input_timout: 1.0\n')
-    with pytest.raises(ValueError, match=r'did you mean input_timeout\?'):
-        load_params_file(str(path))
-    path.write_text('washout: {ros__parameters: [\n')
-    with pytest.raises(ValueError, match='not valid YAML'):
+    path.write_text(text)
+    with pytest.raises(ValueError, match=match):
         load_params_file(str(path))
 
 
