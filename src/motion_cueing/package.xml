@@ -21,6 +21,8 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
+  <exec_depend>python3-daqp-pip</exec_depend>
+  <exec_depend>python3-osqp-pip</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 

@@ -22,6 +22,7 @@ setup(
     license='Apache-2.0',
     entry_points={'console_scripts': [
         'washout = motion_cueing.washout_node:main',
+        'mpc_cueing = motion_cueing.mpc_node:main',
         'vehicle_input = motion_cueing.vehicle_input_node:main',
         'cueing_pipeline = motion_cueing.pipeline_node:main',
         'step_response = motion_cueing.step_response:main']},

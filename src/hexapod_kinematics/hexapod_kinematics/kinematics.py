@@ -78,6 +78,16 @@ class Hexapod:
         return np.concatenate([u, ang @ e], axis=-1)
 
     # -- limits ---------------------------------------------------------------------------
+    @property
+    def low(self) -> np.ndarray:
+        """(6,) m: the smallest extension allowed (the stroke margin)."""
+        return self._low
+
+    @property
+    def high(self) -> np.ndarray:
+        """(6,) m: the largest extension allowed (stroke less the margin)."""
+        return self._high
+
     def joint_angles(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Angles (rad) of each leg from its neutral direction at the base and platform
         joints, (..., 6) each."""

@@ -236,19 +236,21 @@ def is_ros_own(name: str) -> bool:
     return name in ROS_OWN_KEYS or name.startswith('qos_overrides.')
 
 
-def closest_name(name: str) -> str | None:
+def closest_name(name: str, known: Iterable[str] = KNOWN) -> str | None:
     """The known parameter a misspelt ``name`` most likely meant."""
-    found = difflib.get_close_matches(name, KNOWN, n=1, cutoff=0.6)
+    found = difflib.get_close_matches(name, list(known), n=1, cutoff=0.6)
     return found[0] if found else None
 
 
-def unknown_message(names: Iterable[str]) -> str:
-    """'unknown parameter(s): a (did you mean b?), …'."""
+def unknown_message(names: Iterable[str], known: Iterable[str] = KNOWN,
+                    what: str = 'washout') -> str:
+    """'unknown washout parameter(s): a (did you mean b?), …'."""
+    known = list(known)
     parts = []
     for n in sorted(names):
-        c = closest_name(n)
+        c = closest_name(n, known)
         parts.append(f'{n} (did you mean {c}?)' if c else n)
-    return 'unknown washout parameter(s): ' + ', '.join(parts)
+    return f'unknown {what} parameter(s): ' + ', '.join(parts)
 
 
 def as_float(name: str, value: Any) -> float:
@@ -304,16 +306,17 @@ def load_params_file(path: str, node_name: str = 'washout') -> WashoutParams:
     return load_params_and_settings(path, node_name)[0]
 
 
-def load_params_and_settings(path: str, node_name: str = 'washout'
-                             ) -> tuple[WashoutParams, dict[str, float]]:
-    """load_params_file with the node settings too."""
+def load_params_and_settings(path: str, node_name: str = 'washout', check=None
+                             ) -> tuple[Any, dict[str, float]]:
+    """load_params_file with the node settings too; ``check`` is the validation of the
+    algorithm (default: the washout's ``validate``)."""
     try:
         with open(path, encoding='utf-8') as f:
             doc = yaml.safe_load(f)
     except yaml.YAMLError as exc:
         raise ValueError(f'{path}: not valid YAML ({str(exc).splitlines()[0]})') from exc
     try:
-        return validate(ros_parameters_of(doc, node_name, path))
+        return (check or validate)(ros_parameters_of(doc, node_name, path))
     except (ValueError, KeyError) as exc:
         raise ValueError(f'{path}: {exc}') from exc
 
@@ -342,10 +345,13 @@ def ros_parameters_of(doc: Any, node_name: str, path: str = '<yaml>') -> dict[st
     return flat
 
 
-def write_params_file(path: str, params: WashoutParams, node_name: str = 'washout',
+def write_params_file(path: str, params, node_name: str = 'washout',
                       header: str = '') -> None:
-    """Write a parameter file that ``--ros-args --params-file`` takes as it is."""
-    body = {node_name: {'ros__parameters': {k: float(v) for k, v in params.as_dict().items()}}}
+    """Write a parameter file that ``--ros-args --params-file`` takes as it is (washout or
+    MPC parameters: anything with ``as_dict``)."""
+    values = {k: float(v) for k, v in params.as_dict().items()}
+    values.update(getattr(params, 'text_values', lambda: {})())
+    body = {node_name: {'ros__parameters': values}}
     with open(path, 'w', encoding='utf-8') as f:
         if header:
             f.write(''.join(f'# {line}\n' for line in header.splitlines()))

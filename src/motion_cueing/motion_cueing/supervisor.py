@@ -17,6 +17,7 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -26,6 +27,33 @@ from motion_common.timebase import Arrival, StreamClock
 from .neutral_return import NeutralReturn, ReturnLimits
 from .params import WashoutParams
 from .washout import WashoutFilter
+
+
+class CueingAlgorithm(Protocol):
+    """What the supervisor drives: washout.WashoutFilter or mpc.MpcCueing."""
+
+    @property
+    def params(self) -> object: ...
+
+    @property
+    def desired(self) -> np.ndarray: ...
+
+    def step(self, dt: float, u_in: np.ndarray): ...
+
+    def reset(self) -> None: ...
+
+    def resume_from(self, pose: np.ndarray, velocity: np.ndarray, u_in: np.ndarray): ...
+
+    def set_params(self, params) -> None: ...
+
+
+def washout_filter_options(settings: SupervisorSettings) -> dict:
+    """How the supervisor's washout discretises: steps are on the 10 µs grid
+    (CueingSupervisor._quantised_dt), so a new step size is discretised from powers (~50 µs,
+    not an expm's ~1.5 ms: with jittered stamps nearly every sample has a new size) and
+    every size up to max_dt stays cached (at most max_dt / 10 µs + 1 entries of ~4 kB)."""
+    q = CueingSupervisor.DT_QUANTUM
+    return {'cache_size': int(math.ceil(settings.max_dt / q)) + 1, 'quantum': q}
 
 
 class Mode(enum.Enum):
@@ -64,17 +92,14 @@ class CueingSupervisor:
     """Turns a stream of stamped inputs into pose commands, safely."""
 
     def __init__(self, params: WashoutParams | None = None,
-                 settings: SupervisorSettings = SupervisorSettings()) -> None:
+                 settings: SupervisorSettings = SupervisorSettings(),
+                 cueing: CueingAlgorithm | None = None) -> None:
+        """cueing: the algorithm (default: the washout of ``params``)."""
         settings.validate()
         self.clock = StreamClock(settings.input_timeout)
         self._settings = settings
-        # Steps are on the 10 µs grid (_quantised_dt), so a new step size is discretised
-        # from powers (~50 µs, not an expm's ~1.5 ms: with jittered stamps nearly every
-        # sample has a new size) and every size up to max_dt stays cached (at most
-        # max_dt / 10 µs + 1 entries of ~4 kB).
-        self.filter = WashoutFilter(
-            params, cache_size=int(math.ceil(settings.max_dt / self.DT_QUANTUM)) + 1,
-            quantum=self.DT_QUANTUM)
+        self.filter = cueing if cueing is not None else WashoutFilter(
+            params, **washout_filter_options(settings))
         self.mode = Mode.NEUTRAL
         self.hold = False                 # neutral requested: stay until resume()
         self._returner: NeutralReturn | None = None
@@ -146,7 +171,7 @@ class CueingSupervisor:
             self._dt_carry = 0.0
             self.filter.step(0.0, u)
             self.mode = Mode.ACTIVE
-            return self._command(stamp_ns, np.zeros(6), self.filter.state.u_prev), note
+            return self._command(stamp_ns, np.zeros(6), self.filter.desired), note
         if self.mode is not Mode.ACTIVE:
             return None, note
         dt = self._quantised_dt(min(gap, self.settings.max_dt))
@@ -162,7 +187,7 @@ class CueingSupervisor:
         self._dt_carry = 0.0
         self._returner = None
         self.mode = Mode.ACTIVE
-        return self._command(stamp_ns, self._last_pose, self.filter.state.u_prev)
+        return self._command(stamp_ns, self._last_pose, self.filter.desired)
 
     # -- time ---------------------------------------------------------------------------
     def on_tick(self, wall: float) -> PoseCommand | None:
@@ -208,8 +233,9 @@ class CueingSupervisor:
         """Let the next valid input restart cueing (once at neutral)."""
         self.hold = False
 
-    def set_params(self, params: WashoutParams) -> None:
-        """New washout parameters; the filter state is kept, so the pose stays continuous."""
+    def set_params(self, params) -> None:
+        """New parameters of the algorithm; its state is kept, so the pose stays
+        continuous."""
         self.filter.set_params(params)
 
     # -- internals ----------------------------------------------------------------------

@@ -241,6 +241,11 @@ class WashoutFilter:
     def params(self) -> WashoutParams:
         return self._kernel.params
 
+    @property
+    def desired(self) -> np.ndarray:
+        """The last scaled input a (3) and α (3): what a_out is compared against."""
+        return self.state.u_prev
+
     def set_params(self, params: WashoutParams) -> None:
         if params.batch_shape != ():
             raise ValueError('WashoutFilter takes one parameter set')

@@ -32,7 +32,9 @@ from motion_common.ros.runner import run_nodes
 
 from .neutral_return import ReturnLimits
 from .params import SETTING_BY_NAME, SETTINGS, SPEC_BY_NAME, SPECS, TEXT_SETTINGS, validate
-from .supervisor import CueingSupervisor, Mode, PoseCommand, SupervisorSettings
+from .supervisor import (CueingSupervisor, Mode, PoseCommand, SupervisorSettings,
+                         washout_filter_options)
+from .washout import WashoutFilter
 
 def supervisor_settings(v: dict[str, float]) -> SupervisorSettings:
     """The supervisor's settings from the node settings (params.SETTINGS, validated)."""
@@ -45,13 +47,22 @@ def supervisor_settings(v: dict[str, float]) -> SupervisorSettings:
                             omega=v['return_omega']))
 
 
-class WashoutNode(Node):
-    def __init__(self, on_pose_cmd: Callable[[PoseStamped], None] | None = None) -> None:
+class CueingNode(Node):
+    """The node around a cueing algorithm: topics, services, QoS, the supervisor (input
+    checks, time base, loss of input → return to neutral below the thresholds, resume),
+    and live parameter changes without a jump.  Subclasses name the algorithm: its
+    parameter table (``specs``), its validation and how to build it."""
+
+    specs: tuple = SPECS
+
+    def __init__(self, name: str, on_pose_cmd: Callable[[PoseStamped], None] | None = None
+                 ) -> None:
         """on_pose_cmd: also handed every published /platform/pose_cmd, in this process
         (cueing_pipeline runs inverse_kinematics so, without a middleware hop)."""
-        super().__init__('washout')
+        super().__init__(name)
         self._on_pose_cmd = on_pose_cmd
-        for p in SPECS:
+        self._names = {p.name for p in self.specs}
+        for p in self.specs:
             self.declare_parameter(p.name, p.default, float_range(p.description, p.low,
                                                                     p.high, p.unit))
         for st in SETTINGS:
@@ -60,8 +71,11 @@ class WashoutNode(Node):
         self.declare_parameter('frame_id', TEXT_SETTINGS['frame_id'], described(
             'frame_id of the published pose command (the neutral pose of the centre of '
             'rotation)', read_only=True))
-        params, settings = validate(self._values())      # the tools' validation too
-        self.sup = CueingSupervisor(params, supervisor_settings(settings))
+        self.declare_extra()
+        params, settings = self.validate(self._values())   # the tools' validation too
+        sup_settings = supervisor_settings(settings)
+        self.sup = CueingSupervisor(settings=sup_settings,
+                                    cueing=self.make_cueing(params, sup_settings))
         self.frame_id = self.get_parameter('frame_id').value
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
@@ -76,20 +90,31 @@ class WashoutNode(Node):
         self._timer_period = self._tick_period
         self._last_mode = self.sup.mode
         self._warned: dict[object, float] = {}
-        self.get_logger().info('washout ready: /vehicle/accel → /platform/pose_cmd')
+        self.get_logger().info(f'{name} ready: /vehicle/accel → /platform/pose_cmd')
+
+    # -- the algorithm ----------------------------------------------------------------------
+    def declare_extra(self) -> None:
+        """Parameters of the algorithm besides its table (none for the washout)."""
+
+    def validate(self, values: dict) -> tuple[object, dict[str, float]]:
+        return validate(values)
+
+    def make_cueing(self, params, settings: SupervisorSettings):
+        return WashoutFilter(params, **washout_filter_options(settings))
 
     # -- parameters -----------------------------------------------------------------------
     def _values(self) -> dict[str, object]:
         return {n: self.get_parameter(n).value for n in
-                [p.name for p in SPECS] + [st.name for st in SETTINGS]}
+                [p.name for p in self.specs] + [st.name for st in SETTINGS]}
 
     def _on_set_parameters(self, changed: list[Parameter]) -> SetParametersResult:
-        """A live change: validated as a whole (as at start and in the tools); the filter
-        keeps its state, so the pose stays continuous.  Read-only ones rclpy refuses."""
-        mine = {p.name: p.value for p in changed if p.name in SPEC_BY_NAME
+        """A live change: validated as a whole (as at start and in the tools); the
+        algorithm keeps its state, so the pose stays continuous.  Read-only ones rclpy
+        refuses."""
+        mine = {p.name: p.value for p in changed if p.name in self._names
                 or p.name in SETTING_BY_NAME}
         try:
-            params, settings = validate({**self._values(), **mine})
+            params, settings = self.validate({**self._values(), **mine})
         except (ValueError, KeyError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         self.sup.set_params(params)
@@ -183,6 +208,13 @@ class WashoutNode(Node):
         if period != self._timer_period:
             self._timer.timer_period_ns = int(period * 1e9)
             self._timer_period = period
+
+
+class WashoutNode(CueingNode):
+    """The paper's classical washout (washout.py)."""
+
+    def __init__(self, on_pose_cmd: Callable[[PoseStamped], None] | None = None) -> None:
+        super().__init__('washout', on_pose_cmd)
 
 
 def main(args: list[str] | None = None) -> None:

@@ -35,8 +35,10 @@ import numpy as np
 from hexapod_kinematics.kinematics import Hexapod
 from motion_common.constants import (ANGULAR_VELOCITY_THRESHOLD as TILT_RATE_THRESHOLD,
                                      TRANSLATIONAL_ACCELERATION_THRESHOLD as ACCEL_THRESHOLD)
+from motion_cueing.mpc import run_mpc_batch
+from motion_cueing.mpc_params import MpcParams
 from motion_cueing.params import WashoutParams
-from motion_cueing.washout import run_batch, tanh_scale
+from motion_cueing.washout import WashoutOutput, run_batch, tanh_scale
 from platform_sim.head import head_signals_series
 from platform_sim.tiers import LinearActuator, Platform, linear_batch
 
@@ -101,17 +103,36 @@ def score_series(a: np.ndarray, a_out: np.ndarray, tilt: np.ndarray,
     return Scores(j, j_a, j_jerk, j_ear)
 
 
-def evaluate_batch(params: WashoutParams, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
+Candidates = WashoutParams | list[MpcParams]   # a washout batch (N,), or N MPC sets
+
+
+def candidates(params: WashoutParams | MpcParams) -> Candidates:
+    """One parameter set of either algorithm as a batch of one."""
+    return [params] if isinstance(params, MpcParams) else WashoutParams.stack([params])
+
+
+def run_cueing(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
+               future: bool = False) -> WashoutOutput:
+    """The cueing algorithm's output (N, T, ...) for N candidates: the classical washout
+    (batched) or the MPC (one after the other; ``future``: with the series' future)."""
+    if isinstance(params, WashoutParams):
+        return run_batch(params, t, u)
+    return run_mpc_batch(list(params), t, u, hexapod, future)
+
+
+def evaluate_batch(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
                    tier: str = 'linear', weights: Weights = Weights(),
                    keep_series: bool = False,
                    actuator: LinearActuator = LinearActuator(),
-                   reference: WashoutParams | None = None) -> BatchResult:
-    """Run N candidates (params batch (N,)) over one uniformly sampled scenario; the
-    desired acceleration is scaled with ``reference``'s a_max (else each candidate's)."""
+                   reference: WashoutParams | MpcParams | None = None,
+                   future: bool = False) -> BatchResult:
+    """Run N candidates (a washout batch (N,) or N MPC sets) over one uniformly sampled
+    scenario; the desired acceleration is scaled with ``reference``'s a_max (else each
+    candidate's)."""
     if tier not in TIERS:
         raise ValueError(f'unknown platform tier {tier!r}: one of {", ".join(TIERS)}')
     dt = float(t[1] - t[0])
-    out = run_batch(params, t, u)                               # (N, T, ...)
+    out = run_cueing(params, t, u, hexapod, future)             # (N, T, ...)
     pose_cmd = np.concatenate([out.position, out.rpy], axis=-1)
     pose_lim, scale = hexapod.limit(pose_cmd)
     violation = 1.0 - scale.min(axis=-1)

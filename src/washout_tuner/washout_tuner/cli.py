@@ -17,14 +17,15 @@ import numpy as np
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_common.ros.cli import fail, own_args
-from motion_cueing.params import WashoutParams, load_params_file, write_params_file
+from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
+from motion_cueing.params import WashoutParams, load_params_file
 
 from . import reporting
 from .bags import read_scenario, uniform, write_accel_bag
 from .chain import TIERS, Weights
 from .errors import ToolError, UsageError
 from .ga import GaSettings, run
-from .genes import decode, encode, washout_genes
+from .genes import decode, encode, mpc_genes, washout_genes
 from .problem import DaskEvaluator, Evaluator, PopulationScorer, Problem, Scenario
 from .scenarios import SCENARIOS
 
@@ -45,7 +46,10 @@ def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument('--q1', type=float, default=Weights.q1)
     ap.add_argument('--q2', type=float, default=Weights.q2)
     ap.add_argument('--q3', type=float, default=Weights.q3)
-    ap.add_argument('--params-file', help='washout parameter file (default: the defaults)')
+    ap.add_argument('--params-file', help='parameter file of the algorithm (default: its '
+                    'defaults)')
+    ap.add_argument('--algorithm', choices=('classical', 'mpc'), default='classical',
+                    help='the paper\'s washout, or model predictive cueing')
 
 
 def _scenarios(bags: list[str], topic: str | None) -> list[Scenario]:
@@ -65,7 +69,9 @@ def _load(args) -> tuple[list[Scenario], HexapodGeometry, Weights]:
     return _scenarios(args.bag, args.topic), geometry, w
 
 
-def _load_params(path: str | None) -> WashoutParams:
+def _load_params(path: str | None, algorithm: str) -> WashoutParams | MpcParams:
+    if algorithm == 'mpc':
+        return load_mpc_params_file(path) if path else MpcParams.defaults()
     return load_params_file(path) if path else WashoutParams()
 
 
@@ -82,10 +88,15 @@ def _evaluate(argv) -> int:
                     "this file's a_max (as tune does, so that J of different parameter "
                     'sets compare); default: each file against its own scaling (eq. 9)')
     ap.add_argument('--live', action='store_true', help='through the running ROS graph '
-                    '(washout, inverse_kinematics and platform started with ros2 run)')
+                    '(washout or mpc_cueing, inverse_kinematics and platform, ros2 run)')
+    ap.add_argument('--future', action='store_true', help='mpc: plan with the bag\'s own '
+                    'future (the bound a predictive vehicle model could reach; offline)')
     args = ap.parse_args(argv)
-    params = _load_params(args.params_file)
-    reference = load_params_file(args.reference_params) if args.reference_params else None
+    if args.future and (args.live or args.algorithm != 'mpc'):
+        raise UsageError('--future is for --algorithm mpc offline')
+    params = _load_params(args.params_file, args.algorithm)
+    reference = _load_params(args.reference_params, args.algorithm) \
+        if args.reference_params else None
     scenarios, geometry, weights = _load(args)
     hx = Hexapod(geometry)
     if args.live:
@@ -95,7 +106,7 @@ def _evaluate(argv) -> int:
         reports, rows = {}, []
         for sc in scenarios:
             rep, s = reporting.scenario_report(params, sc, hx, args.platform, weights,
-                                               reference)
+                                               reference, args.future)
             reports[sc.name] = rep
             rows.append((sc.name, s))
             reporting.plot_series(out.path(f'{sc.name}.png'), sc.name, s,
@@ -103,6 +114,7 @@ def _evaluate(argv) -> int:
         total = {'J': sum(r['J'] for r in reports.values()),
                  'feasible': all(r['feasible'] for r in reports.values()),
                  'platform': args.platform, 'params_file': args.params_file,
+                 'algorithm': args.algorithm, 'future': args.future,
                  'reference_params': args.reference_params,
                  'weights': vars(weights), 'bags': reports}
         out.write_json('metrics.json', total)
@@ -119,9 +131,9 @@ def _evaluate(argv) -> int:
 def _evaluate_live(args, params: WashoutParams, reference: WashoutParams | None,
                    scenarios: list[Scenario], hx: Hexapod, weights: Weights) -> int:
     import rclpy
-    from .live import LiveGraph, evaluate_live
+    from .live import LiveGraph, cueing_node, evaluate_live
     rclpy.init()
-    graph = LiveGraph()
+    graph = LiveGraph(cueing_node(params))
     out = reporting.Output(args.out)
     try:
         with out:
@@ -181,6 +193,8 @@ def _tune_arguments(argv) -> argparse.Namespace:
     args = ap.parse_args(argv)
     if args.scheduler and args.live:
         raise UsageError('--scheduler and --live exclude each other')
+    if args.tune_cor and args.algorithm == 'mpc':
+        raise UsageError('--tune-cor is for the classical washout (not yet with the MPC)')
     if args.live and args.tune_cor:
         raise UsageError('--live cannot tune the centre of rotation: the running nodes '
                          'have their geometry fixed')
@@ -203,10 +217,10 @@ def _tune(argv) -> int:
     settings = GaSettings(args.population, args.generations, args.crossover, args.mutation,
                           elite=args.elite, seed=args.seed)
     settings.validate()
-    base_params = _load_params(args.params_file)
+    base_params = _load_params(args.params_file, args.algorithm)
     scenarios, geometry, weights = _load(args)
     validation = _scenarios(args.validate_bag, args.topic)
-    genes = washout_genes(args.tune_cor)
+    genes = mpc_genes() if args.algorithm == 'mpc' else washout_genes(args.tune_cor)
     problem = Problem(scenarios, geometry, args.platform, weights, base_params)
     Path(args.out).mkdir(parents=True, exist_ok=True)
     checkpoint = Path(args.out) / 'checkpoint.pkl'
@@ -215,7 +229,7 @@ def _tune(argv) -> int:
                          'choose another --out')
     config = {'bags': [s.name for s in scenarios], 'tier': args.platform,
               'genes': [g.name for g in genes], 'weights': vars(weights),
-              'live': bool(args.live)}
+              'live': bool(args.live), 'algorithm': args.algorithm}
     seed = [encode(genes, base_params, geometry.centre_of_rotation[2]
                    if args.tune_cor else None)]
     evaluator = _scorer(args, problem, genes)
@@ -227,7 +241,7 @@ def _tune(argv) -> int:
         evaluator.close()
     wall = time.monotonic() - t0
     tuned, cor = decode(genes, np.array(hof[0], dtype=float)[None], base_params)
-    tuned = tuned.candidate(0)
+    tuned = tuned[0] if isinstance(tuned, list) else tuned.candidate(0)
     tuned_geometry = geometry if cor is None else geometry.with_centre_of_rotation(
         np.r_[geometry.centre_of_rotation[:2], cor[0]])
     report = reporting.tune_report(base_params, tuned, geometry, tuned_geometry, scenarios,
@@ -237,7 +251,7 @@ def _tune(argv) -> int:
                    'seconds': wall, 'workers': evaluator.workers,
                    'best_violation': float(hof[0].fitness.values[0]),
                    'centre_of_rotation': tuned_geometry.centre_of_rotation.tolist()})
-    written = _write_tuned(args.out, tuned, report, logs, settings, config, cor)
+    written = reporting.write_tuned(args.out, tuned, report, logs, settings, config, cor)
     print(f'best J {report["tuned_J"]:.5g} (starting parameters {report["default_J"]:.5g}) '
           f'after {report["evaluations"]} evaluations in {wall:.1f} s '
           f'with {evaluator.workers} worker(s)')
@@ -247,29 +261,6 @@ def _tune(argv) -> int:
               f'{"  (validation)" if r["validation"] else ""}')
     print(f'wrote {", ".join(p.name for p in written)} to {args.out}')
     return 0
-
-
-def _write_tuned(folder: str, tuned: WashoutParams, report: dict, logs,
-                 settings: GaSettings, config: dict, cor) -> list[Path]:
-    """tuned.yaml (loads into the washout node as it is), report.json and .md, the
-    convergence and step-response plots."""
-    header = (f'Washout parameters tuned by washout_tuner on {", ".join(config["bags"])}\n'
-              f'({config["tier"]} platform, population {settings.population}, '
-              f'{settings.generations} generations, seed {settings.seed}):\n'
-              f'J = {report["tuned_J"]:.5g} against {report["default_J"]:.5g} for the '
-              'starting parameters.')
-    if cor is not None:
-        header += f'\nTuned with the centre of rotation at z = {cor[0]:.3f} m.'
-    from motion_cueing.step_response import plot as plot_step, simulate
-    out = reporting.Output(folder)
-    with out:
-        write_params_file(str(out.path('tuned.yaml')), tuned, header=header)
-        out.write_json('report.json', report)
-        reporting.write_report_md(out.path('report.md'), report)
-        reporting.plot_convergence(out.path('convergence.png'), logs)
-        plot_step(simulate(tuned), str(out.path('step_response.png')),
-                  'Step of 1 m/s² on x, tuned washout (ideal platform)')
-    return out.written
 
 
 # -- make_bags --------------------------------------------------------------------------

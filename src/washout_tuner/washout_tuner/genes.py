@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motion_cueing.mpc_params import SPECS as MPC_SPECS
+from motion_cueing.mpc_params import MpcParams
 from motion_cueing.params import SPEC_BY_NAME, WashoutParams
 
 
@@ -53,16 +55,31 @@ def washout_genes(tune_cor: bool = False) -> tuple[Gene, ...]:
     return tuple(genes)
 
 
-def decode(genes: tuple[Gene, ...], population: np.ndarray, base: WashoutParams
-           ) -> tuple[WashoutParams, np.ndarray | None]:
-    """(washout parameter batch (N,), centre-of-rotation heights (N,) or None)."""
+def mpc_genes() -> tuple[Gene, ...]:
+    """The MPC's weights (log-mapped: a factor matters), its horizon and its prediction."""
+    genes = [Gene(p.name, max(p.low, p.default / 30.0),
+                  min(p.high, p.default * 30.0), True)
+             for p in MPC_SPECS if p.name.startswith('weight.') and p.tunable]
+    genes += [Gene('horizon', 1.0, 4.0, False), Gene('prediction_decay', 0.2, 3.0, True),
+              Gene('prediction_trend', 0.0, 1.5, False)]
+    return tuple(genes)
+
+
+def decode(genes: tuple[Gene, ...], population: np.ndarray, base: WashoutParams | MpcParams
+           ) -> tuple[WashoutParams | list[MpcParams], np.ndarray | None]:
+    """(the candidates: a washout batch (N,) or N MPC sets; centre-of-rotation heights
+    (N,) or None)."""
     population = np.atleast_2d(population)
     values = {g.name: g.decode(population[:, i]) for i, g in enumerate(genes)}
     cor = values.pop('centre_of_rotation.z', None)
+    if isinstance(base, MpcParams):
+        return [base.with_values({k: float(v[n]) for k, v in values.items()})
+                for n in range(population.shape[0])], cor
     return base.repeat(population.shape[0]).with_values(values), cor
 
 
-def encode(genes: tuple[Gene, ...], params: WashoutParams, cor_z: float | None = None
+def encode(genes: tuple[Gene, ...], params: WashoutParams | MpcParams,
+           cor_z: float | None = None
            ) -> np.ndarray:
     return np.array([g.encode(cor_z if g.name == 'centre_of_rotation.z' else params.get(g.name))
                      for g in genes])

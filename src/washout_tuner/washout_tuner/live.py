@@ -33,18 +33,22 @@ from hexapod_kinematics.kinematics import Hexapod
 from motion_common.ros.messages import pose_of, set_accel, set_stamp, stamp_ns, xyz
 from motion_common.ros.qos import TOOL_QOS as QOS
 from motion_common.ros.runner import make_executor
+from motion_cueing.mpc_params import MpcParams
 from motion_cueing.params import WashoutParams
 from motion_cueing.washout import tanh_scale
 
-from .chain import Scores, Weights, evaluate_batch, score_series
+from .chain import Scores, Weights, candidates, evaluate_batch, score_series
 from .errors import LiveError
 from .genes import Gene, decode
 from .problem import Problem
 
 
 class LiveGraph(Node):
-    def __init__(self) -> None:
+    """The evaluator's node; ``cueing`` names the cueing node (washout or mpc_cueing)."""
+
+    def __init__(self, cueing: str = 'washout') -> None:
         super().__init__('live_evaluator')
+        self.cueing = cueing
         self.pub = self.create_publisher(AccelStamped, '/vehicle/accel', QOS)
         self.head: dict[int, np.ndarray] = {}
         self.cmd: dict[int, np.ndarray] = {}
@@ -54,7 +58,7 @@ class LiveGraph(Node):
         self.create_subscription(AccelStamped, '/platform/head_accel', self._on_head, QOS)
         self.create_subscription(PoseStamped, '/platform/pose_cmd', self._on_cmd, QOS)
         self.create_subscription(PoseStamped, '/platform/pose', self._on_pose, QOS)
-        self.params = self.create_client(SetParameters, '/washout/set_parameters')
+        self.params = self.create_client(SetParameters, f'/{cueing}/set_parameters')
         # one executor for the node's life (rclpy.spin_once(node) adds and removes the node
         # on every call, which costs a rebuild of the wait set each time)
         self._executor = make_executor()
@@ -102,16 +106,18 @@ class LiveGraph(Node):
         while time.monotonic() < end:
             self.spin_once(timeout_sec=0.01)
 
-    def set_parameters(self, params: WashoutParams) -> None:
-        req = SetParameters.Request(parameters=[
-            Parameter(name=k, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
-                                                   double_value=float(v)))
-            for k, v in params.as_dict().items()])
-        fut = self.params.call_async(req)
-        self.spin_until(fut.done, 10.0, '/washout/set_parameters')
+    def set_parameters(self, params: WashoutParams | MpcParams) -> None:
+        values = [Parameter(name=k, value=ParameterValue(
+            type=ParameterType.PARAMETER_DOUBLE, double_value=float(v)))
+            for k, v in params.as_dict().items()]
+        values += [Parameter(name=k, value=ParameterValue(
+            type=ParameterType.PARAMETER_STRING, string_value=v))
+            for k, v in getattr(params, 'text_values', dict)().items()]
+        fut = self.params.call_async(SetParameters.Request(parameters=values))
+        self.spin_until(fut.done, 10.0, f'/{self.cueing}/set_parameters')
         bad = [r.reason for r in fut.result().results if not r.successful]
         if bad:
-            raise LiveError('washout refused the parameters: ' + '; '.join(bad))
+            raise LiveError(f'{self.cueing} refused the parameters: ' + '; '.join(bad))
 
     def wait_at_rest(self, timeout: float = 60.0) -> None:
         """Until the washout holds neutral (its commands are exactly zero: it is in its
@@ -159,6 +165,11 @@ class LiveGraph(Node):
                 np.array([self.cmd[int(s)] for s in stamps]))
 
 
+def cueing_node(params: WashoutParams | MpcParams) -> str:
+    """The node that runs these parameters: washout or mpc_cueing."""
+    return 'mpc_cueing' if isinstance(params, MpcParams) else 'washout'
+
+
 @dataclass(frozen=True)
 class LiveRun:
     """One candidate through the graph: J and its parts, the series, and how it ran."""
@@ -176,9 +187,9 @@ class LiveRun:
         return self.samples / self.wall_seconds
 
 
-def evaluate_live(graph: LiveGraph, params: WashoutParams, t: np.ndarray, u: np.ndarray,
-                  hexapod: Hexapod, weights: Weights = Weights(),
-                  reference: WashoutParams | None = None) -> LiveRun:
+def evaluate_live(graph: LiveGraph, params: WashoutParams | MpcParams, t: np.ndarray,
+                  u: np.ndarray, hexapod: Hexapod, weights: Weights = Weights(),
+                  reference: WashoutParams | MpcParams | None = None) -> LiveRun:
     """One candidate through the graph, scored by the offline chain's own formula."""
     graph.set_parameters(params)
     graph.wait_at_rest()
@@ -188,7 +199,7 @@ def evaluate_live(graph: LiveGraph, params: WashoutParams, t: np.ndarray, u: np.
     a_out = np.vstack([head[1:], head[-1:]])          # the sensor's one-sample lag
     dt = float(t[1] - t[0])
     a = tanh_scale(u[:, :3], (params if reference is None else reference).a_max)
-    off = evaluate_batch(WashoutParams.stack([params]), t, u, hexapod, 'ideal', weights,
+    off = evaluate_batch(candidates(params), t, u, hexapod, 'ideal', weights,
                          keep_series=True, reference=reference)
     s = off.series
     scores = score_series(a, a_out, s['tilt'][0], s['platform_accel'][0], dt, weights)
@@ -206,7 +217,7 @@ class LiveScorer:
         import rclpy
         self.problem, self.genes = problem, genes
         rclpy.init()
-        self.graph = LiveGraph()
+        self.graph = LiveGraph(cueing_node(problem.base))
         self.graph.wait_for_graph()
         self.hexapod = Hexapod(problem.geometry)
 
@@ -217,7 +228,7 @@ class LiveScorer:
         per = np.zeros((n, n_s))
         violation = np.zeros(n)
         for i in range(n):
-            cand = params.candidate(i)
+            cand = params[i] if isinstance(params, list) else params.candidate(i)
             for k, sc in enumerate(self.problem.scenarios):
                 run = evaluate_live(self.graph, cand, sc.t, sc.u, self.hexapod,
                                     self.problem.weights, self.problem.base)

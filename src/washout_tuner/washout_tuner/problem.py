@@ -15,6 +15,7 @@ import numpy as np
 
 from hexapod_kinematics.geometry import HexapodGeometry
 from hexapod_kinematics.kinematics import Hexapod
+from motion_cueing.mpc_params import MpcParams
 from motion_cueing.params import WashoutParams
 
 from .chain import Weights, evaluate_batch
@@ -34,7 +35,7 @@ class Problem:
     geometry: HexapodGeometry
     tier: str = 'linear'
     weights: Weights = Weights()
-    base: WashoutParams = WashoutParams()
+    base: WashoutParams | MpcParams = WashoutParams()
 
     def score(self, genes: tuple[Gene, ...], population: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -48,8 +49,7 @@ class Problem:
             geometry = self.geometry if cor is None else self.geometry.with_centre_of_rotation(
                 np.r_[self.geometry.centre_of_rotation[:2], cor[idx[0]]])
             hx = Hexapod(geometry)
-            sub = params if cor is None else params.candidate(int(idx[0]))
-            sub = WashoutParams.stack([sub]) if sub.batch_shape == () else sub
+            sub = params if cor is None else select(params, int(idx[0]))
             for s, sc in enumerate(self.scenarios):
                 r = evaluate_batch(sub, sc.t, sc.u, hx, self.tier, self.weights,
                                    reference=self.base)
@@ -72,6 +72,13 @@ class PopulationScorer(Protocol):
     def close(self) -> None:
         """Release processes, clients or nodes."""
         ...
+
+
+def select(params, i: int):
+    """Candidate i of a washout batch or of a list of MPC sets, as a batch of one."""
+    if isinstance(params, WashoutParams):
+        return WashoutParams.stack([params.candidate(i)])
+    return [params[i]]
 
 
 _WORKER: dict = {}

@@ -12,11 +12,13 @@ from pathlib import Path
 import numpy as np
 
 from hexapod_kinematics.kinematics import Hexapod
-from motion_cueing.params import WashoutParams
+from motion_cueing.mpc_params import MpcParams
+from motion_cueing.params import WashoutParams, write_params_file
 from vestibular_monitor.metrics import fidelity
 from vestibular_monitor.perception import perceive_series
 
-from .chain import Weights, evaluate_batch
+from .chain import Weights, candidates, evaluate_batch
+from .ga import GaSettings
 from .problem import Scenario
 
 AXES = ('x', 'y', 'z')
@@ -55,11 +57,11 @@ class Output:
         self.tmp.rmdir()
 
 
-def scenario_report(params: WashoutParams, sc: Scenario, hx: Hexapod, tier: str,
-                    weights: Weights, reference: WashoutParams | None = None
-                    ) -> tuple[dict, dict]:
-    r = evaluate_batch(WashoutParams.stack([params]), sc.t, sc.u, hx, tier, weights,
-                       keep_series=True, reference=reference)
+def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod, tier: str,
+                    weights: Weights, reference: WashoutParams | MpcParams | None = None,
+                    future: bool = False) -> tuple[dict, dict]:
+    r = evaluate_batch(candidates(params), sc.t, sc.u, hx, tier, weights,
+                       keep_series=True, reference=reference, future=future)
     s = {k: (v[0] if isinstance(v, np.ndarray) and v.ndim >= 2 and k != 'a_in' else v)
          for k, v in r.series.items()}
     dt = float(sc.t[1] - sc.t[0])
@@ -192,3 +194,31 @@ def live_bag_report(run, offline: dict) -> dict:
             'offline': {k: offline[k] for k in ('J', 'J_a', 'J_jerk', 'J_ear', 'axes')},
             'J_relative_difference_to_offline':
                 abs(float(s.j) - offline['J']) / max(offline['J'], 1e-12)}
+
+
+def write_tuned(folder: str, tuned: WashoutParams, report: dict, logs,
+                 settings: GaSettings, config: dict, cor) -> list[Path]:
+    """tuned.yaml (loads into the washout or mpc_cueing node as it is), report.json and
+    .md, the convergence plot and (classical) the step response."""
+    mpc = isinstance(tuned, MpcParams)
+    header = (f'{"MPC" if mpc else "Washout"} parameters tuned by washout_tuner on '
+              f'{", ".join(config["bags"])}\n'
+              f'({config["tier"]} platform, population {settings.population}, '
+              f'{settings.generations} generations, seed {settings.seed}):\n'
+              f'J = {report["tuned_J"]:.5g} against {report["default_J"]:.5g} for the '
+              'starting parameters.')
+    if cor is not None:
+        header += f'\nTuned with the centre of rotation at z = {cor[0]:.3f} m.'
+    from motion_cueing.step_response import plot as plot_step
+    from motion_cueing.step_response import simulate
+    out = Output(folder)
+    with out:
+        write_params_file(str(out.path('tuned.yaml')), tuned, header=header,
+                          node_name='mpc_cueing' if mpc else 'washout')
+        out.write_json('report.json', report)
+        write_report_md(out.path('report.md'), report)
+        plot_convergence(out.path('convergence.png'), logs)
+        if not mpc:
+            plot_step(simulate(tuned), str(out.path('step_response.png')),
+                      'Step of 1 m/s² on x, tuned washout (ideal platform)')
+    return out.written

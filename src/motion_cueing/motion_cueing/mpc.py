@@ -1,0 +1,438 @@
+"""Model predictive cueing: plan translation and tilt together over a horizon, within the
+workspace, so that the driver feels the vehicle's specific force in time and in its
+direction (beside the paper's classical filter, washout.py; Dagdelen et al. 2009; Khusro et
+al. 2020, Vehicles 2(4) 625-647).
+
+Prediction model, per interval of the horizon (inputs piecewise constant):
+- translation x, y, z: position p, velocity v, input the platform's acceleration a;
+- tilt about the head (pitch for x, roll for y): angle θ, input the tilt rate r (|r| at
+  most the 3 °/s perception threshold: hard);
+- yaw: angle ψ, rate ψ̇, input the yaw acceleration.
+The specific force at the driver's head (the centre of rotation) is sf = a + g·θ for x and
+y (small-angle: a cab tilted back by θ feels g·sin θ forward; the chain computes the exact
+one), sf = a for z.  Cost, integrated over the horizon: the error of sf against the
+vehicle's (tanh-scaled as the washout's, eq. 3), the tilt rate against the vehicle's roll
+and pitch rate, the yaw rate against the vehicle's, position and velocity towards neutral,
+the tilt towards level, input effort and the change of acceleration (jerk).  Hard
+constraints: input bounds, tilt angle, velocities, and the workspace: every actuator's
+extension within its stroke (less a margin), linearised through the IK Jacobian at the
+current pose (the limiter downstream still checks the exact pose).
+
+The reference over the horizon matters most.  Live, only the present is known, and the
+prediction is: the input carries on along its present rate of change for about
+``prediction_trend`` s, a(τ) = a + ȧ·τ_t·(1 − e^(−τ/τ_t)), and fades with time constant
+``prediction_decay`` (reference:=trend, the default).  Why: holding the latest input over
+the horizon (reference:=hold) makes the plan lean on slow tilt and cue late (random_linear
+x: corr 0.67, delay 1.4 s, 19 % false cues); letting it only fade (reference:=decay) cues
+lane changes well but tilts too little for a sustained braking (corr 0.51); carrying the
+trend on gives both (lane change corr 0.95, braking 0.91, random_linear 0.93 with 1 %
+false cues, measured with the defaults, ideal platform).  Offline, ``future=True`` gives
+the plan the bag's own future: the bound a predictive vehicle model could reach, reported
+apart.
+
+The QP (condensed: the inputs are the unknowns, 6 per interval) is solved with DAQP, a
+dual active-set solver for small dense QPs, warm-started from the last working set; it was
+chosen by scripts/benchmark mpc against OSQP on the same problems (README).  A solve that
+fails never reaches the platform: the previous plan's next input is used instead and
+counted (``fallbacks``).  The plan is made again every ``control_period``; its first input
+is held in between, exactly so live and offline.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from motion_common.constants import G
+
+from .mpc_params import MpcParams
+from .washout import WashoutOutput, tanh_scale
+
+N_INPUTS = 6          # a_x, a_y, a_z, r_x (θ_x rate), r_y (φ rate), yaw acceleration
+AX, AY, AZ, RX, RY, YAW = range(6)
+OMEGA_LEAK = 2.0      # s: the vehicle's angular velocity, from its α, forgets its drift
+RATE_FILTER = 0.1     # s: low-pass of the input's rate of change (reference:=trend)
+
+
+class Workspace(Protocol):
+    """What the MPC needs of the platform (hexapod_kinematics.Hexapod gives it)."""
+
+    low: np.ndarray       # (6,) m: the smallest allowed extension of each actuator
+    high: np.ndarray      # (6,) m: the largest
+
+    def extensions(self, pose: np.ndarray) -> np.ndarray: ...
+
+    def jacobian(self, pose: np.ndarray) -> np.ndarray: ...
+
+
+class _Integrators:
+    """Condensed responses of integrators over the horizon grid h (N,).
+
+    A double integrator with input a_j on interval j: p_end = Sp a + p0 + v0·T_end,
+    v_end = Sv a + v0, v_mid = Svm a + v0.  A single integrator: θ_end = Sv r + θ0,
+    θ_mid = Svm r + θ0.
+    """
+
+    def __init__(self, h: np.ndarray) -> None:
+        n = h.size
+        self.h = h
+        self.t_end = np.cumsum(h)
+        self.t_mid = self.t_end - 0.5 * h
+        lower = np.tril(np.ones((n, n)), -1)
+        self.sv = lower * h[None, :] + np.diag(h)
+        self.svm = lower * h[None, :] + np.diag(0.5 * h)
+        # p_end,k = Σ_{j<k} a_j h_j (T_k − T_{j+1} + h_j/2) + a_k h_k²/2
+        gap = self.t_end[:, None] - self.t_end[None, :] + 0.5 * h[None, :]
+        self.sp = lower * h[None, :] * gap + np.diag(0.5 * h * h)
+
+
+@dataclass
+class MpcState:
+    """The platform the MPC plans for: p, v (3,) m and m/s; tilt (θ_x, φ) rad; yaw ψ and
+    its rate; the input held now (6,); the vehicle's angular velocity estimate (3,); the
+    rate of change of the scaled input, low-passed (3,)."""
+
+    p: np.ndarray
+    v: np.ndarray
+    tilt: np.ndarray
+    yaw: float
+    yaw_rate: float
+    held: np.ndarray
+    omega: np.ndarray
+    slope: np.ndarray
+
+    @staticmethod
+    def neutral() -> 'MpcState':
+        return MpcState(np.zeros(3), np.zeros(3), np.zeros(2), 0.0, 0.0, np.zeros(6),
+                        np.zeros(3), np.zeros(3))
+
+
+class _Problem:
+    """The QP of one parameter set: cost rows M (m × n), weights, constraints."""
+
+    def __init__(self, p: MpcParams) -> None:
+        self.params = p
+        self.grid = _Integrators(p.intervals)
+        n = self.grid.h.size
+        self.n = n
+        self.nv = N_INPUTS * n
+        self._build_cost(p)
+        self._build_constraints(p)
+
+    def block(self, i: int) -> slice:
+        return slice(i * self.n, (i + 1) * self.n)
+
+    def _rows(self, parts: dict[int, np.ndarray]) -> np.ndarray:
+        m = np.zeros((self.n, self.nv))
+        for i, mat in parts.items():
+            m[:, self.block(i)] = mat
+        return m
+
+    def _build_cost(self, p: MpcParams) -> None:
+        g, n, eye = self.grid, self.n, np.eye(self.n)
+        h = g.h
+        rows, weights = [], []
+
+        def term(parts: dict[int, np.ndarray], w: np.ndarray) -> None:
+            rows.append(self._rows(parts))
+            weights.append(np.broadcast_to(w, (n,)))
+        for c, r in ((0, RX), (1, RY)):                      # sf_x, sf_y with the tilt
+            term({c: eye, r: G * g.svm}, p.w_force[c] * h)
+        term({AZ: eye}, p.w_force[2] * h)
+        term({RX: eye}, p.w_tilt_rate * h)                   # tilt rates vs the vehicle's
+        term({RY: eye}, p.w_tilt_rate * h)
+        term({YAW: g.svm}, p.w_yaw_rate * h)                 # yaw rate at mid-interval
+        for c in range(3):
+            term({c: g.sp}, p.w_position[c] * h)             # towards neutral
+            term({c: g.sv}, p.w_velocity[c] * h)
+            term({c: eye}, p.w_effort * h)
+            diff = eye - np.eye(n, k=-1)                     # a_k − a_{k−1}; a_{−1} held
+            term({c: diff}, p.w_jerk[c] / h)
+        for r in (RX, RY):
+            term({r: g.sv}, p.w_tilt * h)
+        term({YAW: g.sp}, p.w_yaw * h)
+        for r in (RX, RY, YAW):
+            term({r: eye}, 1e-6 * h)                         # strictly convex
+        self.m = np.vstack(rows)
+        self.w = np.concatenate(weights)
+        self.hessian = 2.0 * self.m.T @ (self.w[:, None] * self.m)
+        self.gain = 2.0 * self.m.T * self.w[None, :]         # f = gain @ c
+
+    def offsets(self, s: MpcState, ref: np.ndarray) -> np.ndarray:
+        """c of every cost row (M U + c) for the state and the reference ref (N, 6):
+        sf_x, sf_y, sf_z, ω_θx, ω_φ, ω_ψ over the horizon."""
+        g = self.grid
+        parts = [G * s.tilt[0] - ref[:, 0], G * s.tilt[1] - ref[:, 1], -ref[:, 2],
+                 -ref[:, 3], -ref[:, 4], s.yaw_rate - ref[:, 5]]
+        zero = np.zeros(self.n)
+        for c in range(3):
+            first = zero.copy()
+            first[0] = -s.held[c]
+            parts += [s.p[c] + s.v[c] * g.t_end, np.full(self.n, s.v[c]), zero, first]
+        parts += [np.full(self.n, s.tilt[0]), np.full(self.n, s.tilt[1]),
+                  s.yaw + s.yaw_rate * g.t_end, zero, zero, zero]
+        return np.concatenate(parts)
+
+    def _build_constraints(self, p: MpcParams) -> None:
+        g, n = self.grid, self.n
+        self.upper_bounds = np.concatenate([
+            np.full(3 * n, p.accel_limit), np.full(2 * n, p.tilt_rate_limit),
+            np.full(n, p.yaw_accel_limit)])
+        tilt = [self._rows({r: g.sv}) for r in (RX, RY)]
+        vel = [self._rows({c: g.sv}) for c in range(3)]
+        self.fixed_rows = np.vstack(tilt + vel)              # θ_end (2N), v_end (3N)
+        # pose at each interval end: (x, y, z, roll = φ, pitch = −θ_x, yaw)
+        q = np.zeros((n, 6, self.nv))
+        for c in range(3):
+            q[:, c, self.block(c)] = g.sp
+        q[:, 3, self.block(RY)] = g.sv
+        q[:, 4, self.block(RX)] = -g.sv
+        q[:, 5, self.block(YAW)] = g.sp
+        self.pose_rows = q
+
+    def constraints(self, s: MpcState, ws: Workspace, pose: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(A, upper, lower) of the general rows, the simple bounds first in upper/lower."""
+        p, g, n = self.params, self.grid, self.n
+        jac = ws.jacobian(pose)                                # (6, 6) ∂h/∂q at the pose
+        h0 = ws.extensions(pose)
+        free = np.empty((n, 6))
+        free[:, :3] = s.p + np.outer(g.t_end, s.v)
+        free[:, 3] = s.tilt[1]
+        free[:, 4] = -s.tilt[0]
+        free[:, 5] = s.yaw + s.yaw_rate * g.t_end
+        ext = h0 + (free - pose) @ jac.T                       # (N, 6) with U = 0
+        a_ws = np.matmul(jac, self.pose_rows).reshape(6 * n, self.nv)
+        margin = p.stroke_margin
+        lo_ws = (ws.low + margin - ext).ravel()
+        hi_ws = (ws.high - margin - ext).ravel()
+        th = np.repeat(s.tilt, n)
+        vv = np.repeat(s.v, n)
+        upper = np.concatenate([self.upper_bounds, p.tilt_max_angle - th,
+                                p.velocity_limit - vv, hi_ws])
+        lower = np.concatenate([-self.upper_bounds, -p.tilt_max_angle - th,
+                                -p.velocity_limit - vv, lo_ws])
+        return np.vstack([self.fixed_rows, a_ws]), upper, lower
+
+
+class DaqpSolver:
+    """DAQP on the condensed QP, one workspace kept across solves (warm start)."""
+
+    name = 'daqp'
+
+    def __init__(self, problem: _Problem) -> None:
+        import daqp
+        self._daqp = daqp
+        self._model: object | None = None
+        self._problem = problem
+
+    def solve(self, f: np.ndarray, a: np.ndarray, upper: np.ndarray, lower: np.ndarray
+              ) -> np.ndarray | None:
+        if self._model is None:
+            self._model = self._daqp.Model()
+            self._model.setup(self._problem.hessian, f, a, upper, lower)
+        else:
+            self._model.update(f=f, A=a, bupper=upper, blower=lower)
+        x, _, flag, _ = self._model.solve()
+        return np.asarray(x) if flag > 0 else None
+
+
+class OsqpSolver:
+    """OSQP on the same QP in sparse form (the benchmark's comparison), warm-started."""
+
+    name = 'osqp'
+
+    def __init__(self, problem: _Problem) -> None:
+        import osqp
+        from scipy import sparse
+        self._osqp, self._sparse = osqp, sparse
+        self._problem = problem
+        self._solver = None
+        nv = problem.nv
+        self._eye = sparse.identity(nv, format='csc')
+        self._nb = nv
+
+    def solve(self, f, a, upper, lower):
+        sp = self._sparse
+        full = sp.vstack([self._eye, sp.csc_matrix(a)], format='csc')
+        if self._solver is None:
+            self._solver = self._osqp.OSQP()
+            self._solver.setup(P=sp.csc_matrix(np.triu(self._problem.hessian)), q=f,
+                               A=full, l=lower, u=upper, verbose=False, warm_starting=True,
+                               eps_abs=1e-6, eps_rel=1e-6, polishing=True)
+        else:
+            self._solver.update(q=f, l=lower, u=upper, Ax=full.data)
+        r = self._solver.solve()
+        return r.x if r.info.status_val in (1, 2) else None
+
+
+SOLVERS = {'daqp': DaqpSolver, 'osqp': OsqpSolver}
+
+
+class MpcCueing:
+    """Per-sample model predictive cueing with the washout's interface:
+    ``step(dt, u_in)`` → WashoutOutput; ``reset``, ``resume_from``, ``set_params``."""
+
+    def __init__(self, params: MpcParams | None = None, workspace: Workspace | None = None,
+                 solver: str = 'daqp', budget: float = 0.0) -> None:
+        if workspace is None:
+            raise ValueError('the MPC needs the platform\'s workspace')
+        self.workspace = workspace
+        self._solver_name = solver
+        self.budget = budget               # s per solve (0: none); over it → fallback
+        self.fallbacks = 0
+        self.solves = 0
+        self.solve_seconds: list[float] = []
+        self.set_params(params or MpcParams.defaults())
+        self.reset()
+
+    @property
+    def params(self) -> MpcParams:
+        return self._problem.params
+
+    @property
+    def desired(self) -> np.ndarray:
+        return self._u.copy()
+
+    def set_params(self, params: MpcParams) -> None:
+        """New parameters; the platform state is kept, so the pose stays continuous."""
+        self._problem = _Problem(params)
+        self._solver = SOLVERS[self._solver_name](self._problem)
+        self._plan: np.ndarray | None = None
+
+    def reset(self) -> None:
+        self.state = MpcState.neutral()
+        self._u = np.zeros(6)
+        self._since_plan = np.inf
+        self._started = False
+        self._plan = None
+        self._future: tuple[np.ndarray, np.ndarray] | None = None
+        self._t = 0.0
+
+    def resume_from(self, pose: np.ndarray, velocity: np.ndarray, u_in: np.ndarray
+                    ) -> WashoutOutput:
+        """Go on from where the platform is (pose, velocity (6,)), input u_in now."""
+        self.reset()
+        s = self.state
+        s.p, s.v = np.array(pose[:3], float), np.array(velocity[:3], float)
+        s.tilt = np.array([-pose[4], pose[3]], float)
+        s.yaw, s.yaw_rate = float(pose[5]), float(velocity[5])
+        s.held[RX], s.held[RY] = -velocity[4], velocity[3]
+        return self.step(0.0, u_in)
+
+    def use_future(self, t: np.ndarray, scaled: np.ndarray) -> None:
+        """Offline: the reference over the horizon is the series' own future (t (T,) s
+        from this filter's start, scaled (T, 6) input)."""
+        self._future = (np.asarray(t, float), np.asarray(scaled, float))
+
+    def step(self, dt: float, u_in: np.ndarray) -> WashoutOutput:
+        """Advance by dt (s) with the held input to the new input u_in (6,)."""
+        p = self.params
+        u = np.asarray(u_in, dtype=float)
+        scaled = np.concatenate([tanh_scale(u[:3], p.a_max), u[3:]])
+        s = self.state
+        if self._started and dt > 0.0:
+            self._advance(dt, scaled)
+        self._started = True
+        self._u = scaled
+        if self._since_plan >= p.control_period - 1e-9:
+            self._replan()
+        return self._output()
+
+    def _advance(self, dt: float, scaled: np.ndarray) -> None:
+        s, a = self.state, self.state.held
+        s.p = s.p + s.v * dt + 0.5 * a[:3] * dt * dt
+        s.v = s.v + a[:3] * dt
+        s.tilt = s.tilt + a[3:5] * dt
+        s.yaw += s.yaw_rate * dt + 0.5 * a[5] * dt * dt
+        s.yaw_rate += a[5] * dt
+        s.omega = s.omega + (scaled[3:] - s.omega / OMEGA_LEAK) * dt
+        # the input's rate of change, low-passed over RATE_FILTER (a noisy input's slope)
+        rate = (scaled[:3] - self._u[:3]) / dt
+        s.slope = rate + (s.slope - rate) * np.exp(-dt / RATE_FILTER)
+        self._since_plan += dt
+        self._t += dt
+
+    def _reference(self) -> np.ndarray:
+        """(N, 6): sf x, y, z and ω for θ_x, φ, ψ at the intervals' midpoints."""
+        g = self._problem.grid
+        w = self.state.omega      # θ_x = −pitch, φ = roll
+        now = np.array([self._u[0], self._u[1], self._u[2], -w[1], w[0], w[2]])
+        if self._future is not None:
+            t, scaled = self._future
+            times = self._t + g.t_mid
+            ref = np.stack([np.interp(times, t, scaled[:, i]) for i in range(3)], axis=1)
+            return np.concatenate([ref, np.broadcast_to(now[3:], (g.h.size, 3))], axis=1)
+        if self.params.reference == 'hold':
+            return np.broadcast_to(now, (g.h.size, 6))
+        fade = np.exp(-g.t_mid / self.params.decay)[:, None]
+        ref = fade * now[None, :]
+        tt = self.params.trend
+        if self.params.reference == 'trend' and tt > 0.0:
+            carried = tt * (1.0 - np.exp(-g.t_mid / tt))
+            ref[:, :3] += fade * carried[:, None] * self.state.slope[None, :]
+            a_max = self.params.a_max
+            ref[:, :3] = np.clip(ref[:, :3], -a_max, a_max)
+        return ref
+
+    def _replan(self) -> None:
+        prob, s = self._problem, self.state
+        pose = self._pose()
+        f = prob.gain @ prob.offsets(s, self._reference())
+        a, upper, lower = prob.constraints(s, self.workspace, pose)
+        t0 = time.perf_counter()
+        x = self._solver.solve(f, a, upper, lower)
+        took = time.perf_counter() - t0
+        self.solves += 1
+        self.solve_seconds.append(took)
+        if x is None or not np.all(np.isfinite(x)) or (self.budget and took > self.budget):
+            self.fallbacks += 1
+            x = self._shifted_plan()
+        self._plan = x
+        n = prob.n
+        s.held = x[::n][:N_INPUTS].copy() if x is not None else np.zeros(6)
+        self._since_plan = 0.0
+
+    def _shifted_plan(self) -> np.ndarray | None:
+        """The previous plan one interval on (its next inputs), or None: hold zero input."""
+        if self._plan is None:
+            return None
+        n = self._problem.n
+        blocks = self._plan.reshape(N_INPUTS, n)
+        return np.concatenate([blocks[:, 1:], blocks[:, -1:]], axis=1).ravel()
+
+    def _pose(self) -> np.ndarray:
+        s = self.state
+        return np.array([s.p[0], s.p[1], s.p[2], s.tilt[1], -s.tilt[0], s.yaw])
+
+    def _output(self) -> WashoutOutput:
+        s = self.state
+        a = s.held
+        tilt = np.array([s.tilt[1], -s.tilt[0], 0.0])
+        return WashoutOutput(desired=self._u.copy(), position=s.p.copy(), velocity=s.v.copy(),
+                             accel=a[:3].copy(), rpy=self._pose()[3:],
+                             rpy_rate=np.array([a[RY], -a[RX], s.yaw_rate]), tilt=tilt)
+
+
+def run_mpc(params: MpcParams, t: np.ndarray, u_in: np.ndarray, workspace: Workspace,
+            future: bool = False) -> WashoutOutput:
+    """One parameter set over a series (T,), sample by sample as the node runs it; with
+    ``future`` the plan sees the series' future (the offline bound).  Arrays (T, ...)."""
+    mpc = MpcCueing(params, workspace)
+    if future:
+        mpc.use_future(t - t[0], np.concatenate([tanh_scale(u_in[:, :3], params.a_max),
+                                                 u_in[:, 3:]], axis=1))
+    outs = [mpc.step(0.0 if k == 0 else float(t[k] - t[k - 1]), u_in[k])
+            for k in range(t.size)]
+    return WashoutOutput(*(np.array([getattr(o, f) for o in outs])
+                           for f in WashoutOutput._fields))
+
+
+def run_mpc_batch(sets: list[MpcParams], t: np.ndarray, u_in: np.ndarray,
+                  workspace: Workspace, future: bool = False) -> WashoutOutput:
+    """Several parameter sets over one series: arrays (N, T, ...), as washout.run_batch."""
+    runs = [run_mpc(p, t, u_in, workspace, future) for p in sets]
+    return WashoutOutput(*(np.stack([getattr(r, f) for r in runs])
+                           for f in WashoutOutput._fields))

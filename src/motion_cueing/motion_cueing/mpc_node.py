@@ -1,0 +1,99 @@
+"""ROS 2 node ``mpc_cueing``: model predictive cueing in place of ``washout`` in the graph.
+
+The washout's topics, services, QoS, supervisor and safety (washout_node.CueingNode:
+input checks, time base, loss of input → return to neutral below the thresholds, input
+back → resume at once, no NaN, and the limiter downstream keeps every command within the
+stroke), with the MPC of mpc.py.  Parameters: the MPC's table (mpc_params.py: weights,
+horizon, prediction, limits; may be set at run time without a jump), the node settings it
+shares with the washout, ``reference`` (trend | decay | hold), ``geometry_file`` (the
+hexapod whose workspace the plan keeps to), ``solver`` (daqp | osqp), ``step_budget``.
+/diagnostics: solves, fallbacks (a failed or over-budget solve: the previous plan's next
+input is used instead) and the solve time.
+"""
+from __future__ import annotations
+
+import motion_common.ros.blas  # noqa: F401  (one BLAS thread; before numpy)
+
+from collections.abc import Callable
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped
+
+from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
+from hexapod_kinematics.kinematics import Hexapod
+from motion_common.ros.params import declare_float, described
+from motion_common.ros.qos import DIAGNOSTICS_DEPTH
+from motion_common.ros.runner import run_nodes
+
+from . import mpc_params
+from .mpc import SOLVERS, MpcCueing
+from .supervisor import SupervisorSettings
+from .washout_node import CueingNode
+
+
+class MpcNode(CueingNode):
+    specs = mpc_params.SPECS
+
+    def __init__(self, on_pose_cmd: Callable[[PoseStamped], None] | None = None) -> None:
+        super().__init__('mpc_cueing', on_pose_cmd)
+        self._names.add('reference')
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
+                                              DIAGNOSTICS_DEPTH)
+        self.create_timer(1.0, self._diagnose)
+
+    def declare_extra(self) -> None:
+        self.declare_parameter('reference', mpc_params.TEXT['reference'], described(
+            'prediction of the input over the horizon: ' + ', '.join(mpc_params.REFERENCES)))
+        self.declare_parameter('geometry_file', '', described(
+            'hexapod geometry YAML whose workspace the plan keeps to; empty = the default',
+            read_only=True))
+        self.declare_parameter('solver', 'daqp', described(
+            'QP solver: ' + ', '.join(SOLVERS), read_only=True))
+        default, low, high, unit, desc = mpc_params.NODE_NUMBERS['step_budget']
+        self._budget = declare_float(self, 'step_budget', default, desc, low, high, unit,
+                                     read_only=True)
+
+    def _values(self) -> dict[str, object]:
+        return {**super()._values(), 'reference': self.get_parameter('reference').value}
+
+    def validate(self, values: dict):
+        return mpc_params.validate(values)
+
+    def make_cueing(self, params, settings: SupervisorSettings) -> MpcCueing:
+        solver = self.get_parameter('solver').value
+        if solver not in SOLVERS:
+            raise ValueError(f'parameter solver must be one of {", ".join(SOLVERS)}, got '
+                             f'{solver!r}')
+        path = self.get_parameter('geometry_file').value
+        hexapod = Hexapod(HexapodGeometry.from_yaml(path) if path else truck_cab_hexapod())
+        hexapod.warm_up()
+        cueing = MpcCueing(params, hexapod, solver=solver, budget=self._budget)
+        cueing.step(0.0, np.zeros(6))      # the first solve sets the solver up
+        cueing.reset()
+        cueing.solves = cueing.fallbacks = 0
+        cueing.solve_seconds.clear()
+        return cueing
+
+    def _diagnose(self) -> None:
+        if not self.context.ok():
+            return
+        m = self.sup.filter
+        took = np.array(m.solve_seconds[-1000:]) * 1e3
+        del m.solve_seconds[:-1000]
+        st = DiagnosticStatus(name='mpc_cueing: solver', hardware_id='cueing')
+        st.level = DiagnosticStatus.WARN if m.fallbacks else DiagnosticStatus.OK
+        st.message = (f'{m.fallbacks} fallbacks in {m.solves} solves' if m.fallbacks
+                      else f'{m.solves} solves, none failed')
+        st.values = [KeyValue(key='solves', value=str(m.solves)),
+                     KeyValue(key='fallbacks', value=str(m.fallbacks))]
+        if took.size:
+            st.values += [KeyValue(key='solve_ms_p50', value=f'{np.percentile(took, 50):.3f}'),
+                          KeyValue(key='solve_ms_max', value=f'{took.max():.3f}')]
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
+
+
+def main(args: list[str] | None = None) -> None:
+    run_nodes(MpcNode, 'mpc_cueing', args=args, description=__doc__.split('\n\n')[0])

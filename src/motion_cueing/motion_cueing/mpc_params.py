@@ -1,0 +1,211 @@
+"""Parameters of the model predictive cueing (mpc.py): one table for the node, YAML files
+and the tuner, in the manner of params.py.
+
+Axes: x, y, z (REP 103, cab frame).  Weights multiply squared errors integrated over the
+horizon (so their units are those of 1/(error² · s)); the ``weight.*`` ranges are wide and
+log-mapped by the tuner, since a factor matters, not a difference.  Defaults: chosen by
+hand on the shipped bags (README), meant to be tuned.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import numpy as np
+
+from motion_common.constants import ANGULAR_VELOCITY_THRESHOLD
+
+from .params import SETTING_BY_NAME, TEXT_SETTINGS, ParamSpec, as_float, check_settings
+from .params import SPEC_BY_NAME as WASHOUT_SPECS
+from .params import is_ros_own, load_params_and_settings, unknown_message
+
+AXES = ('x', 'y', 'z')
+REFERENCES = ('trend', 'decay', 'hold')   # live predictions of the input over the horizon
+
+
+def _mpc_specs() -> list[ParamSpec]:
+    s: list[ParamSpec] = []
+    for i, ax in enumerate(AXES):   # the same scaling as the washout's (eq. 3), so J compares
+        w = WASHOUT_SPECS[f'translation.{ax}.a_max']
+        s.append(ParamSpec(w.name, 'a_max', i, w.default, w.low, w.high, w.unit,
+                           w.description))
+    for name, attr, default, low, high, unit, desc in (
+            ('weight.specific_force', 'w_force', (1.0, 1.0, 0.3), 1e-4, 1e4, '1/(m^2 s^3)',
+             'weight of the specific-force error against the vehicle\'s'),
+            ('weight.position', 'w_position', (0.6, 0.6, 2.0), 1e-4, 1e4, '1/(m^2 s)',
+             'weight pulling the platform\'s translation towards neutral'),
+            ('weight.velocity', 'w_velocity', (0.4, 0.4, 1.0), 1e-4, 1e4, 's/m^2',
+             'weight pulling the platform\'s translational velocity towards zero'),
+            ('weight.jerk', 'w_jerk', (0.02, 0.02, 0.02), 1e-6, 1e2, 's^3/m^2',
+             'weight of the change of the platform\'s acceleration (smoothness)')):
+        for i, ax in enumerate(AXES):
+            s.append(ParamSpec(f'{name}.{ax}', attr, i, default[i], low, high, unit,
+                               f'{desc} ({ax})'))
+    for name, attr, default, low, high, unit, desc in (
+            ('weight.tilt_rate', 'w_tilt_rate', 30.0, 1e-3, 1e5, 's/rad^2',
+             'weight of the tilt rate against the vehicle\'s roll and pitch rate (a false '
+             'rotation cue above the 3 deg/s threshold)'),
+            ('weight.tilt', 'w_tilt', 0.1, 1e-5, 1e3, '1/(rad^2 s)',
+             'weight pulling the tilt towards level'),
+            ('weight.yaw_rate', 'w_yaw_rate', 3.0, 1e-4, 1e4, 's/rad^2',
+             'weight of the yaw rate error against the vehicle\'s'),
+            ('weight.yaw', 'w_yaw', 1.0, 1e-4, 1e4, '1/(rad^2 s)',
+             'weight pulling the yaw towards neutral'),
+            ('weight.effort', 'w_effort', 1e-3, 1e-7, 1e2, 's^3/m^2',
+             'weight of the translational acceleration itself (input effort)'),
+            ('horizon', 'horizon', 2.0, 0.3, 6.0, 's',
+             'length of the prediction horizon'),
+            ('steps', 'steps', 12.0, 4.0, 30.0, '1',
+             'intervals of the horizon (the first lasts control_period, the rest grow '
+             'geometrically to fill the horizon)'),
+            ('control_period', 'control_period', 0.05, 0.005, 0.2, 's',
+             'how often the plan is made again; the first input is held in between'),
+            ('prediction_decay', 'decay', 0.8, 0.02, 5.0, 's',
+             'time constant with which the predicted input fades over the horizon'),
+            ('prediction_trend', 'trend', 0.5, 0.0, 5.0, 's',
+             'how far the input\'s present rate of change is carried on '
+             '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),
+            ('tilt.rate_limit', 'tilt_rate_limit', ANGULAR_VELOCITY_THRESHOLD, 1e-3,
+             math.radians(30.0), 'rad/s', 'largest tilt rate (hard; 3 deg/s is the '
+             'angular velocity perception threshold, Table 1)'),
+            ('tilt.max_angle', 'tilt_max_angle', math.radians(20.0), math.radians(1.0),
+             math.radians(30.0), 'rad', 'largest tilt angle (hard)'),
+            ('limit.accel', 'accel_limit', 6.0, 0.1, 20.0, 'm/s^2',
+             'largest translational acceleration of the platform (hard)'),
+            ('limit.velocity', 'velocity_limit', 0.8, 0.01, 5.0, 'm/s',
+             'largest translational velocity of the platform (hard)'),
+            ('limit.yaw_accel', 'yaw_accel_limit', 2.0, 0.01, 50.0, 'rad/s^2',
+             'largest yaw acceleration (hard)'),
+            ('limit.stroke_margin', 'stroke_margin', 0.02, 0.0, 0.2, 'm',
+             'extra margin on every actuator\'s stroke for the linearised workspace')):
+        s.append(ParamSpec(name, attr, None, default, low, high, unit, desc,
+                           tunable=name.startswith('weight.') or name in (
+                               'horizon', 'prediction_decay', 'prediction_trend')))
+    return s
+
+
+SPECS: tuple[ParamSpec, ...] = tuple(_mpc_specs())
+SPEC_BY_NAME: dict[str, ParamSpec] = {p.name: p for p in SPECS}
+VECTOR_FIELDS = ('a_max', 'w_force', 'w_position', 'w_velocity', 'w_jerk')
+TEXT = {'reference': 'trend'}
+
+
+@dataclass(frozen=True)
+class MpcParams:
+    """One MPC parameter set: vectors (3,) over x, y, z, scalars as floats."""
+
+    a_max: np.ndarray
+    w_force: np.ndarray
+    w_position: np.ndarray
+    w_velocity: np.ndarray
+    w_jerk: np.ndarray
+    w_tilt_rate: float
+    w_tilt: float
+    w_yaw_rate: float
+    w_yaw: float
+    w_effort: float
+    horizon: float
+    steps: float
+    control_period: float
+    decay: float
+    trend: float
+    tilt_rate_limit: float
+    tilt_max_angle: float
+    accel_limit: float
+    velocity_limit: float
+    yaw_accel_limit: float
+    stroke_margin: float
+    reference: str = 'trend'
+
+    @staticmethod
+    def defaults() -> 'MpcParams':
+        return MpcParams(**_values_to_fields({}))
+
+    def get(self, name: str) -> float:
+        p = SPEC_BY_NAME[name]
+        v = getattr(self, p.attr)
+        return float(v if p.index is None else v[p.index])
+
+    def as_dict(self) -> dict[str, float]:
+        return {p.name: self.get(p.name) for p in SPECS}
+
+    def text_values(self) -> dict[str, str]:
+        return {'reference': self.reference}
+
+    def with_values(self, values: Mapping[str, Any]) -> 'MpcParams':
+        """A copy with some parameters (by ROS name, or ``reference``) changed; validated."""
+        merged = {**self.as_dict(), 'reference': self.reference, **values}
+        return MpcParams(**_values_to_fields(merged))
+
+    @property
+    def intervals(self) -> np.ndarray:
+        """The horizon's interval lengths (s): control_period, then geometric growth."""
+        return horizon_grid(self.horizon, int(round(self.steps)), self.control_period)
+
+
+def _values_to_fields(values: Mapping[str, Any]) -> dict[str, Any]:
+    """Validated fields from {ROS name: value}; defaults where not given."""
+    unknown = [k for k in values if k not in SPEC_BY_NAME and k not in TEXT]
+    if unknown:
+        raise ValueError('unknown MPC parameter(s): ' + ', '.join(sorted(unknown)))
+    out: dict[str, Any] = {f: np.zeros(3) for f in VECTOR_FIELDS}
+    for p in SPECS:
+        v = as_float(p.name, values.get(p.name, p.default))
+        if not (math.isfinite(v) and p.low <= v <= p.high):
+            raise ValueError(f'{p.name} = {v:g} {p.unit} is outside [{p.low:g}, '
+                             f'{p.high:g}] {p.unit}')
+        if p.index is None:
+            out[p.attr] = v
+        else:
+            out[p.attr][p.index] = v
+    ref = values.get('reference', TEXT['reference'])
+    if ref not in REFERENCES + ('future',):
+        raise ValueError(f'reference must be one of {", ".join(REFERENCES)}, got {ref!r}')
+    out['reference'] = ref
+    if out['control_period'] * 2 > out['horizon']:
+        raise ValueError('horizon must be at least twice the control_period')
+    return out
+
+
+def horizon_grid(horizon: float, steps: int, first: float) -> np.ndarray:
+    """``steps`` interval lengths summing to ``horizon``, the first ``first`` s and each
+    next one ρ times the last (ρ ≥ 1 found by bisection; ρ = 1 when the grid is uniform)."""
+    steps = max(2, int(steps))
+    if first * steps >= horizon:
+        return np.full(steps, horizon / steps)
+    lo, hi = 1.0, 10.0
+    for _ in range(80):
+        rho = 0.5 * (lo + hi)
+        total = first * (rho ** steps - 1.0) / (rho - 1.0)
+        lo, hi = (rho, hi) if total < horizon else (lo, rho)
+    h = first * rho ** np.arange(steps)
+    h[1:] *= (horizon - first) / h[1:].sum()      # the first interval is exactly ``first``
+    return h
+
+
+# Parameters of the mpc_cueing node that are neither the MPC's nor the shared settings
+NODE_TEXT = {'geometry_file': '', 'solver': 'daqp'}
+NODE_NUMBERS = {'step_budget': (0.02, 0.0, 1.0, 's', 'longest a solve may take; a slower '
+                                'one is not used (the previous plan goes on) and counted')}
+KNOWN = (tuple(SPEC_BY_NAME) + tuple(TEXT) + tuple(SETTING_BY_NAME) + tuple(TEXT_SETTINGS)
+         + tuple(NODE_TEXT) + tuple(NODE_NUMBERS))
+
+
+def validate(values: Mapping[str, Any]) -> tuple[MpcParams, dict[str, float]]:
+    """The one validation of MPC parameters, for the mpc_cueing node and the tools: the
+    MPC's own, the node settings it shares with the washout (checked as the washout's),
+    ROS's own keys ignored, an unknown key refused naming the closest known one."""
+    unknown = [k for k in values if k not in KNOWN and not is_ros_own(k)]
+    if unknown:
+        raise ValueError(unknown_message(unknown, KNOWN, 'MPC'))
+    settings = {s.name: as_float(s.name, values.get(s.name, s.default))
+                for s in SETTING_BY_NAME.values()}
+    check_settings(settings)
+    mine = {k: v for k, v in values.items() if k in SPEC_BY_NAME or k in TEXT}
+    return MpcParams.defaults().with_values(mine), settings
+
+
+def load_mpc_params_file(path: str, node_name: str = 'mpc_cueing') -> MpcParams:
+    """MPC parameters from a ROS 2 parameter file (``tune --algorithm mpc`` writes one)."""
+    return load_params_and_settings(path, node_name, validate)[0]
