@@ -358,20 +358,21 @@ class MpcCueing:
     def _reference(self) -> np.ndarray:
         """(N, 6): sf x, y, z and ω for θ_x, φ, ψ at the intervals' midpoints."""
         g = self._problem.grid
+        t_mid = g.t_mid + self.params.lead
         w = self.state.omega      # θ_x = −pitch, φ = roll
         now = np.array([self._u[0], self._u[1], self._u[2], -w[1], w[0], w[2]])
         if self._future is not None:
             t, scaled = self._future
-            times = self._t + g.t_mid
+            times = self._t + t_mid
             ref = np.stack([np.interp(times, t, scaled[:, i]) for i in range(3)], axis=1)
             return np.concatenate([ref, np.broadcast_to(now[3:], (g.h.size, 3))], axis=1)
         if self.params.reference == 'hold':
             return np.broadcast_to(now, (g.h.size, 6))
-        fade = np.exp(-g.t_mid / self.params.decay)[:, None]
+        fade = np.exp(-t_mid / self.params.decay)[:, None]
         ref = fade * now[None, :]
         tt = self.params.trend
         if self.params.reference == 'trend' and tt > 0.0:
-            carried = tt * (1.0 - np.exp(-g.t_mid / tt))
+            carried = tt * (1.0 - np.exp(-t_mid / tt))
             ref[:, :3] += fade * carried[:, None] * self.state.slope[None, :]
             a_max = self.params.a_max
             ref[:, :3] = np.clip(ref[:, :3], -a_max, a_max)

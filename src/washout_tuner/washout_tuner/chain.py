@@ -45,11 +45,22 @@ from platform_sim.tiers import LinearActuator, Platform, linear_batch
 TIERS = ('ideal', 'linear', 'hydraulic')
 
 
+RETURN_CUES = ('platform', 'felt')
+
+
 @dataclass(frozen=True)
 class Weights:
+    """The fitness's weights, and what J_ear's return term looks at: ``platform`` (the
+    paper's: the platform's translational acceleration where it opposes the desired one)
+    or ``felt`` (the reproduced specific force a_out where it opposes the desired one: what
+    the driver feels; for tilt-coordinated cueing such as the MPC's, where translation
+    may oppose the desired acceleration while tilt and translation together give the right
+    cue, this is the false cue the paper's term stands for)."""
+
     q1: float = 1.0
     q2: float = 0.01
     q3: float = 1.0
+    return_cue: str = 'platform'
 
 
 @dataclass
@@ -96,7 +107,8 @@ def score_series(a: np.ndarray, a_out: np.ndarray, tilt: np.ndarray,
     j_jerk = integrate(np.sum(np.maximum(derr, 0.0) ** 2, axis=-1), dt)
     tilt_rate = np.gradient(tilt[..., :2], dt, axis=-2)
     over_rate = np.maximum(np.abs(tilt_rate) - TILT_RATE_THRESHOLD, 0.0) / TILT_RATE_THRESHOLD
-    ret = np.where(platform_accel * a < 0.0, np.abs(platform_accel), 0.0)
+    felt = a_out if weights.return_cue == 'felt' else platform_accel
+    ret = np.where(felt * a < 0.0, np.abs(felt), 0.0)
     over_acc = np.maximum(ret - ACCEL_THRESHOLD, 0.0) / ACCEL_THRESHOLD
     j_ear = integrate(np.sum(over_rate ** 2, axis=-1) + np.sum(over_acc ** 2, axis=-1), dt)
     j = weights.q1 * j_a + weights.q2 * j_jerk + weights.q3 * j_ear

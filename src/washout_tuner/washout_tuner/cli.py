@@ -22,7 +22,7 @@ from motion_cueing.params import WashoutParams, load_params_file
 
 from . import reporting
 from .bags import read_scenario, uniform, write_accel_bag
-from .chain import TIERS, Weights
+from .chain import RETURN_CUES, TIERS, Weights
 from .errors import ToolError, UsageError
 from .ga import GaSettings, run
 from .genes import decode, encode, mpc_genes, washout_genes
@@ -46,6 +46,9 @@ def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument('--q1', type=float, default=Weights.q1)
     ap.add_argument('--q2', type=float, default=Weights.q2)
     ap.add_argument('--q3', type=float, default=Weights.q3)
+    ap.add_argument('--return-cue', choices=RETURN_CUES, default='platform',
+                    help="J_ear's return term on the platform's acceleration (the paper's) "
+                         'or on the felt specific force')
     ap.add_argument('--params-file', help='parameter file of the algorithm (default: its '
                     'defaults)')
     ap.add_argument('--algorithm', choices=('classical', 'mpc'), default='classical',
@@ -63,7 +66,7 @@ def _scenarios(bags: list[str], topic: str | None) -> list[Scenario]:
 
 def _load(args) -> tuple[list[Scenario], HexapodGeometry, Weights]:
     geometry = HexapodGeometry.from_yaml(args.geometry) if args.geometry else truck_cab_hexapod()
-    w = Weights(args.q1, args.q2, args.q3)
+    w = Weights(args.q1, args.q2, args.q3, args.return_cue)
     if min(w.q1, w.q2, w.q3) < 0 or not all(map(math.isfinite, (w.q1, w.q2, w.q3))):
         raise UsageError('weights q1, q2, q3 must be finite and non-negative')
     return _scenarios(args.bag, args.topic), geometry, w

@@ -14,6 +14,7 @@ import numpy as np
 from hexapod_kinematics.kinematics import Hexapod
 from motion_cueing.mpc_params import MpcParams
 from motion_cueing.params import WashoutParams, write_params_file
+from motion_common.constants import TRANSLATIONAL_ACCELERATION_THRESHOLD
 from vestibular_monitor.metrics import fidelity
 from vestibular_monitor.perception import perceive_series
 
@@ -57,6 +58,18 @@ class Output:
         self.tmp.rmdir()
 
 
+def driver_view(vehicle: np.ndarray, cue: np.ndarray, dt: float) -> dict[str, float]:
+    """What the driver feels of one axis against the vehicle's own acceleration (unscaled):
+    RMS error, correlation, delay (s, positive = the cue late), the share of the time the
+    cue is felt opposite to the vehicle (|cue| above the 0.1 m/s² threshold of Table 1,
+    with the other sign), and the vehicle's peak (an axis counts where it exceeds 0.5)."""
+    f = fidelity(vehicle, cue, dt, max_delay=MAX_DELAY)
+    opposite = (np.abs(cue) > TRANSLATIONAL_ACCELERATION_THRESHOLD) & (cue * vehicle < 0.0)
+    return {'vehicle_rms_error': f.rms_error, 'vehicle_correlation': f.correlation,
+            'vehicle_delay': f.delay, 'false_cues': float(np.mean(opposite)),
+            'vehicle_peak': float(np.abs(vehicle).max())}
+
+
 def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod, tier: str,
                     weights: Weights, reference: WashoutParams | MpcParams | None = None,
                     future: bool = False) -> tuple[dict, dict]:
@@ -73,7 +86,8 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
         per = fidelity(pa_v[:, i], pa_p[:, i], dt, max_delay=MAX_DELAY)
         axes[ax] = {'rms_error': raw.rms_error, 'correlation': raw.correlation,
                     'delay': raw.delay, 'perceived_rms_error': per.rms_error,
-                    'perceived_correlation': per.correlation, 'perceived_delay': per.delay}
+                    'perceived_correlation': per.correlation, 'perceived_delay': per.delay,
+                    **driver_view(s['a_in'][:, i], s['a_out'][:, i], dt)}
     pose = s['pose']
     report = {'J': float(r.j[0]), 'J_a': float(r.j_a[0]), 'J_jerk': float(r.j_jerk[0]),
               'J_ear': float(r.j_ear[0]), 'feasible': bool(r.violation[0] == 0.0),
