@@ -261,7 +261,8 @@ class OsqpSolver:
             self._solver = self._osqp.OSQP()
             self._solver.setup(P=sp.csc_matrix(np.triu(self._problem.hessian)), q=f,
                                A=full, l=lower, u=upper, verbose=False, warm_starting=True,
-                               eps_abs=1e-6, eps_rel=1e-6, polishing=True)
+                               eps_abs=1e-6, eps_rel=1e-6, max_iter=20000,
+                               adaptive_rho=True, polishing=False)
         else:
             self._solver.update(q=f, l=lower, u=upper, Ax=full.data)
         r = self._solver.solve()

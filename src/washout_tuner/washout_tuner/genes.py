@@ -61,7 +61,8 @@ def mpc_genes() -> tuple[Gene, ...]:
                   min(p.high, p.default * 30.0), True)
              for p in MPC_SPECS if p.name.startswith('weight.') and p.tunable]
     genes += [Gene('horizon', 1.0, 4.0, False), Gene('prediction_decay', 0.2, 3.0, True),
-              Gene('prediction_trend', 0.0, 1.5, False)]
+              Gene('prediction_trend', 0.0, 1.5, False),
+              Gene('prediction_lead', 0.0, 0.2, False)]
     return tuple(genes)
 
 

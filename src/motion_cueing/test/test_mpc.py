@@ -1,0 +1,147 @@
+"""Model predictive cueing: its prediction model against step-by-step integration, its
+constraints against the exact kinematics, its cue against the vehicle's, and its safety."""
+import math
+
+import numpy as np
+import pytest
+
+from hexapod_kinematics.geometry import truck_cab_hexapod
+from hexapod_kinematics.kinematics import Hexapod
+from motion_common.constants import G
+from motion_cueing.mpc import MpcCueing, OsqpSolver, _Integrators, _Problem, run_mpc
+from motion_cueing.mpc_params import MpcParams, horizon_grid, validate
+from motion_cueing.supervisor import CueingSupervisor, Mode
+
+HX = Hexapod(truck_cab_hexapod())
+
+
+def test_the_horizon_grid_starts_with_the_control_period_and_fills_the_horizon():
+    h = horizon_grid(2.0, 12, 0.05)
+    assert h[0] == pytest.approx(0.05) and h.sum() == pytest.approx(2.0)
+    assert np.all(np.diff(h) > 0)
+    np.testing.assert_allclose(horizon_grid(1.0, 10, 0.1), 0.1)   # uniform when it fits
+
+
+def test_condensed_integrators_equal_step_by_step_integration():
+    """p, v at each interval end and v at mid-interval, for random piecewise-constant
+    accelerations, against integrating each interval exactly by hand."""
+    h = horizon_grid(2.0, 12, 0.05)
+    g = _Integrators(h)
+    a = np.random.default_rng(1).normal(size=h.size)
+    p0, v0 = 0.3, -0.2
+    p, v, ends, vels, mids = p0, v0, [], [], []
+    for hk, ak in zip(h, a):
+        mids.append(v + ak * hk / 2)
+        p, v = p + v * hk + ak * hk * hk / 2, v + ak * hk
+        ends.append(p)
+        vels.append(v)
+    np.testing.assert_allclose(g.sp @ a + p0 + v0 * g.t_end, ends, atol=1e-12)
+    np.testing.assert_allclose(g.sv @ a + v0, vels, atol=1e-12)
+    np.testing.assert_allclose(g.svm @ a + v0, mids, atol=1e-12)
+
+
+def test_the_hessian_is_positive_definite():
+    prob = _Problem(MpcParams.defaults())
+    assert np.linalg.eigvalsh(prob.hessian).min() > 0
+
+
+def _vehicle(kind: str, seconds: float = 20.0) -> tuple[np.ndarray, np.ndarray]:
+    t = np.arange(int(seconds * 100) + 1) * 0.01
+    u = np.zeros((t.size, 6))
+    if kind == 'step':
+        u[t >= 1.0, 0] = 1.0
+    else:    # aggressive: a 0.5 Hz sway of 5 m/s² and surge steps of ±5 m/s²
+        u[:, 1] = 5.0 * np.sin(2 * np.pi * 0.5 * t)
+        u[:, 0] = 5.0 * np.sign(np.sin(2 * np.pi * 0.2 * t))
+    return t, u
+
+
+def test_a_surge_step_is_cued_at_once_in_its_direction_and_sustained_by_tilt():
+    t, u = _vehicle('step')
+    out = run_mpc(MpcParams.defaults(), t, u, HX)
+    felt = out.accel[:, 0] + G * np.sin(-out.rpy[:, 1])        # small yaw: sf_x
+    onset = np.flatnonzero(felt > 0.3)[0] * 0.01
+    assert 1.0 <= onset <= 1.15                                # within 0.15 s of the step
+    assert np.all(felt[t < 1.0] == 0.0) and felt.min() > -0.1  # never the wrong way
+    assert felt[-100:].mean() > 0.5                            # sustained, by tilt
+    rate = np.abs(np.diff(out.rpy[:, 1])) / 0.01
+    assert rate.max() <= math.radians(3.0) + 1e-9              # the tilt-rate limit
+
+
+def test_every_commanded_pose_is_within_the_workspace_under_aggressive_input():
+    t, u = _vehicle('aggressive')
+    out = run_mpc(MpcParams.defaults(), t, u, HX)
+    pose = np.concatenate([out.position, out.rpy], axis=-1)
+    assert np.all(HX.feasible(pose)), 'the plan left the workspace'
+    assert np.abs(out.tilt).max() <= math.radians(20.0) + 1e-9
+    assert np.abs(out.velocity).max() <= 0.8 + 1e-6
+
+
+def test_daqp_and_osqp_find_the_same_plan():
+    """The same QP (an aggressive moment: constraints active) solved by the dense active-set
+    solver and by the operator-splitting one: the same optimum."""
+    t, u = _vehicle('aggressive', 3.0)
+    mpc = MpcCueing(workspace=HX, solver='daqp')
+    for k in range(t.size):
+        mpc.step(0.0 if k == 0 else 0.01, u[k])
+    prob, s = mpc._problem, mpc.state
+    f = prob.gain @ prob.offsets(s, mpc._reference())
+    a, upper, lower = prob.constraints(s, HX, mpc._pose())
+    x_d = mpc._solver.solve(f, a, upper, lower)
+    x_o = OsqpSolver(prob).solve(f, a, upper, lower)
+    assert x_d is not None and x_o is not None
+
+    def cost(x):
+        return 0.5 * x @ prob.hessian @ x + f @ x
+    assert cost(x_d) == pytest.approx(cost(x_o), rel=1e-4)
+    # translation and tilt applied now agree; yaw's cost is nearly flat where the
+    # workspace is active, so only the total cost must agree for it
+    first = slice(None, 5 * prob.n, prob.n)
+    np.testing.assert_allclose(x_o[first], x_d[first], atol=2e-3 * np.abs(x_d).max())
+    nb = prob.nv
+    assert np.all(x_d <= upper[:nb] + 1e-9) and np.all(a @ x_d <= upper[nb:] + 1e-6)
+
+
+def test_a_failed_solve_never_reaches_the_platform():
+    mpc = MpcCueing(workspace=HX)
+    for k in range(50):
+        mpc.step(0.0 if k == 0 else 0.01, [1.0, 0.5, 0, 0, 0, 0])
+    mpc._solver.solve = lambda *a: None                        # the solver fails from now
+    before = mpc.fallbacks
+    for k in range(50):
+        out = mpc.step(0.01, [1.0, 0.5, 0, 0, 0, 0])
+        assert np.all(np.isfinite(out.position)) and np.all(np.isfinite(out.rpy))
+    assert mpc.fallbacks - before == 10                        # every 50 ms, counted
+
+
+def test_resume_goes_on_from_the_pose_given():
+    mpc = MpcCueing(workspace=HX)
+    pose = np.array([0.1, -0.05, 0.0, 0.05, -0.03, 0.02])
+    out = mpc.resume_from(pose, np.zeros(6), [0.5, 0, 0, 0, 0, 0])
+    np.testing.assert_allclose(np.r_[out.position, out.rpy], pose, atol=1e-15)
+
+
+def test_the_supervisor_drives_the_mpc_returns_and_resumes():
+    sup = CueingSupervisor(cueing=MpcCueing(workspace=HX))
+    ns = 10_000_000
+    for k in range(300):
+        cmd, reason = sup.on_input(k * ns, np.array([0, 1.5, 0, 0, 0, 0.0]), k * 0.01)
+        assert reason is None
+    for k in range(1, 60):
+        sup.on_tick(2.99 + k * 0.01)
+    assert sup.mode is Mode.RETURNING
+    last = np.r_[sup._last_pose]
+    cmd, _ = sup.on_input(400 * ns, np.array([0, 1.5, 0, 0, 0, 0.0]), 3.6)
+    assert sup.mode is Mode.ACTIVE
+    np.testing.assert_allclose(np.r_[cmd.position, cmd.rpy], last, atol=1e-12)
+
+
+def test_mpc_parameters_are_validated_as_the_washout_s():
+    with pytest.raises(ValueError, match='did you mean weight.position.x'):
+        validate({'weight.postion.x': 1.0})
+    with pytest.raises(ValueError, match='outside'):
+        validate({'horizon': 100.0})
+    with pytest.raises(ValueError, match='max_dt must not exceed input_timeout'):
+        validate({'max_dt': 0.5, 'input_timeout': 0.1})
+    p, s = validate({'horizon': 3, 'reference': 'hold', 'use_sim_time': False})
+    assert p.horizon == 3.0 and p.reference == 'hold' and s['input_timeout'] == 0.2
