@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# mpc_cueing in place of washout: `evaluate --algorithm mpc --live` through the running
+# graph agrees with the offline MPC within 1 % of J; composed with inverse_kinematics
+# (cueing_pipeline --algorithm mpc), a bag played at its own 100 Hz loses no sample.
+source "$(dirname "$0")/lib.sh"
+geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
+pids=()
+start mpc ros2 run motion_cueing mpc_cueing --ros-args -p input_timeout:=1.0; pids+=("$LAST_PID")
+start ik ros2 run hexapod_kinematics inverse_kinematics --ros-args -p geometry_file:="$geometry"; pids+=("$LAST_PID")
+start platform ros2 run platform_sim platform --ros-args -p tier:=linear -p command_timeout:=1.0 -p geometry_file:="$geometry"; p=$LAST_PID
+for n in mpc ik platform; do wait_log "$n" "ready"; done
+ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/braking" \
+  --bag "$MC_ROOT/bags/lane_change" --geometry "$geometry" --out "$WORK/live" > "$WORK/live.log" 2>&1 \
+  || { cat "$WORK/live.log"; fail "evaluate --algorithm mpc --live failed"; }
+cat "$WORK/live.log"
+python3 - "$WORK/live/metrics.json" <<'PY' || fail "live and offline MPC disagree"
+import json, sys
+m = json.load(open(sys.argv[1]))
+TOL = 0.01   # relative difference of J, live against offline (same tier)
+for name, b in m['bags'].items():
+    d = b['J_relative_difference_to_offline']
+    print(f'{name}: live J {b["J"]:.4g}, offline J {b["offline"]["J"]:.4g}, '
+          f'difference {100 * d:.3f} % (tolerance {100 * TOL:.0f} %)')
+    assert d < TOL, name
+    assert b['pose_cmd_max_difference_to_offline'] < 1e-6, b['pose_cmd_max_difference_to_offline']
+PY
+grep -q "fallbacks" "$WORK/mpc.log" && fail "the MPC fell back during the live run" || true
+for pid in "${pids[@]}"; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
+pids=()
+
+log "cueing_pipeline --algorithm mpc with the platform, a bag at 100 Hz"
+start pipeline ros2 run motion_cueing cueing_pipeline --algorithm mpc --ros-args \
+  -p geometry_file:="$geometry" -p input_timeout:=1.0; pids+=("$LAST_PID")
+wait_log pipeline "cueing_pipeline ready"
+start listen python3 "$HELPERS/time_base_probe.py" listen "$WORK/played.json" --seconds 19
+l=$LAST_PID
+wait_log listen listening
+ros2 run washout_tuner play "$MC_ROOT/bags/lane_change" > "$WORK/play.log" 2>&1 || fail "play"
+wait "$l" || fail "listener"
+python3 - "$WORK/played.json" <<'PY' || fail "samples lost"
+import json, sys
+g = json.load(open(sys.argv[1]))
+sent, cmd, head = g['accel'], set(g['pose_cmd']), set(g['head_accel'])
+lost_cmd = sum(s not in cmd for s in sent)
+lost_head = sum(s not in head for s in sent)
+print(f'{len(sent)} samples at 100 Hz: {lost_cmd} without a pose command, {lost_head} '
+      'without a platform answer')
+assert len(sent) > 1400 and lost_cmd == 0 and lost_head == 0
+PY
+for pid in "${pids[@]}" $p; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
+log "PASS"
