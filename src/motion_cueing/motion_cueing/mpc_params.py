@@ -63,10 +63,10 @@ def _mpc_specs() -> list[ParamSpec]:
              'how often the plan is made again; the first input is held in between'),
             ('prediction_decay', 'decay', 0.8, 0.02, 5.0, 's',
              'time constant with which the predicted input fades over the horizon'),
-            ('prediction_lead', 'lead', 0.08, 0.0, 0.5, 's',
+            ('prediction_lead', 'lead', 0.12, 0.0, 0.5, 's',
              'lag planned ahead for: the reference over the horizon is the prediction this '
              'much later (the actuators, 2ζ/ω ≈ 36 ms, and the held input, half a control '
-             'period; 0.08 s measured best on the shipped bags)'),
+             'period; 0.12 s: the braking\'s delay 0.28 → 0.15 s, measured)'),
             ('prediction_trend', 'trend', 0.5, 0.0, 5.0, 's',
              'how far the input\'s present rate of change is carried on '
              '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),

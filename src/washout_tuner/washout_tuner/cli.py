@@ -72,6 +72,14 @@ def _load(args) -> tuple[list[Scenario], HexapodGeometry, Weights]:
     return _scenarios(args.bag, args.topic), geometry, w
 
 
+def _load_reference(path: str) -> WashoutParams | MpcParams:
+    """Only its a_max matters: a washout or an mpc_cueing file, whichever it holds."""
+    try:
+        return load_params_file(path)
+    except ValueError:
+        return load_mpc_params_file(path)
+
+
 def _load_params(path: str | None, algorithm: str) -> WashoutParams | MpcParams:
     if algorithm == 'mpc':
         return load_mpc_params_file(path) if path else MpcParams.defaults()
@@ -98,8 +106,7 @@ def _evaluate(argv) -> int:
     if args.future and (args.live or args.algorithm != 'mpc'):
         raise UsageError('--future is for --algorithm mpc offline')
     params = _load_params(args.params_file, args.algorithm)
-    reference = _load_params(args.reference_params, args.algorithm) \
-        if args.reference_params else None
+    reference = _load_reference(args.reference_params) if args.reference_params else None
     scenarios, geometry, weights = _load(args)
     hx = Hexapod(geometry)
     if args.live:

@@ -1,0 +1,118 @@
+"""``python -m washout_tuner.comparison OUT LABEL=EVALUATION_DIR ...``: what the driver
+feels with each cueing, side by side, from ``evaluate`` outputs.
+
+Writes OUT/comparison.md (a table per bag: J, and per axis whose vehicle acceleration
+exceeds 0.5 m/s² the RMS error, correlation and delay against the vehicle's acceleration,
+the share of false cues (felt opposite to the vehicle above 0.1 m/s²), the largest
+excursions, feasibility) and OUT/compare_<bag>.png (the vehicle's acceleration and every
+run's reproduced one, x and y).  The criteria of a cue a driver takes for the vehicle's
+(correlation ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %) are marked ✓ or ✗.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+PEAK = 0.5              # m/s²: an axis counts where the vehicle exceeds this
+GOOD = {'vehicle_correlation': 0.8, 'vehicle_delay': 0.15, 'false_cues': 0.02}
+
+
+def meets(axis: dict) -> bool:
+    """Correlation ≥ 0.8, |delay| ≤ 0.15 s (a nan delay: no clear one, fails), false cues
+    ≤ 2 %."""
+    d = axis['vehicle_delay']
+    return (axis['vehicle_correlation'] >= GOOD['vehicle_correlation']
+            and not math.isnan(d) and abs(d) <= GOOD['vehicle_delay']
+            and axis['false_cues'] <= GOOD['false_cues'])
+
+
+def table(runs: dict[str, dict]) -> str:
+    """Markdown: a row per bag and run."""
+    head = ('| bag | cueing | J | axis: RMS error (m/s²), corr, delay (s), false cues | '
+            'largest x, y (m), roll, pitch (°) | feasible |')
+    rows = [head, '|---|---|---|---|---|---|']
+    bags = next(iter(runs.values()))['bags']
+    for bag in bags:
+        for label, m in runs.items():
+            r = m['bags'][bag]
+            cells = []
+            for ax, a in r['axes'].items():
+                if a['vehicle_peak'] <= PEAK:
+                    continue
+                cells.append(f"{ax}: {a['vehicle_rms_error']:.3f}, "
+                             f"{a['vehicle_correlation']:.2f}, {a['vehicle_delay']:+.2f}, "
+                             f"{100 * a['false_cues']:.1f} % {'✓' if meets(a) else '✗'}")
+            e = r['largest_excursion']
+            rows.append(f"| {bag} | {label} | {r['J']:.3g} | {'; '.join(cells) or '-'} | "
+                        f"{e['x']:.2f}, {e['y']:.2f}, {math.degrees(e['roll']):.1f}, "
+                        f"{math.degrees(e['pitch']):.1f} | {r['feasible']} |")
+    return '\n'.join(rows) + '\n'
+
+
+def read_series(folder: Path) -> dict[str, dict[str, np.ndarray]]:
+    """timeseries.csv of an evaluation: per bag t, a_in (T, 3), a_out (T, 3)."""
+    by_bag: dict[str, list[list[float]]] = {}
+    with open(folder / 'timeseries.csv', newline='', encoding='utf-8') as f:
+        reader = csv.reader(f)
+        cols = next(reader)
+        idx = [cols.index(c) for c in ('t', 'a_in_x', 'a_in_y', 'a_in_z', 'a_out_x',
+                                       'a_out_y', 'a_out_z')]
+        for row in reader:
+            by_bag.setdefault(row[0], []).append([float(row[i]) for i in idx])
+    out = {}
+    for bag, rows in by_bag.items():
+        a = np.array(rows)
+        out[bag] = {'t': a[:, 0], 'a_in': a[:, 1:4], 'a_out': a[:, 4:7]}
+    return out
+
+
+def plot(out: Path, series: dict[str, dict[str, dict[str, np.ndarray]]]) -> list[Path]:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    written = []
+    first = next(iter(series.values()))
+    for bag, s0 in first.items():
+        fig, axs = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True)
+        for i, ax in enumerate('xy'):
+            axs[i].plot(s0['t'], s0['a_in'][:, i], 'k', lw=2, label='vehicle')
+            for k, (label, runs) in enumerate(series.items()):
+                axs[i].plot(runs[bag]['t'], runs[bag]['a_out'][:, i], f'C{k}', lw=1.2,
+                            label=label)
+            axs[i].set_ylabel(f'{ax} (m/s²)')
+            axs[i].grid(True, alpha=0.3)
+        axs[0].legend(loc='upper right', fontsize=8)
+        axs[0].set_title(f'{bag}: what the driver feels (specific force at the head)')
+        axs[1].set_xlabel('time (s)')
+        fig.tight_layout()
+        path = out / f'compare_{bag}.png'
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) < 2 or any('=' not in a for a in argv[1:]):
+        print('comparison: error: usage: comparison OUT LABEL=EVALUATION_DIR ...',
+              file=sys.stderr)
+        return 2
+    out = Path(argv[0])
+    out.mkdir(parents=True, exist_ok=True)
+    dirs = dict(a.split('=', 1) for a in argv[1:])
+    runs = {k: json.loads((Path(v) / 'metrics.json').read_text()) for k, v in dirs.items()}
+    text = table(runs)
+    (out / 'comparison.md').write_text(text, encoding='utf-8')
+    plot(out, {k: read_series(Path(v)) for k, v in dirs.items()})
+    print(text)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
