@@ -69,24 +69,24 @@ def _mpc_specs() -> list[ParamSpec]:
              'period; 0.12 s: the braking\'s delay 0.28 → 0.15 s, measured)'),
             ('prediction_trend', 'trend', 0.5, 0.0, 5.0, 's',
              'how far the input\'s present rate of change is carried on '
-             '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),
-            ('tilt.rate_limit', 'tilt_rate_limit', ANGULAR_VELOCITY_THRESHOLD, 1e-3,
-             math.radians(30.0), 'rad/s', 'largest tilt rate (hard; 3 deg/s is the '
-             'angular velocity perception threshold, Table 1)'),
-            ('tilt.max_angle', 'tilt_max_angle', math.radians(20.0), math.radians(1.0),
-             math.radians(30.0), 'rad', 'largest tilt angle (hard)'),
-            ('limit.accel', 'accel_limit', 6.0, 0.1, 20.0, 'm/s^2',
-             'largest translational acceleration of the platform (hard)'),
-            ('limit.velocity', 'velocity_limit', 0.8, 0.01, 5.0, 'm/s',
-             'largest translational velocity of the platform (hard)'),
-            ('limit.yaw_accel', 'yaw_accel_limit', 2.0, 0.01, 50.0, 'rad/s^2',
-             'largest yaw acceleration (hard)'),
-            ('limit.stroke_margin', 'stroke_margin', 0.02, 0.0, 0.2, 'm',
-             'extra margin on every actuator\'s stroke for the linearised workspace')):
-        s.append(ParamSpec(name, attr, None, default, low, high, unit, desc,
-                           tunable=name.startswith('weight.') or name in (
-                               'horizon', 'prediction_decay', 'prediction_trend',
-                               'prediction_lead')))
+             '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),):
+        s.append(ParamSpec(name, attr, None, default, low, high, unit, desc))
+    # the hard limits of the plan: not tuned
+    s += [ParamSpec('tilt.rate_limit', 'tilt_rate_limit', None, ANGULAR_VELOCITY_THRESHOLD,
+                    1e-3, math.radians(30.0), 'rad/s', 'largest tilt rate (hard; 3 deg/s is '
+                    'the angular velocity perception threshold, Table 1)', tunable=False),
+          ParamSpec('tilt.max_angle', 'tilt_max_angle', None, math.radians(20.0),
+                    math.radians(1.0), math.radians(30.0), 'rad', 'largest tilt angle (hard)',
+                    tunable=False),
+          ParamSpec('limit.accel', 'accel_limit', None, 6.0, 0.1, 20.0, 'm/s^2', 'largest '
+                    'translational acceleration of the platform (hard)', tunable=False),
+          ParamSpec('limit.velocity', 'velocity_limit', None, 0.8, 0.01, 5.0, 'm/s', 'largest '
+                    'translational velocity of the platform (hard)', tunable=False),
+          ParamSpec('limit.yaw_accel', 'yaw_accel_limit', None, 2.0, 0.01, 50.0, 'rad/s^2',
+                    'largest yaw acceleration (hard)', tunable=False),
+          ParamSpec('limit.stroke_margin', 'stroke_margin', None, 0.02, 0.0, 0.2, 'm', 'extra '
+                    'margin on every actuator\'s stroke for the linearised workspace',
+                    tunable=False)]
     return s
 
 

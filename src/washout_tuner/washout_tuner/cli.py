@@ -37,6 +37,11 @@ def _main(fn, prog: str, argv) -> int:
         return fail(prog, exc)
 
 
+def _wrote(paths: list[Path], folder: str) -> int:
+    print(f'wrote {", ".join(p.name for p in paths)} to {folder}')
+    return 0
+
+
 def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument('--bag', action='append', required=True, help='scenario bag (repeatable)')
     ap.add_argument('--topic', help='input topic (default: found by type)')
@@ -86,11 +91,6 @@ def _load_params(path: str | None, algorithm: str) -> WashoutParams | MpcParams:
     return load_params_file(path) if path else WashoutParams()
 
 
-# -- evaluate ---------------------------------------------------------------------------
-def evaluate_main(argv=None) -> int:
-    return _main(_evaluate, 'evaluate', argv)
-
-
 def _evaluate(argv) -> int:
     ap = argparse.ArgumentParser(prog='evaluate', description='Run the chain offline on '
                                  'bags and score it (J of eqs. 8-10 and fidelity metrics).')
@@ -133,9 +133,8 @@ def _evaluate(argv) -> int:
         print(f'{name}: J = {r["J"]:.4g} (J_a {r["J_a"]:.4g}, J_jerk {r["J_jerk"]:.4g}, '
               f'J_ear {r["J_ear"]:.4g}), feasible {r["feasible"]}, largest extension '
               f'{r["largest_extension"]:.3f} m of {r["stroke"]:.3f} m')
-    print(f'total J = {total["J"]:.4g}; wrote {", ".join(p.name for p in out.written)} '
-          f'to {args.out}')
-    return 0
+    print(f'total J = {total["J"]:.4g}')
+    return _wrote(out.written, args.out)
 
 
 def _evaluate_live(args, params: WashoutParams, reference: WashoutParams | None,
@@ -167,13 +166,7 @@ def _evaluate_live(args, params: WashoutParams, reference: WashoutParams | None,
               f'{100 * r["J_relative_difference_to_offline"]:.2f} %), '
               f'{r["samples"]} samples at {r["samples_per_second"]:.0f}/s, pose command '
               f'differs from offline by {r["pose_cmd_max_difference_to_offline"]:.1e}')
-    print(f'wrote {", ".join(p.name for p in out.written)} to {args.out}')
-    return 0
-
-
-# -- tune -------------------------------------------------------------------------------
-def tune_main(argv=None) -> int:
-    return _main(_tune, 'tune', argv)
+    return _wrote(out.written, args.out)
 
 
 def _tune_arguments(argv) -> argparse.Namespace:
@@ -269,13 +262,7 @@ def _tune(argv) -> int:
         print(f'  {name:28s} default J {r["default"]["J"]:10.4g}  tuned J '
               f'{r["tuned"]["J"]:10.4g}  feasible {r["tuned"]["feasible"]}'
               f'{"  (validation)" if r["validation"] else ""}')
-    print(f'wrote {", ".join(p.name for p in written)} to {args.out}')
-    return 0
-
-
-# -- make_bags --------------------------------------------------------------------------
-def make_bags_main(argv=None) -> int:
-    return _main(_make_bags, 'make_bags', argv)
+    return _wrote(written, args.out)
 
 
 def _make_bags(argv) -> int:
@@ -298,3 +285,15 @@ def _make_bags(argv) -> int:
         write_accel_bag(path, t, u)
         print(f'{path}: {t.size} samples, {t[-1]:.1f} s')
     return 0
+
+
+def _entry(fn, prog: str):
+    """The console entry point ``prog`` (setup.py) of the tool ``fn``."""
+    def main(argv=None) -> int:
+        return _main(fn, prog, argv)
+    return main
+
+
+evaluate_main = _entry(_evaluate, 'evaluate')
+tune_main = _entry(_tune, 'tune')
+make_bags_main = _entry(_make_bags, 'make_bags')
