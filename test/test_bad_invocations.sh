@@ -23,7 +23,8 @@ with Writer(Path(sys.argv[1]), version=8) as w:
 PY
 
 helps=(
-  "motion_cueing washout" "motion_cueing vehicle_input" "motion_cueing cueing_pipeline"
+  "motion_cueing washout" "motion_cueing mpc_cueing" "motion_cueing vehicle_input"
+  "motion_cueing cueing_pipeline"
   "motion_cueing step_response" "hexapod_kinematics inverse_kinematics" "hexapod_kinematics ik"
   "hexapod_kinematics fk" "hexapod_kinematics workspace" "platform_sim platform"
   "platform_sim identify" "vestibular_monitor monitor" "washout_tuner make_bags"
@@ -79,6 +80,10 @@ bad=(
   "record|washout_tuner record -o new_bag --storage zip /vehicle/accel"
   "identify|platform_sim identify --geometry bad_geometry.yaml"
   "vehicle_input|motion_cueing vehicle_input --ros-args -p source:=gps"
+  "mpc_cueing|motion_cueing mpc_cueing --ros-args -p solver:=cplex"
+  "mpc_cueing|motion_cueing mpc_cueing --ros-args -p horizon:=0.05"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --params-file typo.yaml"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
 )
 printf '%-18s %-4s %s\n' "executable" "exit" "what it said" > table.txt
 for row in "${bad[@]}"; do

@@ -32,10 +32,11 @@ log "cueing_pipeline --algorithm mpc with the platform, a bag at 100 Hz"
 start pipeline ros2 run motion_cueing cueing_pipeline --algorithm mpc --ros-args \
   -p geometry_file:="$geometry" -p input_timeout:=1.0; pids+=("$LAST_PID")
 wait_log pipeline "cueing_pipeline ready"
-start listen python3 "$HELPERS/time_base_probe.py" listen "$WORK/played.json" --seconds 19
+start listen python3 "$HELPERS/time_base_probe.py" listen "$WORK/played.json" --seconds 26
 l=$LAST_PID
 wait_log listen listening
-ros2 run washout_tuner play "$MC_ROOT/bags/lane_change" > "$WORK/play.log" 2>&1 || fail "play"
+ros2 run washout_tuner play "$MC_ROOT/bags/lane_change" --ros-args -p wait_for_subscribers:=2 \
+  > "$WORK/play.log" 2>&1 || fail "play"  # the pipeline and the listener
 wait "$l" || fail "listener"
 python3 - "$WORK/played.json" <<'PY' || fail "samples lost"
 import json, sys
@@ -45,7 +46,7 @@ lost_cmd = sum(s not in cmd for s in sent)
 lost_head = sum(s not in head for s in sent)
 print(f'{len(sent)} samples at 100 Hz: {lost_cmd} without a pose command, {lost_head} '
       'without a platform answer')
-assert len(sent) > 1400 and lost_cmd == 0 and lost_head == 0
+assert len(sent) == 1501 and lost_cmd == 0 and lost_head == 0
 PY
 for pid in "${pids[@]}" $p; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
 log "PASS"

@@ -17,7 +17,7 @@ played() {
   local l=$LAST_PID
   wait_log "listen_$1" listening
   sleep 0.5
-  ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 > "$WORK/play_$1.log" 2>&1 \
+  ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 --ros-args -p wait_for_subscribers:=3 > "$WORK/play_$1.log" 2>&1 \
     || fail "play ($2)"
   wait "$l" || fail "listener ($2)"
   python3 "$HELPERS/check_time_base.py" passes "$WORK/$1.json" 1 || fail "$2"
@@ -27,10 +27,10 @@ log "1. the same bag twice (a new time base for each play), then with --loop"
 start listen python3 "$HELPERS/time_base_probe.py" listen "$WORK/twice.json" --seconds 24
 l1=$LAST_PID
 wait_log listen listening
-ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 > "$WORK/play1.log" 2>&1 \
+ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 --ros-args -p wait_for_subscribers:=3 > "$WORK/play1.log" 2>&1 \
   || fail "play 1"
 sleep 1
-ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 > "$WORK/play2.log" 2>&1 \
+ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 --ros-args -p wait_for_subscribers:=3 > "$WORK/play2.log" 2>&1 \
   || fail "play 2"
 wait "$l1" || fail "listener"
 python3 "$HELPERS/check_time_base.py" passes "$WORK/twice.json" 2 || fail "bag played twice"
@@ -39,7 +39,8 @@ grep -q "new time base" "$WORK/platform.log" || fail "the platform logged no new
 start listen2 python3 "$HELPERS/time_base_probe.py" listen "$WORK/loop.json" --seconds 16
 l2=$LAST_PID
 wait_log listen2 listening
-start loop ros2 run washout_tuner play "$bag" --rate 2 --start-offset 9 --loop --loop-pause 1
+start loop ros2 run washout_tuner play "$bag" --rate 2 --start-offset 9 --loop --loop-pause 1 \
+  --ros-args -p wait_for_subscribers:=3
 lp=$LAST_PID
 wait "$l2" || fail "listener (loop)"
 stop "$lp" || true
