@@ -102,5 +102,45 @@ def road_bumps(duration: float = 15.0, rate: float = RATE, speed: float = 15.0
     return t, u
 
 
+def _sine_period(t: np.ndarray, t0: float, period: float, amplitude: float) -> np.ndarray:
+    """One period of a sine from t0 (zero elsewhere): a lane change's sway."""
+    tau = t - t0
+    inside = (tau >= 0.0) & (tau <= period)
+    return np.where(inside, amplitude * np.sin(2 * math.pi * tau / period), 0.0)
+
+
+def double_lane_change(duration: float = 16.0, rate: float = RATE, speed: float = 19.4
+                       ) -> tuple[np.ndarray, np.ndarray]:
+    """Out and back (after ISO 3888-1's obstacle avoidance): 3.5 m to the left in 2.5 s at
+    70 km/h, 2 s in the other lane, 3.5 m back in 2.5 s; yaw from ψ̇ = a_y / v.  Kept out of
+    the tuning and of the choice of the MPC's defaults: a manoeuvre neither has seen."""
+    t = _t(duration, rate)
+    u = np.zeros((t.size, 6))
+    period, width = 2.5, 3.5
+    amp = width * (2 * math.pi / period) ** 2 / (2 * math.pi)
+    u[:, 1] = _sine_period(t, 3.0, period, amp) - _sine_period(t, 7.5, period, amp)
+    u[:, 5] = np.gradient(u[:, 1] / speed, t)
+    return t, u
+
+
+def accelerate_and_corner(duration: float = 24.0, rate: float = RATE
+                          ) -> tuple[np.ndarray, np.ndarray]:
+    """Pull away at 1.2 m/s² with a gear-shift dip every 2.5 s, a steady corner at
+    2 m/s² (1 s ramps, 5 s held) while coasting, then brake at 2 m/s²; kept out of the
+    tuning and of the choice of the MPC's defaults."""
+    t = _t(duration, rate)
+    u = np.zeros((t.size, 6))
+    pull = smoothstep((t - 1.0) / 0.5) * (1 - smoothstep((t - 9.0) / 0.5))
+    shifts = sum(smoothstep((t - s) / 0.15) * (1 - smoothstep((t - s - 0.4) / 0.15))
+                 for s in (3.5, 6.0, 8.5))
+    u[:, 0] = 1.2 * pull * (1 - 0.8 * shifts)
+    u[:, 0] -= 2.0 * smoothstep((t - 18.0) / 0.5) * (1 - smoothstep((t - 22.0) / 0.3))
+    u[:, 1] = 2.0 * smoothstep((t - 10.0) / 1.0) * (1 - smoothstep((t - 16.0) / 1.0))
+    u[:, 5] = np.gradient(u[:, 1] / 12.0, t)                # ψ̇ = a_y / v at ~43 km/h
+    return t, u
+
+
 SCENARIOS = {'step': unit_step, 'random_linear': random_linear, 'braking': braking,
-             'lane_change': lane_change, 'slalom': slalom, 'road_bumps': road_bumps}
+             'lane_change': lane_change, 'slalom': slalom, 'road_bumps': road_bumps,
+             'double_lane_change': double_lane_change,
+             'accelerate_and_corner': accelerate_and_corner}
