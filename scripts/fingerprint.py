@@ -15,7 +15,7 @@ sys.path[:0] = [os.path.join(ROOT, 'src', p) for p in ('motion_common','hexapod_
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_cueing.params import WashoutParams
-from motion_cueing.washout import WashoutFilter, run_batch
+from motion_cueing.washout import WashoutFilter
 from motion_cueing.supervisor import CueingSupervisor
 from washout_tuner.bags import read_scenario, uniform
 from washout_tuner.chain import evaluate_batch, Weights

@@ -13,17 +13,7 @@ ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/brak
   --bag "$MC_ROOT/bags/lane_change" --geometry "$geometry" --out "$WORK/live" > "$WORK/live.log" 2>&1 \
   || { cat "$WORK/live.log"; fail "evaluate --algorithm mpc --live failed"; }
 cat "$WORK/live.log"
-python3 - "$WORK/live/metrics.json" <<'PY' || fail "live and offline MPC disagree"
-import json, sys
-m = json.load(open(sys.argv[1]))
-TOL = 0.01   # relative difference of J, live against offline (same tier)
-for name, b in m['bags'].items():
-    d = b['J_relative_difference_to_offline']
-    print(f'{name}: live J {b["J"]:.4g}, offline J {b["offline"]["J"]:.4g}, '
-          f'difference {100 * d:.3f} % (tolerance {100 * TOL:.0f} %)')
-    assert d < TOL, name
-    assert b['pose_cmd_max_difference_to_offline'] < 1e-6, b['pose_cmd_max_difference_to_offline']
-PY
+python3 "$HELPERS/check_live.py" "$WORK/live/metrics.json" 0.01 || fail "live and offline MPC disagree"
 grep -q "fallbacks" "$WORK/mpc.log" && fail "the MPC fell back during the live run" || true
 for pid in "${pids[@]}"; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
 pids=()

@@ -13,17 +13,7 @@ for n in washout ik platform; do wait_log "$n" "ready"; done
 ros2 run washout_tuner evaluate --live --bag "$MC_ROOT/bags/braking" --bag "$MC_ROOT/bags/lane_change" \
   --geometry "$geometry" --out "$WORK/live" > "$WORK/live.log" 2>&1 || { cat "$WORK/live.log"; fail "evaluate --live failed"; }
 cat "$WORK/live.log"
-python3 - "$WORK/live/metrics.json" <<'PY' || fail "live and offline disagree"
-import json, sys
-m = json.load(open(sys.argv[1]))
-TOL = 0.02   # relative difference of J, live against offline (same tier)
-for name, b in m['bags'].items():
-    d = b['J_relative_difference_to_offline']
-    print(f'{name}: live J {b["J"]:.4g}, offline J {b["offline"]["J"]:.4g}, '
-          f'difference {100 * d:.2f} % (tolerance {100 * TOL:.0f} %)')
-    assert d < TOL, name
-    assert b['pose_cmd_max_difference_to_offline'] < 1e-6, b['pose_cmd_max_difference_to_offline']
-PY
+python3 "$HELPERS/check_live.py" "$WORK/live/metrics.json" 0.02 || fail "live and offline disagree"
 # tune --live: a tiny genetic run scored through the graph
 ros2 run washout_tuner tune --live --bag "$MC_ROOT/bags/lane_change" --geometry "$geometry" \
   --population 4 --generations 1 --elite 1 --out "$WORK/tune_live" > "$WORK/tune_live.log" 2>&1 \

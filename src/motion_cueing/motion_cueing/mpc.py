@@ -333,7 +333,6 @@ class MpcCueing:
         p = self.params
         u = np.asarray(u_in, dtype=float)
         scaled = np.concatenate([tanh_scale(u[:3], p.a_max), u[3:]])
-        s = self.state
         if self._started and dt > 0.0:
             self._advance(dt, scaled)
         self._started = True

@@ -31,7 +31,7 @@ from motion_common.ros.qos import CHAIN_QOS
 from motion_common.ros.runner import run_nodes
 
 from .neutral_return import ReturnLimits
-from .params import SETTING_BY_NAME, SETTINGS, SPEC_BY_NAME, SPECS, TEXT_SETTINGS, validate
+from .params import SETTING_BY_NAME, SETTINGS, SPECS, TEXT_SETTINGS, validate
 from .supervisor import (CueingSupervisor, Mode, PoseCommand, SupervisorSettings,
                          washout_filter_options)
 from .washout import WashoutFilter

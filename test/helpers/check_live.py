@@ -1,0 +1,14 @@
+"""Check an `evaluate --live` metrics.json against its own offline figures:
+`check_live.py METRICS TOLERANCE` (relative difference of J, live against offline, same
+tier; the pose commands equal to 1e-6)."""
+import json
+import sys
+
+m = json.load(open(sys.argv[1], encoding='utf-8'))
+tol = float(sys.argv[2])
+for name, b in m['bags'].items():
+    d = b['J_relative_difference_to_offline']
+    print(f'{name}: live J {b["J"]:.4g}, offline J {b["offline"]["J"]:.4g}, '
+          f'difference {100 * d:.3f} % (tolerance {100 * tol:g} %)')
+    assert d < tol, name
+    assert b['pose_cmd_max_difference_to_offline'] < 1e-6, b['pose_cmd_max_difference_to_offline']
