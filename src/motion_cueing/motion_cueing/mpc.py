@@ -265,7 +265,7 @@ class OsqpSolver:
                                adaptive_rho=True, polishing=False)
         else:
             self._solver.update(q=f, l=lower, u=upper, Ax=full.data)
-        r = self._solver.solve()
+        r = self._solver.solve(raise_error=False)
         return r.x if r.info.status_val in (1, 2) else None
 
 
