@@ -21,7 +21,8 @@ log "1. kill the player mid-bag (braking: the cab is pitched forward at 5 s)"
 start play ros2 run washout_tuner play --ros-args -p bag:="$MC_ROOT/bags/braking" -p wait_for_subscribers:=2
 play=$LAST_PID
 wait_log play "messages on"
-sleep 5.5
+wait_log washout "neutral → active" 30   # the player waits for its subscribers first
+sleep 5.0          # 5 s into the bag: 3 s of braking
 kill -KILL "$play"; wait "$play" 2>/dev/null || true
 kill_ns=$(date +%s%N)
 wait_log washout "active → returning" 10
