@@ -123,6 +123,11 @@ def candidates(params: WashoutParams | MpcParams) -> Candidates:
     return [params] if isinstance(params, MpcParams) else WashoutParams.stack([params])
 
 
+def candidate(batch: Candidates, i: int) -> WashoutParams | MpcParams:
+    """Parameter set i of a batch of either algorithm."""
+    return batch[i] if isinstance(batch, list) else batch.candidate(i)
+
+
 def run_cueing(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
                future: bool = False) -> WashoutOutput:
     """The cueing algorithm's output (N, T, ...) for N candidates: the classical washout

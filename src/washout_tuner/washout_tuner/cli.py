@@ -22,7 +22,7 @@ from motion_cueing.params import WashoutParams, load_params_file
 
 from . import reporting
 from .bags import read_scenario, uniform, write_accel_bag
-from .chain import RETURN_CUES, TIERS, Weights
+from .chain import RETURN_CUES, TIERS, Weights, candidate
 from .errors import ToolError, UsageError
 from .ga import GaSettings, run
 from .genes import decode, encode, mpc_genes, washout_genes
@@ -244,7 +244,7 @@ def _tune(argv) -> int:
         evaluator.close()
     wall = time.monotonic() - t0
     tuned, cor = decode(genes, np.array(hof[0], dtype=float)[None], base_params)
-    tuned = tuned[0] if isinstance(tuned, list) else tuned.candidate(0)
+    tuned = candidate(tuned, 0)
     tuned_geometry = geometry if cor is None else geometry.with_centre_of_rotation(
         np.r_[geometry.centre_of_rotation[:2], cor[0]])
     report = reporting.tune_report(base_params, tuned, geometry, tuned_geometry, scenarios,

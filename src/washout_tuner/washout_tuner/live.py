@@ -37,7 +37,7 @@ from motion_cueing.mpc_params import MpcParams
 from motion_cueing.params import WashoutParams
 from motion_cueing.washout import tanh_scale
 
-from .chain import Scores, Weights, candidates, evaluate_batch, score_series
+from .chain import Scores, Weights, candidate, candidates, evaluate_batch, score_series
 from .errors import LiveError
 from .genes import Gene, decode
 from .problem import Problem
@@ -228,7 +228,7 @@ class LiveScorer:
         per = np.zeros((n, n_s))
         violation = np.zeros(n)
         for i in range(n):
-            cand = params[i] if isinstance(params, list) else params.candidate(i)
+            cand = candidate(params, i)
             for k, sc in enumerate(self.problem.scenarios):
                 run = evaluate_live(self.graph, cand, sc.t, sc.u, self.hexapod,
                                     self.problem.weights, self.problem.base)

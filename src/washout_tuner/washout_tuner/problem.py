@@ -18,7 +18,7 @@ from hexapod_kinematics.kinematics import Hexapod
 from motion_cueing.mpc_params import MpcParams
 from motion_cueing.params import WashoutParams
 
-from .chain import Weights, evaluate_batch
+from .chain import Weights, candidate, candidates, evaluate_batch
 from .genes import Gene, decode
 
 
@@ -49,7 +49,7 @@ class Problem:
             geometry = self.geometry if cor is None else self.geometry.with_centre_of_rotation(
                 np.r_[self.geometry.centre_of_rotation[:2], cor[idx[0]]])
             hx = Hexapod(geometry)
-            sub = params if cor is None else select(params, int(idx[0]))
+            sub = params if cor is None else candidates(candidate(params, int(idx[0])))
             for s, sc in enumerate(self.scenarios):
                 r = evaluate_batch(sub, sc.t, sc.u, hx, self.tier, self.weights,
                                    reference=self.base)
@@ -72,13 +72,6 @@ class PopulationScorer(Protocol):
     def close(self) -> None:
         """Release processes, clients or nodes."""
         ...
-
-
-def select(params, i: int):
-    """Candidate i of a washout batch or of a list of MPC sets, as a batch of one."""
-    if isinstance(params, WashoutParams):
-        return WashoutParams.stack([params.candidate(i)])
-    return [params[i]]
 
 
 _WORKER: dict = {}
