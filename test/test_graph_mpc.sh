@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # mpc_cueing in place of washout: `evaluate --algorithm mpc --live` through the running
-# graph agrees with the offline MPC within 1 % of J; composed with inverse_kinematics
+# graph agrees with the offline MPC within 1 % of J (comparing raw, then perceived signals,
+# the switch set on the running node); composed with inverse_kinematics
 # (cueing_pipeline --algorithm mpc), a bag played at its own 100 Hz loses no sample.
 source "$(dirname "$0")/lib.sh"
 geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
@@ -14,6 +15,21 @@ ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/brak
   || { cat "$WORK/live.log"; fail "evaluate --algorithm mpc --live failed"; }
 cat "$WORK/live.log"
 python3 "$HELPERS/check_live.py" "$WORK/live/metrics.json" 0.01 || fail "live and offline MPC disagree"
+log "compare:=perceived, set on the running node by evaluate --live"
+printf 'mpc_cueing:\n  ros__parameters:\n    compare: perceived\n' > "$WORK/perceived.yaml"
+ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/braking" \
+  --params-file "$WORK/perceived.yaml" --geometry "$geometry" --out "$WORK/live_perceived" \
+  > "$WORK/live_perceived.log" 2>&1 \
+  || { cat "$WORK/live_perceived.log"; fail "evaluate --live with compare:=perceived failed"; }
+cat "$WORK/live_perceived.log"
+python3 "$HELPERS/check_live.py" "$WORK/live_perceived/metrics.json" 0.01 \
+  || fail "live and offline MPC (perceived) disagree"
+python3 - "$WORK/live/metrics.json" "$WORK/live_perceived/metrics.json" <<'PY' || fail "compare:=perceived had no effect"
+import json, sys
+raw, per = (json.load(open(p))['bags']['braking']['J'] for p in sys.argv[1:])
+print(f'braking J: compare raw {raw:.4g}, perceived {per:.4g}')
+assert abs(raw - per) > 1e-3 * raw
+PY
 grep -q "fallbacks" "$WORK/mpc.log" && fail "the MPC fell back during the live run" || true
 for pid in "${pids[@]}"; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
 pids=()

@@ -5,6 +5,8 @@ frames     the project's one rotation convention: matrices, quaternions, Euler r
            specific force
 lti        exact first-order-hold discretisation of linear systems, and its caches
 refusal    typed reasons for refusing an input sample
+vestibular the otolith and canal transfer functions with their published parameter sets
+           (the monitor perceives with them; the MPC can compare perceived signals)
 ros        executor, node runner, message and stamp helpers, QoS, parameter descriptors,
            the BLAS guard, command-line helpers
 """

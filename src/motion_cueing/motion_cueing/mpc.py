@@ -46,8 +46,10 @@ from typing import Protocol
 import numpy as np
 
 from motion_common.constants import G
+from motion_common.vestibular import PARAMETER_SETS
 
 from .mpc_params import MpcParams
+from .mpc_perception import HorizonPerception
 from .washout import WashoutOutput, tanh_scale
 
 N_INPUTS = 6          # a_x, a_y, a_z, r_x (θ_x rate), r_y (φ rate), yaw acceleration
@@ -157,15 +159,25 @@ class _Problem:
             term({r: eye}, 1e-6 * h)                         # strictly convex
         self.m = np.vstack(rows)
         self.w = np.concatenate(weights)
+        self.perception = None
+        if p.compare == 'perceived':    # the first six terms, in the filters' order
+            self.perception = HorizonPerception(PARAMETER_SETS[p.vestibular_model], h)
+            for i, flt in enumerate(self.perception.filters):
+                self.m[i * n:(i + 1) * n] = flt.l @ self.m[i * n:(i + 1) * n]
         self.hessian = 2.0 * self.m.T @ (self.w[:, None] * self.m)
         self.gain = 2.0 * self.m.T * self.w[None, :]         # f = gain @ c
 
-    def offsets(self, s: MpcState, ref: np.ndarray) -> np.ndarray:
+    def offsets(self, s: MpcState, ref: np.ndarray,
+                felt: list[np.ndarray] | None = None) -> np.ndarray:
         """c of every cost row (M U + c) for the state and the reference ref (N, 6):
-        sf_x, sf_y, sf_z, ω_θx, ω_φ, ω_ψ over the horizon."""
+        sf_x, sf_y, sf_z, ω_θx, ω_φ, ω_ψ over the horizon; ``felt``: the perception
+        filters' states (compare:=perceived)."""
         g = self.grid
         parts = [G * s.tilt[0] - ref[:, 0], G * s.tilt[1] - ref[:, 1], -ref[:, 2],
                  -ref[:, 3], -ref[:, 4], s.yaw_rate - ref[:, 5]]
+        if self.perception is not None:
+            parts = [flt.l @ c + flt.f @ x
+                     for flt, c, x in zip(self.perception.filters, parts, felt)]
         zero = np.zeros(self.n)
         for c in range(3):
             first = zero.copy()
@@ -299,9 +311,19 @@ class MpcCueing:
 
     def set_params(self, params: MpcParams) -> None:
         """New parameters; the platform state is kept, so the pose stays continuous."""
+        old = getattr(self, '_problem', None)
         self._problem = _Problem(params)
         self._solver = SOLVERS[self._solver_name](self._problem)
         self._plan: np.ndarray | None = None
+        same = old is not None and old.perception is not None and \
+            self._problem.perception is not None and \
+            params.vestibular_model == old.params.vestibular_model
+        if not same:
+            self._felt = self._neutral_felt()
+
+    def _neutral_felt(self) -> list[np.ndarray] | None:
+        perception = self._problem.perception
+        return None if perception is None else perception.neutral()
 
     def reset(self) -> None:
         self.state = MpcState.neutral()
@@ -311,6 +333,7 @@ class MpcCueing:
         self._plan = None
         self._future: tuple[np.ndarray, np.ndarray] | None = None
         self._t = 0.0
+        self._felt = self._neutral_felt()
 
     def resume_from(self, pose: np.ndarray, velocity: np.ndarray, u_in: np.ndarray
                     ) -> WashoutOutput:
@@ -341,7 +364,16 @@ class MpcCueing:
             self._replan()
         return self._output()
 
+    def _errors(self, scaled: np.ndarray) -> np.ndarray:
+        """Platform − vehicle now: sf x, y, z (m/s²), θ_x, φ and ψ rates (rad/s)."""
+        s, a, w = self.state, self.state.held, self.state.omega
+        return np.array([a[AX] + G * s.tilt[0] - scaled[0], a[AY] + G * s.tilt[1] - scaled[1],
+                         a[AZ] - scaled[2], a[RX] + w[1], a[RY] - w[0], s.yaw_rate - w[2]])
+
     def _advance(self, dt: float, scaled: np.ndarray) -> None:
+        perception = self._problem.perception
+        if perception is not None:
+            e0 = self._errors(self._u)
         s, a = self.state, self.state.held
         s.p = s.p + s.v * dt + 0.5 * a[:3] * dt * dt
         s.v = s.v + a[:3] * dt
@@ -354,6 +386,8 @@ class MpcCueing:
         s.slope = rate + (s.slope - rate) * np.exp(-dt / RATE_FILTER)
         self._since_plan += dt
         self._t += dt
+        if perception is not None:
+            self._felt = perception.advance(self._felt, dt, e0, self._errors(scaled))
 
     def _reference(self) -> np.ndarray:
         """(N, 6): sf x, y, z and ω for θ_x, φ, ψ at the intervals' midpoints."""
@@ -381,7 +415,7 @@ class MpcCueing:
     def _replan(self) -> None:
         prob, s = self._problem, self.state
         pose = self._pose()
-        f = prob.gain @ prob.offsets(s, self._reference())
+        f = prob.gain @ prob.offsets(s, self._reference(), self._felt)
         a, upper, lower = prob.constraints(s, self.workspace, pose)
         t0 = time.perf_counter()
         x = self._solver.solve(f, a, upper, lower)

@@ -5,7 +5,8 @@ input checks, time base, loss of input → return to neutral below the threshold
 back → resume at once, no NaN, and the limiter downstream keeps every command within the
 stroke), with the MPC of mpc.py.  Parameters: the MPC's table (mpc_params.py: weights,
 horizon, prediction, limits; may be set at run time without a jump), the node settings it
-shares with the washout, ``reference`` (trend | decay | hold), ``geometry_file`` (the
+shares with the washout, ``reference`` (trend | decay | hold), ``compare``
+(specific_force | perceived) and ``vestibular_model``, ``geometry_file`` (the
 hexapod whose workspace the plan keeps to), ``solver`` (daqp | osqp), ``step_budget``.
 /diagnostics: solves, fallbacks (a failed or over-budget solve: the previous plan's next
 input is used instead) and the solve time.
@@ -37,14 +38,14 @@ class MpcNode(CueingNode):
 
     def __init__(self, on_pose_cmd: Callable[[PoseStamped], None] | None = None) -> None:
         super().__init__('mpc_cueing', on_pose_cmd)
-        self._names.add('reference')
+        self._names.update(mpc_params.TEXT)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
                                               DIAGNOSTICS_DEPTH)
         self.create_timer(1.0, self._diagnose)
 
     def declare_extra(self) -> None:
-        self.declare_parameter('reference', mpc_params.TEXT['reference'], described(
-            'prediction of the input over the horizon: ' + ', '.join(mpc_params.REFERENCES)))
+        for name, (default, allowed, desc) in mpc_params.TEXT_SPECS.items():
+            self.declare_parameter(name, default, described(f'{desc}: ' + ', '.join(allowed)))
         self.declare_parameter('geometry_file', '', described(
             'hexapod geometry YAML whose workspace the plan keeps to; empty = the default',
             read_only=True))
@@ -55,7 +56,8 @@ class MpcNode(CueingNode):
                                      read_only=True)
 
     def _values(self) -> dict[str, object]:
-        return {**super()._values(), 'reference': self.get_parameter('reference').value}
+        return {**super()._values(),
+                **{k: self.get_parameter(k).value for k in mpc_params.TEXT}}
 
     def validate(self, values: dict):
         return mpc_params.validate(values)

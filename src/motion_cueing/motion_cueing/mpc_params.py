@@ -15,6 +15,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from motion_common.constants import ANGULAR_VELOCITY_THRESHOLD
+from motion_common.vestibular import PARAMETER_SETS
 
 from .params import SETTING_BY_NAME, TEXT_SETTINGS, ParamSpec, as_float, check_settings
 from .params import SPEC_BY_NAME as WASHOUT_SPECS
@@ -22,6 +23,7 @@ from .params import is_ros_own, load_params_and_settings, unknown_message
 
 AXES = ('x', 'y', 'z')
 REFERENCES = ('trend', 'decay', 'hold')   # live predictions of the input over the horizon
+COMPARES = ('specific_force', 'perceived')   # what the cost compares
 
 
 def _mpc_specs() -> list[ParamSpec]:
@@ -93,7 +95,16 @@ def _mpc_specs() -> list[ParamSpec]:
 SPECS: tuple[ParamSpec, ...] = tuple(_mpc_specs())
 SPEC_BY_NAME: dict[str, ParamSpec] = {p.name: p for p in SPECS}
 VECTOR_FIELDS = ('a_max', 'w_force', 'w_position', 'w_velocity', 'w_jerk')
-TEXT = {'reference': 'trend'}
+# text parameters: default, allowed values, description
+TEXT_SPECS = {
+    'reference': ('trend', REFERENCES, 'prediction of the input over the horizon'),
+    'compare': ('specific_force', COMPARES, 'what the cost compares with the vehicle\'s: '
+                'the raw specific force and angular velocity, or what the driver perceives '
+                'of them (otolith and canal models, mpc_perception.py)'),
+    'vestibular_model': ('reid_nahon', tuple(PARAMETER_SETS), 'vestibular parameter set of '
+                         'compare:=perceived'),
+}
+TEXT = {k: v[0] for k, v in TEXT_SPECS.items()}
 
 
 @dataclass(frozen=True)
@@ -123,6 +134,8 @@ class MpcParams:
     yaw_accel_limit: float
     stroke_margin: float
     reference: str = 'trend'
+    compare: str = 'specific_force'
+    vestibular_model: str = 'reid_nahon'
 
     @staticmethod
     def defaults() -> 'MpcParams':
@@ -137,11 +150,11 @@ class MpcParams:
         return {p.name: self.get(p.name) for p in SPECS}
 
     def text_values(self) -> dict[str, str]:
-        return {'reference': self.reference}
+        return {k: getattr(self, k) for k in TEXT}
 
     def with_values(self, values: Mapping[str, Any]) -> 'MpcParams':
         """A copy with some parameters (by ROS name, or ``reference``) changed; validated."""
-        merged = {**self.as_dict(), 'reference': self.reference, **values}
+        merged = {**self.as_dict(), **self.text_values(), **values}
         return MpcParams(**_values_to_fields(merged))
 
     @property
@@ -165,10 +178,11 @@ def _values_to_fields(values: Mapping[str, Any]) -> dict[str, Any]:
             out[p.attr] = v
         else:
             out[p.attr][p.index] = v
-    ref = values.get('reference', TEXT['reference'])
-    if ref not in REFERENCES + ('future',):
-        raise ValueError(f'reference must be one of {", ".join(REFERENCES)}, got {ref!r}')
-    out['reference'] = ref
+    for name, (default, allowed, _) in TEXT_SPECS.items():
+        v = values.get(name, default)
+        if v not in allowed:
+            raise ValueError(f'{name} must be one of {", ".join(allowed)}, got {v!r}')
+        out[name] = v
     if out['control_period'] * 2 > out['horizon']:
         raise ValueError('horizon must be at least twice the control_period')
     return out

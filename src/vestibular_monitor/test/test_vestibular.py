@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from vestibular_monitor.metrics import delay_estimate, fidelity, pearson, rms_error
-from vestibular_monitor.models import PARAMETER_SETS, REID_NAHON
+from motion_common.vestibular import PARAMETER_SETS, REID_NAHON
 from vestibular_monitor.perception import StreamingPerception, perceive_series
 from vestibular_monitor.thresholds import (ANGULAR_ACCELERATION, ANGULAR_VELOCITY,
                                            TRANSLATIONAL_ACCELERATION, above, false_cues)

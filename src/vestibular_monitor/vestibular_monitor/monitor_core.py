@@ -16,7 +16,7 @@ from motion_common.refusal import Refusal, RefusalKind
 from motion_common.timebase import Arrival, StreamClock
 
 from .metrics import fidelity
-from .models import REID_NAHON, VestibularParams
+from motion_common.vestibular import REID_NAHON, VestibularParams
 from .perception import StreamingPerception
 from .thresholds import FALSE_CUE_KINDS, Thresholds, above, false_cues
 

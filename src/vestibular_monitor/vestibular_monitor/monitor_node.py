@@ -25,7 +25,7 @@ from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
 from motion_common.ros.runner import run_nodes
 
-from .models import PARAMETER_SETS
+from motion_common.vestibular import PARAMETER_SETS
 from .monitor_core import AXES, Monitor
 from .thresholds import Thresholds
 

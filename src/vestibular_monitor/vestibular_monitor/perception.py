@@ -15,7 +15,7 @@ from scipy.signal import lsim, tf2ss
 
 from motion_common.lti import FohMatrices, StepCache, foh_discretise
 
-from .models import REID_NAHON, VestibularParams
+from motion_common.vestibular import REID_NAHON, VestibularParams
 
 
 def _systems(params: VestibularParams):

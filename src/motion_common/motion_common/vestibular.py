@@ -1,5 +1,8 @@
 """Transfer-function models of the vestibular organs, with published parameter sets.
 
+On the ground floor because two packages perceive with them: vestibular_monitor (the
+monitor and the tuner's perceived metrics) and motion_cueing (the MPC's perceived cost).
+
 Otoliths (specific force f → perceived f̂), per axis x, y, z:
 
     f̂/f (s) = K (τ_a s + 1) / ((τ_L s + 1)(τ_S s + 1))
