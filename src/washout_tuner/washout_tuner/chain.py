@@ -42,10 +42,13 @@ from motion_cueing.washout import WashoutOutput, run_batch, tanh_scale
 from platform_sim.head import head_signals_series
 from platform_sim.tiers import LinearActuator, Platform, linear_batch
 
+from .driver import driver_fitness
+
 TIERS = ('ideal', 'linear', 'hydraulic')
 
 
 RETURN_CUES = ('platform', 'felt')
+FITNESSES = ('paper', 'driver')   # what the GA minimises: J (eqs. 8-10), or driver.py's
 
 
 @dataclass(frozen=True)
@@ -61,6 +64,7 @@ class Weights:
     q2: float = 0.01
     q3: float = 1.0
     return_cue: str = 'platform'
+    fitness: str = 'paper'
 
 
 @dataclass
@@ -75,6 +79,11 @@ class BatchResult:
     max_extension: np.ndarray  # m (nan unless keep_series)
     min_extension: np.ndarray  # m (nan unless keep_series)
     series: dict[str, np.ndarray] | None = None
+    j_driver: np.ndarray | None = None   # driver.py's fitness (with fitness='driver')
+
+    def fitness(self, weights: Weights) -> np.ndarray:
+        """What the GA minimises: J, or J_driver."""
+        return self.j_driver if weights.fitness == 'driver' else self.j
 
 
 def integrate(y: np.ndarray, dt: float) -> np.ndarray:
@@ -177,6 +186,7 @@ def evaluate_batch(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: He
                   'pose': pose, 'h': h, 'scale': scale, 'omega_head': w_b,
                   'tilt': out.tilt, 'platform_accel': out.accel}
     nan = np.full(sc.j.shape, np.nan)
+    j_driver = driver_fitness(u, a_out, dt) if weights.fitness == 'driver' else None
     return BatchResult(sc.j, sc.j_a, sc.j_jerk, sc.j_ear, violation,
                        nan if h is None else h.max(axis=(-2, -1)),
-                       nan if h is None else h.min(axis=(-2, -1)), series)
+                       nan if h is None else h.min(axis=(-2, -1)), series, j_driver)

@@ -22,7 +22,7 @@ from motion_cueing.params import WashoutParams, load_params_file
 
 from . import reporting
 from .bags import read_scenario, uniform, write_accel_bag
-from .chain import RETURN_CUES, TIERS, Weights, candidate
+from .chain import FITNESSES, RETURN_CUES, TIERS, Weights, candidate
 from .errors import ToolError, UsageError
 from .ga import GaSettings, run
 from .genes import decode, encode, mpc_genes, washout_genes
@@ -38,8 +38,7 @@ def _main(fn, prog: str, argv) -> int:
 
 
 def _wrote(paths: list[Path], folder: str) -> int:
-    print(f'wrote {", ".join(p.name for p in paths)} to {folder}')
-    return 0
+    return print(f'wrote {", ".join(p.name for p in paths)} to {folder}') or 0
 
 
 def _common(ap: argparse.ArgumentParser) -> None:
@@ -48,9 +47,11 @@ def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument('--platform', choices=TIERS, default='linear', help='platform tier')
     ap.add_argument('--geometry', help='hexapod geometry YAML (default: the truck-cab one)')
     ap.add_argument('--out', required=True, help='output folder')
-    ap.add_argument('--q1', type=float, default=Weights.q1)
-    ap.add_argument('--q2', type=float, default=Weights.q2)
-    ap.add_argument('--q3', type=float, default=Weights.q3)
+    for q in ('q1', 'q2', 'q3'):
+        ap.add_argument(f'--{q}', type=float, default=getattr(Weights, q))
+    ap.add_argument('--fitness', choices=FITNESSES, default='paper', help="what tune "
+                    "minimises: the paper's J, or J_driver (RMS against the vehicle and the "
+                    'excess over the correlation, delay and false-cue criteria; driver.py)')
     ap.add_argument('--return-cue', choices=RETURN_CUES, default='platform',
                     help="J_ear's return term on the platform's acceleration (the paper's) "
                          'or on the felt specific force')
@@ -71,7 +72,7 @@ def _scenarios(bags: list[str], topic: str | None) -> list[Scenario]:
 
 def _load(args) -> tuple[list[Scenario], HexapodGeometry, Weights]:
     geometry = HexapodGeometry.from_yaml(args.geometry) if args.geometry else truck_cab_hexapod()
-    w = Weights(args.q1, args.q2, args.q3, args.return_cue)
+    w = Weights(args.q1, args.q2, args.q3, args.return_cue, args.fitness)
     if min(w.q1, w.q2, w.q3) < 0 or not all(map(math.isfinite, (w.q1, w.q2, w.q3))):
         raise UsageError('weights q1, q2, q3 must be finite and non-negative')
     return _scenarios(args.bag, args.topic), geometry, w
@@ -131,8 +132,9 @@ def _evaluate(argv) -> int:
         reporting.write_timeseries(out.path('timeseries.csv'), rows)
     for name, r in reports.items():
         print(f'{name}: J = {r["J"]:.4g} (J_a {r["J_a"]:.4g}, J_jerk {r["J_jerk"]:.4g}, '
-              f'J_ear {r["J_ear"]:.4g}), feasible {r["feasible"]}, largest extension '
-              f'{r["largest_extension"]:.3f} m of {r["stroke"]:.3f} m')
+              f'J_ear {r["J_ear"]:.4g}), J_driver {r["J_driver"]:.4g}, feasible '
+              f'{r["feasible"]}, largest extension {r["largest_extension"]:.3f} m of '
+              f'{r["stroke"]:.3f} m')
     print(f'total J = {total["J"]:.4g}')
     return _wrote(out.written, args.out)
 
@@ -196,11 +198,9 @@ def _tune_arguments(argv) -> argparse.Namespace:
     args = ap.parse_args(argv)
     if args.scheduler and args.live:
         raise UsageError('--scheduler and --live exclude each other')
-    if args.tune_cor and args.algorithm == 'mpc':
-        raise UsageError('--tune-cor is for the classical washout (not yet with the MPC)')
-    if args.live and args.tune_cor:
-        raise UsageError('--live cannot tune the centre of rotation: the running nodes '
-                         'have their geometry fixed')
+    if args.tune_cor and (args.algorithm == 'mpc' or args.live):
+        raise UsageError('--tune-cor is for the classical washout offline (not yet with the '
+                         'MPC; the running nodes have their geometry fixed)')
     if args.paper:
         args.population, args.generations = 50, 56
     return args
@@ -255,12 +255,13 @@ def _tune(argv) -> int:
                    'best_violation': float(hof[0].fitness.values[0]),
                    'centre_of_rotation': tuned_geometry.centre_of_rotation.tolist()})
     written = reporting.write_tuned(args.out, tuned, report, logs, settings, config, cor)
-    print(f'best J {report["tuned_J"]:.5g} (starting parameters {report["default_J"]:.5g}) '
-          f'after {report["evaluations"]} evaluations in {wall:.1f} s '
-          f'with {evaluator.workers} worker(s)')
+    key = 'J_driver' if weights.fitness == 'driver' else 'J'
+    print(f'best {key} {report["tuned_" + key]:.5g} (starting parameters '
+          f'{report["default_" + key]:.5g}) after {report["evaluations"]} evaluations in '
+          f'{wall:.1f} s with {evaluator.workers} worker(s)')
     for name, r in report['bags'].items():
-        print(f'  {name:28s} default J {r["default"]["J"]:10.4g}  tuned J '
-              f'{r["tuned"]["J"]:10.4g}  feasible {r["tuned"]["feasible"]}'
+        print(f'  {name:28s} default {key} {r["default"][key]:10.4g}  tuned {key} '
+              f'{r["tuned"][key]:10.4g}  feasible {r["tuned"]["feasible"]}'
               f'{"  (validation)" if r["validation"] else ""}')
     return _wrote(written, args.out)
 

@@ -18,17 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-PEAK = 0.5              # m/s²: an axis counts where the vehicle exceeds this
-GOOD = {'vehicle_correlation': 0.8, 'vehicle_delay': 0.15, 'false_cues': 0.02}
-
-
-def meets(axis: dict) -> bool:
-    """Correlation ≥ 0.8, |delay| ≤ 0.15 s (a nan delay: no clear one, fails), false cues
-    ≤ 2 %."""
-    d = axis['vehicle_delay']
-    return (axis['vehicle_correlation'] >= GOOD['vehicle_correlation']
-            and not math.isnan(d) and abs(d) <= GOOD['vehicle_delay']
-            and axis['false_cues'] <= GOOD['false_cues'])
+from .driver import PEAK, meets
 
 
 def table(runs: dict[str, dict]) -> str:

@@ -20,6 +20,7 @@ violation (the nodes never pass an unreachable pose on, so it cannot be measured
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -38,6 +39,7 @@ from motion_cueing.params import WashoutParams
 from motion_cueing.washout import tanh_scale
 
 from .chain import Scores, Weights, candidate, candidates, evaluate_batch, score_series
+from .driver import driver_fitness
 from .errors import LiveError
 from .genes import Gene, decode
 from .problem import Problem
@@ -181,6 +183,7 @@ class LiveRun:
     wall_seconds: float
     a: np.ndarray                    # (T, 3) desired
     a_out: np.ndarray                # (T, 3) reproduced, the sensor's lag removed
+    j_driver: float = math.nan       # driver.py's fitness (with fitness='driver')
 
     @property
     def samples_per_second(self) -> float:
@@ -203,8 +206,10 @@ def evaluate_live(graph: LiveGraph, params: WashoutParams | MpcParams, t: np.nda
                          keep_series=True, reference=reference)
     s = off.series
     scores = score_series(a, a_out, s['tilt'][0], s['platform_accel'][0], dt, weights)
+    j_driver = float(driver_fitness(u, a_out, dt)) if weights.fitness == 'driver' else math.nan
     return LiveRun(scores, float(off.violation[0]),
-                   float(np.abs(cmd - s['pose_cmd'][0]).max()), int(t.size), wall, a, a_out)
+                   float(np.abs(cmd - s['pose_cmd'][0]).max()), int(t.size), wall, a, a_out,
+                   j_driver)
 
 
 class LiveScorer:
@@ -233,7 +238,8 @@ class LiveScorer:
                 run = evaluate_live(self.graph, cand, sc.t, sc.u, self.hexapod,
                                     self.problem.weights, self.problem.base)
                 violation[i] = max(violation[i], run.violation)
-                per[i, k] = float(run.scores.j)
+                per[i, k] = run.j_driver if self.problem.weights.fitness == 'driver' \
+                    else float(run.scores.j)
         return violation, per.sum(axis=1), per
 
     def close(self) -> None:

@@ -39,7 +39,8 @@ class Problem:
 
     def score(self, genes: tuple[Gene, ...], population: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(violation (N,), J (N,), J per scenario (N, S)) of a population (N, genes)."""
+        """(violation (N,), fitness (N,), fitness per scenario (N, S)) of a population
+        (N, genes); the fitness is J or J_driver (weights.fitness)."""
         params, cor = decode(genes, population, self.base)
         n = population.shape[0]
         per = np.zeros((n, len(self.scenarios)))
@@ -53,7 +54,7 @@ class Problem:
             for s, sc in enumerate(self.scenarios):
                 r = evaluate_batch(sub, sc.t, sc.u, hx, self.tier, self.weights,
                                    reference=self.base)
-                per[idx, s] = r.j
+                per[idx, s] = r.fitness(self.weights)
                 violation[idx] = np.maximum(violation[idx], r.violation)
         return violation, per.sum(axis=1), per
 

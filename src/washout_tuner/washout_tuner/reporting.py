@@ -14,17 +14,16 @@ import numpy as np
 from hexapod_kinematics.kinematics import Hexapod
 from motion_cueing.mpc_params import MpcParams
 from motion_cueing.params import WashoutParams, write_params_file
-from motion_common.constants import TRANSLATIONAL_ACCELERATION_THRESHOLD
 from vestibular_monitor.metrics import fidelity
 from vestibular_monitor.perception import perceive_series
 
 from .chain import Weights, candidates, evaluate_batch
+from .driver import MAX_DELAY, PEAK, axis_fitness, driver_view
 from .ga import GaSettings
 from .problem import Scenario
 
 AXES = ('x', 'y', 'z')
 POSE_AXES = ('x', 'y', 'z', 'roll', 'pitch', 'yaw')
-MAX_DELAY = 2.0   # s, the delay search range of the fidelity metrics
 
 
 class Output:
@@ -58,18 +57,6 @@ class Output:
         self.tmp.rmdir()
 
 
-def driver_view(vehicle: np.ndarray, cue: np.ndarray, dt: float) -> dict[str, float]:
-    """What the driver feels of one axis against the vehicle's own acceleration (unscaled):
-    RMS error, correlation, delay (s, positive = the cue late), the share of the time the
-    cue is felt opposite to the vehicle (|cue| above the 0.1 m/s² threshold of Table 1,
-    with the other sign), and the vehicle's peak (an axis counts where it exceeds 0.5)."""
-    f = fidelity(vehicle, cue, dt, max_delay=MAX_DELAY)
-    opposite = (np.abs(cue) > TRANSLATIONAL_ACCELERATION_THRESHOLD) & (cue * vehicle < 0.0)
-    return {'vehicle_rms_error': f.rms_error, 'vehicle_correlation': f.correlation,
-            'vehicle_delay': f.delay, 'false_cues': float(np.mean(opposite)),
-            'vehicle_peak': float(np.abs(vehicle).max())}
-
-
 def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod, tier: str,
                     weights: Weights, reference: WashoutParams | MpcParams | None = None,
                     future: bool = False) -> tuple[dict, dict]:
@@ -90,6 +77,8 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
                     **driver_view(s['a_in'][:, i], s['a_out'][:, i], dt)}
     pose = s['pose']
     report = {'J': float(r.j[0]), 'J_a': float(r.j_a[0]), 'J_jerk': float(r.j_jerk[0]),
+              'J_driver': sum(axis_fitness(a) for a in axes.values()
+                              if a['vehicle_peak'] > PEAK),
               'J_ear': float(r.j_ear[0]), 'feasible': bool(r.violation[0] == 0.0),
               'violation': float(r.violation[0]),
               'largest_extension': float(r.max_extension[0]),
@@ -149,6 +138,9 @@ def tune_report(default: WashoutParams, tuned: WashoutParams, geometry, tuned_ge
     tuned_on = [b for b in bags.values() if not b['validation']]
     return {'default_J': sum(b['default']['J'] for b in tuned_on),
             'tuned_J': sum(b['tuned']['J'] for b in tuned_on),
+            'default_J_driver': sum(b['default']['J_driver'] for b in tuned_on),
+            'tuned_J_driver': sum(b['tuned']['J_driver'] for b in tuned_on),
+            'fitness': weights.fitness,
             'default_params': default.as_dict(), 'tuned_params': tuned.as_dict(),
             'platform': tier, 'bags': bags}
 
@@ -157,12 +149,16 @@ def write_report_md(path: Path, report: dict) -> None:
     lines = ['# Tuned against default washout parameters', '',
              f'Platform tier: {report["platform"]}; {report["evaluations"]} evaluations in '
              f'{report["seconds"]:.1f} s.', '',
-             '| bag | role | J default | J tuned | feasible (tuned) | largest extension tuned (m) '
-             '| corr x default | corr x tuned |', '|---|---|---|---|---|---|---|---|']
+             f'Fitness minimised: {report.get("fitness", "paper")} (J: eqs. 8-10; J_driver: '
+             'driver.py).', '',
+             '| bag | role | J default | J tuned | J_driver default | J_driver tuned '
+             '| feasible (tuned) | largest extension tuned (m) | corr x default | corr x tuned |',
+             '|---|---|---|---|---|---|---|---|---|---|']
     for name, b in report['bags'].items():
         d, t = b['default'], b['tuned']
         lines.append(f'| {name} | {"validation" if b["validation"] else "tuned on"} | '
-                     f'{d["J"]:.4g} | {t["J"]:.4g} | {t["feasible"]} | '
+                     f'{d["J"]:.4g} | {t["J"]:.4g} | {d["J_driver"]:.4g} | '
+                     f'{t["J_driver"]:.4g} | {t["feasible"]} | '
                      f'{t["largest_extension"]:.3f} | {d["axes"]["x"]["correlation"]:.3f} | '
                      f'{t["axes"]["x"]["correlation"]:.3f} |')
     lines += ['', '| parameter | default | tuned |', '|---|---|---|']

@@ -1,0 +1,84 @@
+"""The driver's view of a cue, and the driver fitness, against independent, hand-made
+signals with closed-form RMS errors."""
+import math
+
+import numpy as np
+import pytest
+
+from hexapod_kinematics.geometry import truck_cab_hexapod
+from motion_cueing.mpc_params import MpcParams
+from washout_tuner.chain import Weights
+from washout_tuner.driver import driver_fitness, driver_view, meets
+from washout_tuner.genes import encode, mpc_genes
+from washout_tuner.problem import Problem, Scenario
+
+
+def test_a_delayed_half_size_copy_is_correlated_late_and_opposite_only_at_crossings():
+    """A cue 0.1 s late is felt the wrong way just after each zero crossing of the vehicle's
+    acceleration: at most 2 × 0.1 s per period of 3.33 s (6 %), less where it is below the
+    0.1 m/s² threshold; 0.02 s late it meets every criterion."""
+    t = np.arange(2000) * 0.01
+    vehicle = 2.0 * np.sin(2 * np.pi * 0.3 * t)
+    late = driver_view(vehicle, np.sin(2 * np.pi * 0.3 * (t - 0.1)), 0.01)
+    assert late['vehicle_correlation'] > 0.98 and abs(late['vehicle_delay'] - 0.1) < 0.01
+    assert 0.0 < late['false_cues'] < 0.06 and late['vehicle_peak'] == np.abs(vehicle).max()
+    prompt = driver_view(vehicle, np.sin(2 * np.pi * 0.3 * (t - 0.02)), 0.01)
+    assert meets(prompt) and not meets(late)
+
+
+def test_a_cue_in_anti_phase_is_a_false_cue_most_of_the_time():
+    t = np.arange(2000) * 0.01
+    vehicle = 2.0 * np.sin(2 * np.pi * 0.4 * t)
+    v = driver_view(vehicle, -vehicle, 0.01)
+    assert v['vehicle_correlation'] < -0.99 and v['false_cues'] > 0.9
+    assert not meets(v)
+    assert not meets({**v, 'vehicle_correlation': 0.9, 'false_cues': 0.0,
+                      'vehicle_delay': math.nan})
+
+
+def test_the_driver_fitness_is_zero_for_a_perfect_cue_and_rms_squared_when_all_is_met():
+    """A perfect copy scores 0; a cue of half the vehicle's 2 m/s² sine, in phase, meets
+    every criterion and scores its RMS error squared: (1/√2)² = 0.5 m²/s⁴."""
+    t = np.arange(3000) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 1] = 2.0 * np.sin(2 * np.pi * 0.3 * t)
+    a_out = np.zeros((2, t.size, 3))
+    a_out[0, :, 1] = u[:, 1]
+    a_out[1, :, 1] = 0.5 * u[:, 1]
+    np.testing.assert_allclose(driver_fitness(u, a_out, 0.01), [0.0, 0.5], atol=1e-3)
+
+
+def test_each_missed_criterion_adds_its_excess_in_tolerances():
+    """0.25 s late: the delay criterion is missed by 0.1 s = 2 tolerances of 0.05 s, and
+    the cue is felt the wrong way after each crossing (false cues); the RMS error of
+    A sin(ωt) − A sin(ω(t − τ)) is √2·A·|sin(ωτ/2)|.  Axes whose input stays below 0.5
+    m/s² do not count (x here, with a wild cue)."""
+    t = np.arange(6000) * 0.01
+    w, amp, tau = 2 * np.pi * 0.2, 2.0, 0.25
+    u = np.zeros((t.size, 6))
+    u[:, 1] = amp * np.sin(w * t)
+    u[:, 0] = 0.4 * np.sin(w * t)
+    a_out = np.zeros((t.size, 3))
+    a_out[:, 1] = amp * np.sin(w * (t - tau))
+    a_out[:, 0] = -5.0 * np.sin(w * t)
+    view = driver_view(u[:, 1], a_out[:, 1], 0.01)
+    false_excess = (view['false_cues'] - 0.02) / 0.01
+    rms = math.sqrt(2) * amp * abs(math.sin(w * tau / 2))
+    expected = rms ** 2 + (tau - 0.15) / 0.05 + max(0.0, false_excess)
+    assert driver_fitness(u, a_out[None], 0.01)[0] == pytest.approx(expected, rel=0.01)
+
+
+def test_tune_can_minimise_the_driver_fitness():
+    """Problem.score gives J_driver with fitness='driver' and the paper's J without."""
+    t = np.arange(801) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 1] = 2.0 * np.sin(2 * np.pi * 0.3 * t)
+    genes = mpc_genes()
+    pop = encode(genes, MpcParams.defaults())[None]
+    scores = {}
+    for fitness in ('paper', 'driver'):
+        problem = Problem([Scenario('sway', t, u)], truck_cab_hexapod(), 'linear',
+                          Weights(fitness=fitness), MpcParams.defaults())
+        scores[fitness] = problem.score(genes, pop)[1][0]
+    assert scores['driver'] != pytest.approx(scores['paper'])
+    assert 0.0 < scores['driver'] < 2.0 ** 2 / 2      # below the RMS² of cueing nothing

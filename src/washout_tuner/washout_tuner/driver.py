@@ -1,0 +1,79 @@
+"""What the driver feels of a cue against the vehicle's own acceleration, as numbers, as
+the project's criteria, and as a fitness the GA can minimise.
+
+Why a second fitness: the paper's J (chain.py) compares the cue with the *scaled* input
+and penalises the platform's return; minimising it makes the cue smaller and smoother, not
+more timely (measured: the MPC tuned on J cues a lane change 0.43 s late with correlation
+0.77, where its hand-set defaults gave −0.01 s and 0.95).  The driver fitness scores what
+the criteria of the comparison ask, per axis whose input exceeds PEAK:
+
+    J_driver = Σ_axes  RMS² + (0.8 − corr)₊/0.1 + (|delay| − 0.15 s)₊/0.05 s
+                            + (false cues − 2 %)₊/1 %
+
+(RMS of the felt specific force against the vehicle's unscaled acceleration, m²/s⁴; each
+criterion's excess in units of a tolerance, counted as 1 m²/s⁴ per tolerance, linear so
+that a small excess is pushed back as hard as a large one; a delay with no clear peak in
+the ±2 s search counts as 2 s).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from motion_common.constants import TRANSLATIONAL_ACCELERATION_THRESHOLD
+from vestibular_monitor.metrics import fidelity
+
+PEAK = 0.5              # m/s²: an axis counts where the vehicle exceeds this
+MAX_DELAY = 2.0         # s, the delay search range of the fidelity metrics
+GOOD = {'vehicle_correlation': 0.8, 'vehicle_delay': 0.15, 'false_cues': 0.02}
+TOLERANCE = {'vehicle_correlation': 0.1, 'vehicle_delay': 0.05, 'false_cues': 0.01}
+
+
+def driver_view(vehicle: np.ndarray, cue: np.ndarray, dt: float) -> dict[str, float]:
+    """What the driver feels of one axis against the vehicle's own acceleration (unscaled):
+    RMS error, correlation, delay (s, positive = the cue late), the share of the time the
+    cue is felt opposite to the vehicle (|cue| above the 0.1 m/s² threshold of Table 1,
+    with the other sign), and the vehicle's peak (an axis counts where it exceeds PEAK)."""
+    f = fidelity(vehicle, cue, dt, max_delay=MAX_DELAY)
+    opposite = (np.abs(cue) > TRANSLATIONAL_ACCELERATION_THRESHOLD) & (cue * vehicle < 0.0)
+    return {'vehicle_rms_error': f.rms_error, 'vehicle_correlation': f.correlation,
+            'vehicle_delay': f.delay, 'false_cues': float(np.mean(opposite)),
+            'vehicle_peak': float(np.abs(vehicle).max())}
+
+
+def meets(axis: dict) -> bool:
+    """Correlation ≥ 0.8, |delay| ≤ 0.15 s (a nan delay: no clear one, fails), false cues
+    ≤ 2 %."""
+    return all(v == 0.0 for v in excess(axis).values())
+
+
+def excess(axis: dict) -> dict[str, float]:
+    """How far each criterion is missed (0 where met), in its own unit."""
+    d = axis['vehicle_delay']
+    d = MAX_DELAY if math.isnan(d) else abs(d)
+    c = axis['vehicle_correlation']
+    c = -1.0 if math.isnan(c) else c
+    return {'vehicle_correlation': max(0.0, GOOD['vehicle_correlation'] - c),
+            'vehicle_delay': max(0.0, d - GOOD['vehicle_delay']),
+            'false_cues': max(0.0, axis['false_cues'] - GOOD['false_cues'])}
+
+
+def axis_fitness(axis: dict) -> float:
+    """One axis's share of J_driver (m²/s⁴)."""
+    return axis['vehicle_rms_error'] ** 2 + sum(v / TOLERANCE[k]
+                                                for k, v in excess(axis).items())
+
+
+def driver_fitness(vehicle: np.ndarray, a_out: np.ndarray, dt: float) -> np.ndarray:
+    """J_driver of each candidate: vehicle (T, ≥3) the unscaled input, a_out (..., T, 3)
+    the felt specific force; returns (...)."""
+    a_out = np.asarray(a_out, float)
+    lead = a_out.shape[:-2]
+    out = np.zeros(lead)
+    for idx in np.ndindex(lead):
+        for i in range(3):
+            if np.abs(vehicle[:, i]).max() > PEAK:
+                out[idx] += axis_fitness(driver_view(vehicle[:, i], a_out[idx + (slice(None), i)],
+                                                     dt))
+    return out
