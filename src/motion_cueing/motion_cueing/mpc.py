@@ -56,6 +56,8 @@ N_INPUTS = 6          # a_x, a_y, a_z, r_x (θ_x rate), r_y (φ rate), yaw accel
 AX, AY, AZ, RX, RY, YAW = range(6)
 OMEGA_LEAK = 2.0      # s: the vehicle's angular velocity, from its α, forgets its drift
 RATE_FILTER = 0.1     # s: low-pass of the input's rate of change (reference:=trend)
+HOLD_BAND = 0.05      # m/s²: the input stays within this (+ HOLD_SHARE of the level) of a
+HOLD_SHARE = 0.05     # level for it to count as held (prediction_persistence)
 
 
 class Workspace(Protocol):
@@ -94,7 +96,8 @@ class _Integrators:
 class MpcState:
     """The platform the MPC plans for: p, v (3,) m and m/s; tilt (θ_x, φ) rad; yaw ψ and
     its rate; the input held now (6,); the vehicle's angular velocity estimate (3,); the
-    rate of change of the scaled input, low-passed (3,)."""
+    rate of change of the scaled input, low-passed (3,); the level the scaled input is
+    held at and for how long (s) (3,) each."""
 
     p: np.ndarray
     v: np.ndarray
@@ -104,11 +107,13 @@ class MpcState:
     held: np.ndarray
     omega: np.ndarray
     slope: np.ndarray
+    level: np.ndarray
+    held_for: np.ndarray
 
     @staticmethod
     def neutral() -> 'MpcState':
         return MpcState(np.zeros(3), np.zeros(3), np.zeros(2), 0.0, 0.0, np.zeros(6),
-                        np.zeros(3), np.zeros(3))
+                        np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3))
 
 
 class _Problem:
@@ -384,6 +389,9 @@ class MpcCueing:
         # the input's rate of change, low-passed over RATE_FILTER (a noisy input's slope)
         rate = (scaled[:3] - self._u[:3]) / dt
         s.slope = rate + (s.slope - rate) * np.exp(-dt / RATE_FILTER)
+        held = np.abs(scaled[:3] - s.level) <= HOLD_BAND + HOLD_SHARE * np.abs(s.level)
+        s.held_for = np.where(held, s.held_for + dt, 0.0)
+        s.level = np.where(held, s.level, scaled[:3])
         self._since_plan += dt
         self._t += dt
         if perception is not None:
@@ -404,6 +412,10 @@ class MpcCueing:
             return np.broadcast_to(now, (g.h.size, 6))
         fade = np.exp(-t_mid / self.params.decay)[:, None]
         ref = fade * now[None, :]
+        if self.params.persistence > 0.0:     # a level held long is expected to last
+            over = np.maximum(self.state.held_for - self.params.hold_after, 0.0)
+            tau = self.params.decay + self.params.persistence * over
+            ref[:, :3] = np.exp(-t_mid[:, None] / tau[None, :]) * now[None, :3]
         tt = self.params.trend
         if self.params.reference == 'trend' and tt > 0.0:
             carried = tt * (1.0 - np.exp(-t_mid / tt))

@@ -71,7 +71,14 @@ def _mpc_specs() -> list[ParamSpec]:
              'period; 0.12 s: the braking\'s delay 0.28 → 0.15 s, measured)'),
             ('prediction_trend', 'trend', 0.5, 0.0, 5.0, 's',
              'how far the input\'s present rate of change is carried on '
-             '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),):
+             '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),
+            ('prediction_persistence', 'persistence', 0.0, 0.0, 5.0, '1',
+             'how much longer a held level is expected to last per second it has been held: '
+             'its fade time constant becomes prediction_decay + this × (time held − '
+             'prediction_hold_after); 0: off (reference:=trend and decay)'),
+            ('prediction_hold_after', 'hold_after', 0.5, 0.0, 10.0, 's',
+             'how long the input must stay within 0.05 m/s² + 5 % of a level before it '
+             'counts as held'),):
         s.append(ParamSpec(name, attr, None, default, low, high, unit, desc))
     # the hard limits of the plan: not tuned
     s += [ParamSpec('tilt.rate_limit', 'tilt_rate_limit', None, ANGULAR_VELOCITY_THRESHOLD,
@@ -127,6 +134,8 @@ class MpcParams:
     decay: float
     lead: float
     trend: float
+    persistence: float
+    hold_after: float
     tilt_rate_limit: float
     tilt_max_angle: float
     accel_limit: float

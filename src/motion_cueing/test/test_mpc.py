@@ -145,3 +145,41 @@ def test_mpc_parameters_are_validated_as_the_washout_s():
         validate({'max_dt': 0.5, 'input_timeout': 0.1})
     p, s = validate({'horizon': 3, 'reference': 'hold', 'use_sim_time': False})
     assert p.horizon == 3.0 and p.reference == 'hold' and s['input_timeout'] == 0.2
+
+
+def test_a_level_held_long_is_sustained_by_tilt_with_persistence():
+    """A surge step held 20 s: with prediction_persistence the plan comes to expect the
+    level to last, tilts to what sustains it, θ → asin(a_scaled/g) (the steady state of
+    tilt coordination), and gives the translation back; without it the decaying
+    prediction keeps a smaller tilt."""
+    t, u = _vehicle('step', seconds=25.0)
+    scaled = 4.0 * np.tanh(1.0 / 4.0)                          # eq. 3, a_max 4 m/s²
+    steady = {}
+    for k in (0.0, 1.0):
+        p = MpcParams.defaults().with_values({'prediction_persistence': k})
+        out = run_mpc(p, t, u, HX)
+        steady[k] = (-out.rpy[-1, 1], out.position[-1, 0])
+    assert steady[1.0][0] == pytest.approx(math.asin(scaled / G), rel=0.05)
+    assert abs(steady[1.0][1]) < 0.05                          # the translation given back
+    assert steady[0.0][0] < 0.7 * steady[1.0][0]
+
+
+def test_a_level_counts_as_held_only_while_the_input_stays_near_it():
+    mpc = MpcCueing(MpcParams.defaults().with_values({'prediction_persistence': 1.0}), HX)
+    for k in range(200):
+        mpc.step(0.0 if k == 0 else 0.01, np.r_[2.0 + 0.02 * np.sin(k / 10), np.zeros(5)])
+    assert mpc.state.held_for[0] == pytest.approx(1.99, abs=0.02)
+    mpc.step(0.01, np.r_[2.5, np.zeros(5)])                    # beyond 0.05 + 5 %: a new level
+    assert mpc.state.held_for[0] == 0.0
+
+
+def test_the_sustained_preset_loads_and_sustains_a_held_level():
+    from pathlib import Path
+    from motion_cueing.mpc_params import load_mpc_params_file
+    path = Path(__file__).resolve().parents[1] / 'config' / 'mpc_sustained.yaml'
+    p = load_mpc_params_file(str(path))
+    assert p.persistence == 1.0 and p.tilt_max_angle == pytest.approx(math.radians(7.0), rel=0.01)
+    t, u = _vehicle('step', seconds=20.0)
+    out = run_mpc(p, t, u, HX)
+    felt = out.accel[:, 0] + G * np.sin(-out.rpy[:, 1])
+    assert felt[-100:].mean() > 0.85 * 4.0 * np.tanh(0.25)       # most of the scaled 1 m/s²

@@ -82,3 +82,23 @@ def test_tune_can_minimise_the_driver_fitness():
         scores[fitness] = problem.score(genes, pop)[1][0]
     assert scores['driver'] != pytest.approx(scores['paper'])
     assert 0.0 < scores['driver'] < 2.0 ** 2 / 2      # below the RMS² of cueing nothing
+
+
+def test_the_comparison_counts_axes_that_meet_the_criteria_with_a_lower_rms():
+    from washout_tuner.comparison import table
+    good = {'vehicle_rms_error': 0.3, 'vehicle_correlation': 0.95, 'vehicle_delay': 0.02,
+            'false_cues': 0.0, 'vehicle_peak': 2.0}
+    late = {**good, 'vehicle_rms_error': 0.2, 'vehicle_delay': 0.5}
+    quiet = {**good, 'vehicle_peak': 0.1}             # below 0.5 m/s²: not counted
+
+    def run(x, y):
+        bag = {'J': 1.0, 'feasible': True, 'axes': {'x': x, 'y': y, 'z': quiet},
+               'largest_excursion': dict.fromkeys(('x', 'y', 'roll', 'pitch'), 0.0)}
+        return {'bags': {'b': bag}}
+    text = table({'classical_tuned': run(late, late),
+                  'mpc': run(good, {**good, 'vehicle_rms_error': 0.25})})
+    assert '| mpc | 2 | 2 | 0 |' in text            # both meet, neither below 0.2
+    text = table({'classical_tuned': run({**late, 'vehicle_rms_error': 0.4}, late),
+                  'mpc': run(good, good)})
+    assert '| mpc | 2 | 2 | 1 |' in text and '0.300 ↓' in text
+    assert '| classical_tuned | 2 | 0 | - |' in text

@@ -6,7 +6,10 @@ exceeds 0.5 m/s² the RMS error, correlation and delay against the vehicle's acc
 the share of false cues (felt opposite to the vehicle above 0.1 m/s²), the largest
 excursions, feasibility) and OUT/compare_<bag>.png (the vehicle's acceleration and every
 run's reproduced one, x and y).  The criteria of a cue a driver takes for the vehicle's
-(correlation ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %) are marked ✓ or ✗.
+(correlation ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %) are marked ✓ or ✗, an RMS error
+below the tuned classical filter's (the run labelled classical_tuned) with ↓, and a last
+table counts, per run, the axes that meet the criteria and those that also have the lower
+RMS error.
 """
 from __future__ import annotations
 
@@ -21,12 +24,19 @@ import numpy as np
 from .driver import PEAK, meets
 
 
+BASELINE = 'classical_tuned'   # the run whose RMS error every other run is measured against
+
+
 def table(runs: dict[str, dict]) -> str:
-    """Markdown: a row per bag and run."""
+    """Markdown: a row per bag and run (↓: RMS error below the baseline run's on that axis),
+    then per run how many axes meet the criteria, and meet them with a lower RMS error
+    than the baseline (the issue's must-show)."""
     head = ('| bag | cueing | J | axis: RMS error (m/s²), corr, delay (s), false cues | '
             'largest x, y (m), roll, pitch (°) | feasible |')
     rows = [head, '|---|---|---|---|---|---|']
     bags = next(iter(runs.values()))['bags']
+    base = runs.get(BASELINE)
+    tally = {label: [0, 0, 0] for label in runs}     # axes, meeting, meeting and lower RMS
     for bag in bags:
         for label, m in runs.items():
             r = m['bags'][bag]
@@ -34,13 +44,22 @@ def table(runs: dict[str, dict]) -> str:
             for ax, a in r['axes'].items():
                 if a['vehicle_peak'] <= PEAK:
                     continue
-                cells.append(f"{ax}: {a['vehicle_rms_error']:.3f}, "
+                lower = base is not None and label != BASELINE and \
+                    a['vehicle_rms_error'] < base['bags'][bag]['axes'][ax]['vehicle_rms_error']
+                ok = meets(a)
+                t = tally[label]
+                t[0], t[1], t[2] = t[0] + 1, t[1] + ok, t[2] + (ok and lower)
+                cells.append(f"{ax}: {a['vehicle_rms_error']:.3f}{' ↓' if lower else ''}, "
                              f"{a['vehicle_correlation']:.2f}, {a['vehicle_delay']:+.2f}, "
-                             f"{100 * a['false_cues']:.1f} % {'✓' if meets(a) else '✗'}")
+                             f"{100 * a['false_cues']:.1f} % {'✓' if ok else '✗'}")
             e = r['largest_excursion']
             rows.append(f"| {bag} | {label} | {r['J']:.3g} | {'; '.join(cells) or '-'} | "
                         f"{e['x']:.2f}, {e['y']:.2f}, {math.degrees(e['roll']):.1f}, "
                         f"{math.degrees(e['pitch']):.1f} | {r['feasible']} |")
+    rows += ['', f'| cueing | axes | meet the criteria (✓) | ✓ and RMS below {BASELINE} |',
+             '|---|---|---|---|']
+    rows += [f'| {label} | {n} | {ok} | {"-" if label == BASELINE or base is None else both} |'
+             for label, (n, ok, both) in tally.items()]
     return '\n'.join(rows) + '\n'
 
 
