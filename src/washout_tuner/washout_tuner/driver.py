@@ -3,8 +3,8 @@ the project's criteria, and as a fitness the GA can minimise.
 
 Why a second fitness: the paper's J (chain.py) compares the cue with the *scaled* input
 and penalises the platform's return; minimising it makes the cue smaller and smoother, not
-more timely (measured: the MPC tuned on J cues a lane change 0.43 s late with correlation
-0.77, where its hand-set defaults gave −0.01 s and 0.95).  The driver fitness scores what
+more timely (measured in the demo: the MPC tuned on J cues a lane change 0.41 s late with
+correlation 0.79, where its hand-set defaults gave −0.01 s and 0.95).  The driver fitness scores what
 the criteria of the comparison ask, per axis whose input exceeds PEAK:
 
     J_driver = Σ_axes  RMS² + (0.8 − corr)₊/0.1 + (|delay| − 0.15 s)₊/0.05 s
