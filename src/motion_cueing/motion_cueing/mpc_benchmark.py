@@ -72,6 +72,12 @@ def main() -> None:
         print(f'{name:5s} solve: p50 {np.percentile(s, 50):.3f} ms, p99 '
               f'{np.percentile(s, 99):.3f} ms, max {s.max():.3f} ms, {fallbacks} failed of '
               f'{s.size}')
+    for label, p in (('compare:=perceived', params.with_values({'compare': 'perceived'})),
+                     ('sustained preset', params.with_values({'prediction_persistence': 1.0,
+                                                              'tilt.max_angle': 0.122}))):
+        ms = step_times('daqp', t, u, hexapod, p)[0][1:] * 1e3
+        print(f'  {label}: step p50 {np.percentile(ms, 50):.3f} ms, p99 '
+              f'{np.percentile(ms, 99):.3f} ms, max {ms.max():.3f} ms')
     ms = result['daqp'][1:] * 1e3
     print(f'mpc step: p50 {np.percentile(ms, 50):.3f} ms, p99 {np.percentile(ms, 99):.3f} ms, '
           f'max {ms.max():.3f} ms ({ms.size} steps, horizon {params.horizon:g} s)')
