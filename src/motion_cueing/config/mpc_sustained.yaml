@@ -5,7 +5,7 @@
 # ends.  Measured on the shipped bags (README, "The reference over the horizon"): RMS error
 # against the vehicle lower than the tuned classical filter on 9 of 10 axes (defaults:
 # 5), but a later cue after a sustained level ends (braking delay 0.29 s against 0.15 s)
-# and more false cues where a held level reverses quickly (random_linear 3-4 %).
+# and more false cues where a held level reverses quickly (random_linear 3.7-4.5 %).
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
 mpc_cueing:
   ros__parameters:

@@ -26,7 +26,7 @@ the horizon (reference:=hold) makes the plan lean on slow tilt and cue late (ran
 x: corr 0.67, delay 1.4 s, 19 % false cues); letting it only fade (reference:=decay) cues
 lane changes well but tilts too little for a sustained braking (corr 0.51); carrying the
 trend on gives both (lane change corr 0.95, braking 0.91, random_linear 0.93 with 1 %
-false cues, measured with the defaults, ideal platform).  Offline, ``future=True`` gives
+false cues, measured with the first defaults, ideal platform).  Offline, ``future=True`` gives
 the plan the bag's own future: the bound a predictive vehicle model could reach, reported
 apart.
 

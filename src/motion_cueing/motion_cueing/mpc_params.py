@@ -4,7 +4,9 @@ and the tuner, in the manner of params.py.
 Axes: x, y, z (REP 103, cab frame).  Weights multiply squared errors integrated over the
 horizon (so their units are those of 1/(error² · s)); the ``weight.*`` ranges are wide and
 log-mapped by the tuner, since a factor matters, not a difference.  Defaults: chosen by
-hand on the shipped bags (README), meant to be tuned.
+hand on the shipped bags, then the weights that ``tune --algorithm mpc --fitness driver``
+found on random_linear + braking (population 24 × 15; rounded), which met the criteria on
+the same axes with a lower RMS error on random_linear x (README); meant to be tuned.
 """
 from __future__ import annotations
 
@@ -33,11 +35,11 @@ def _mpc_specs() -> list[ParamSpec]:
         s.append(ParamSpec(w.name, 'a_max', i, w.default, w.low, w.high, w.unit,
                            w.description))
     for name, attr, default, low, high, unit, desc in (
-            ('weight.specific_force', 'w_force', (1.0, 1.0, 0.3), 1e-4, 1e4, '1/(m^2 s^3)',
+            ('weight.specific_force', 'w_force', (1.0, 0.75, 0.3), 1e-4, 1e4, '1/(m^2 s^3)',
              'weight of the specific-force error against the vehicle\'s'),
-            ('weight.position', 'w_position', (0.6, 0.6, 2.0), 1e-4, 1e4, '1/(m^2 s)',
+            ('weight.position', 'w_position', (0.7, 0.6, 2.0), 1e-4, 1e4, '1/(m^2 s)',
              'weight pulling the platform\'s translation towards neutral'),
-            ('weight.velocity', 'w_velocity', (0.4, 0.4, 1.0), 1e-4, 1e4, 's/m^2',
+            ('weight.velocity', 'w_velocity', (0.85, 0.4, 1.0), 1e-4, 1e4, 's/m^2',
              'weight pulling the platform\'s translational velocity towards zero'),
             ('weight.jerk', 'w_jerk', (0.02, 0.02, 0.02), 1e-6, 1e2, 's^3/m^2',
              'weight of the change of the platform\'s acceleration (smoothness)')):
@@ -45,12 +47,12 @@ def _mpc_specs() -> list[ParamSpec]:
             s.append(ParamSpec(f'{name}.{ax}', attr, i, default[i], low, high, unit,
                                f'{desc} ({ax})'))
     for name, attr, default, low, high, unit, desc in (
-            ('weight.tilt_rate', 'w_tilt_rate', 30.0, 1e-3, 1e5, 's/rad^2',
+            ('weight.tilt_rate', 'w_tilt_rate', 20.0, 1e-3, 1e5, 's/rad^2',
              'weight of the tilt rate against the vehicle\'s roll and pitch rate (a false '
              'rotation cue above the 3 deg/s threshold)'),
             ('weight.tilt', 'w_tilt', 0.1, 1e-5, 1e3, '1/(rad^2 s)',
              'weight pulling the tilt towards level'),
-            ('weight.yaw_rate', 'w_yaw_rate', 3.0, 1e-4, 1e4, 's/rad^2',
+            ('weight.yaw_rate', 'w_yaw_rate', 2.3, 1e-4, 1e4, 's/rad^2',
              'weight of the yaw rate error against the vehicle\'s'),
             ('weight.yaw', 'w_yaw', 1.0, 1e-4, 1e4, '1/(rad^2 s)',
              'weight pulling the yaw towards neutral'),
@@ -65,10 +67,10 @@ def _mpc_specs() -> list[ParamSpec]:
              'how often the plan is made again; the first input is held in between'),
             ('prediction_decay', 'decay', 0.8, 0.02, 5.0, 's',
              'time constant with which the predicted input fades over the horizon'),
-            ('prediction_lead', 'lead', 0.12, 0.0, 0.5, 's',
+            ('prediction_lead', 'lead', 0.13, 0.0, 0.5, 's',
              'lag planned ahead for: the reference over the horizon is the prediction this '
              'much later (the actuators, 2ζ/ω ≈ 36 ms, and the held input, half a control '
-             'period; 0.12 s: the braking\'s delay 0.28 → 0.15 s, measured)'),
+             'period; 0.13 s: the braking\'s delay 0.28 s at 0 → 0.14 s, measured)'),
             ('prediction_trend', 'trend', 0.5, 0.0, 5.0, 's',
              'how far the input\'s present rate of change is carried on '
              '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),
