@@ -28,7 +28,10 @@ lane changes well but tilts too little for a sustained braking (corr 0.51); carr
 trend on gives both (lane change corr 0.95, braking 0.91, random_linear 0.93 with 1 %
 false cues, measured with the first defaults, ideal platform).  Offline, ``future=True`` gives
 the plan the bag's own future: the bound a predictive vehicle model could reach, reported
-apart.
+apart.  With ``prediction_persistence`` a level the input has held for a while is expected
+to last the longer the longer it has been held (off by default: it sustains a level but
+cues its end late; README).  ``compare:=perceived`` puts the otolith and canal models on
+the error (mpc_perception.py); by default the cost compares the raw signals.
 
 The QP (condensed: the inputs are the unknowns, 6 per interval) is solved with DAQP, a
 dual active-set solver for small dense QPs, warm-started from the last working set; it was
