@@ -141,12 +141,14 @@ def tune_report(default: WashoutParams, tuned: WashoutParams, geometry, tuned_ge
             'default_J_driver': sum(b['default']['J_driver'] for b in tuned_on),
             'tuned_J_driver': sum(b['tuned']['J_driver'] for b in tuned_on),
             'fitness': weights.fitness,
+            'algorithm': 'mpc' if isinstance(default, MpcParams) else 'classical',
             'default_params': default.as_dict(), 'tuned_params': tuned.as_dict(),
             'platform': tier, 'bags': bags}
 
 
 def write_report_md(path: Path, report: dict) -> None:
-    lines = ['# Tuned against default washout parameters', '',
+    what = 'MPC' if report.get('algorithm') == 'mpc' else 'washout'
+    lines = [f'# Tuned against the starting {what} parameters', '',
              f'Platform tier: {report["platform"]}; {report["evaluations"]} evaluations in '
              f'{report["seconds"]:.1f} s.', '',
              f'Fitness minimised: {report.get("fitness", "paper")} (J: eqs. 8-10; J_driver: '
