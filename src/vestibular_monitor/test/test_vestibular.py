@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from vestibular_monitor.metrics import delay_estimate, fidelity, pearson, rms_error
+from vestibular_monitor.metrics import (delay_estimate, fidelity, lagged_pearson, pearson,
+                                        rms_error)
 from motion_common.vestibular import PARAMETER_SETS, REID_NAHON
 from vestibular_monitor.perception import StreamingPerception, perceive_series
 from vestibular_monitor.thresholds import (ANGULAR_ACCELERATION, ANGULAR_VELOCITY,
@@ -110,6 +111,22 @@ def test_metrics_against_hand_values():
     shifted = np.sin(0.7 * (t - 0.123)) + 0.5 * np.sin(2.3 * (t - 0.123) + 1)
     d, _ = delay_estimate(sig, shifted, dt)
     assert d == pytest.approx(0.123, abs=2e-3)
+
+
+def test_the_lagged_correlation_is_the_pearson_of_each_overlap():
+    """All lags at once (cumulative sums and an FFT) against numpy's corrcoef of each
+    lag's overlapping windows; a window where a signal is constant gives nan."""
+    rng = np.random.default_rng(4)
+    x = np.cumsum(rng.normal(size=700)) + 50.0
+    y = np.roll(x, 9) * 0.3 + rng.normal(size=700)
+    y[:60] = 2.0                                  # constant at the start: lags of -640 and less
+    lags = np.array([-645, -640, -100, -9, 0, 9, 37, 300])
+    got = lagged_pearson(x, y, lags)
+    n = x.size
+    for k, g in zip(lags, got):
+        a, b = (x[:n - k], y[k:]) if k >= 0 else (x[-k:], y[:n + k])
+        expected = np.nan if np.ptp(b) == 0 else np.corrcoef(a, b)[0, 1]
+        np.testing.assert_allclose(g, expected, atol=1e-10)
 
 
 def test_monitor_core_counts_and_metrics():

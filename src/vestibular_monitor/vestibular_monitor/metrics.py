@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.signal import correlate
 
 
 @dataclass(frozen=True)
@@ -28,6 +29,35 @@ def pearson(x: np.ndarray, y: np.ndarray) -> float:
     return float(np.sum(x * y) / den) if den > 0 else float('nan')
 
 
+def lagged_pearson(x: np.ndarray, y: np.ndarray, lags: np.ndarray) -> np.ndarray:
+    """Pearson of x[i] and y[i + k] over their overlap, for every lag k in ``lags`` (|k| <
+    n), nan where either window is constant.  All lags at once: the window sums from
+    cumulative sums and the cross sums from one FFT correlation, where a loop over lags
+    costs O(n) each (12 ms for ±2 s at 100 Hz over a minute; the tuner's driver fitness
+    calls this per candidate and axis).  Pearson is shift-invariant, so both signals are
+    centred first, which keeps the sums' cancellation small."""
+    n = x.size
+    x = x - x.mean()
+    y = y - y.mean()
+    zero = np.zeros(1)
+    cx, cy = np.concatenate([zero, np.cumsum(x)]), np.concatenate([zero, np.cumsum(y)])
+    cxx = np.concatenate([zero, np.cumsum(x * x)])
+    cyy = np.concatenate([zero, np.cumsum(y * y)])
+    full = correlate(y, x, mode='full', method='fft')     # full[n - 1 + k] = Σ x[i] y[i + k]
+    x_lo, x_hi = np.maximum(0, -lags), n - np.maximum(0, lags)
+    y_lo, y_hi = np.maximum(0, lags), n + np.minimum(0, lags)
+    m = (n - np.abs(lags)).astype(float)
+    sx, sy = cx[x_hi] - cx[x_lo], cy[y_hi] - cy[y_lo]
+    vx = cxx[x_hi] - cxx[x_lo] - sx * sx / m
+    vy = cyy[y_hi] - cyy[y_lo] - sy * sy / m
+    cov = full[n - 1 + lags] - sx * sy / m
+    tiny = 1e-12 * max(cxx[-1], cyy[-1], np.finfo(float).tiny)   # a constant window
+    ok = (vx > tiny) & (vy > tiny)
+    out = np.full(lags.shape, np.nan)
+    out[ok] = cov[ok] / np.sqrt(vx[ok] * vy[ok])
+    return np.clip(out, -1.0, 1.0)
+
+
 def delay_estimate(reference: np.ndarray, actual: np.ndarray, dt: float,
                    max_delay: float = 1.0) -> tuple[float, float]:
     """(delay s, correlation at it): the lag of ``actual`` behind ``reference`` that
@@ -42,8 +72,7 @@ def delay_estimate(reference: np.ndarray, actual: np.ndarray, dt: float,
     if max_lag < 1:
         return 0.0, pearson(x, y)
     lags = np.arange(-max_lag, max_lag + 1)
-    corr = np.array([pearson(x[:n - k], y[k:]) if k >= 0 else pearson(x[-k:], y[:n + k])
-                     for k in lags])
+    corr = lagged_pearson(x, y, lags)
     if not np.any(np.isfinite(corr)):
         return 0.0, float('nan')
     i = int(np.nanargmax(corr))
