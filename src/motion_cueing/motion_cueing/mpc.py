@@ -323,10 +323,9 @@ class MpcCueing:
         self._problem = _Problem(params)
         self._solver = SOLVERS[self._solver_name](self._problem)
         self._plan: np.ndarray | None = None
-        same = old is not None and old.perception is not None and \
-            self._problem.perception is not None and \
-            params.vestibular_model == old.params.vestibular_model
-        if not same:
+        # the perception filters' state carries over while the same organs are modelled
+        if old is None or old.perception is None or self._problem.perception is None \
+                or params.vestibular_model != old.params.vestibular_model:
             self._felt = self._neutral_felt()
 
     def _neutral_felt(self) -> list[np.ndarray] | None:

@@ -56,7 +56,8 @@ def washout_genes(tune_cor: bool = False) -> tuple[Gene, ...]:
 
 
 def mpc_genes() -> tuple[Gene, ...]:
-    """The MPC's weights (log-mapped: a factor matters), its horizon and its prediction."""
+    """The MPC's weights (log-mapped: a factor matters), its horizon, its prediction and the
+    largest tilt it may use (the tilt that sustains a level must come back at 3 °/s)."""
     genes = [Gene(p.name, max(p.low, p.default / 30.0),
                   min(p.high, p.default * 30.0), True)
              for p in MPC_SPECS if p.name.startswith('weight.') and p.tunable]

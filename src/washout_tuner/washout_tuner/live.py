@@ -185,6 +185,10 @@ class LiveRun:
     a_out: np.ndarray                # (T, 3) reproduced, the sensor's lag removed
     j_driver: float = math.nan       # driver.py's fitness (with fitness='driver')
 
+    def fitness(self, weights: Weights) -> float:
+        """What the GA minimises: J, or J_driver (as chain.BatchResult.fitness)."""
+        return self.j_driver if weights.fitness == 'driver' else float(self.scores.j)
+
     @property
     def samples_per_second(self) -> float:
         return self.samples / self.wall_seconds
@@ -238,8 +242,7 @@ class LiveScorer:
                 run = evaluate_live(self.graph, cand, sc.t, sc.u, self.hexapod,
                                     self.problem.weights, self.problem.base)
                 violation[i] = max(violation[i], run.violation)
-                per[i, k] = run.j_driver if self.problem.weights.fitness == 'driver' \
-                    else float(run.scores.j)
+                per[i, k] = run.fitness(self.problem.weights)
         return violation, per.sum(axis=1), per
 
     def close(self) -> None:
