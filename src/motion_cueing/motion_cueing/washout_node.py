@@ -186,7 +186,7 @@ class CueingNode(Node):
         if not self.pub_desired.get_subscription_count():
             return   # a diagnostic topic: built only when someone listens (~0.1 ms each)
         des = AccelStamped()
-        des.header = pose.header
+        set_stamp(des.header, cmd.stamp_ns)     # its own header: the pose's is not touched
         des.header.frame_id = 'cab'
         set_accel(des, cmd.desired)
         self.pub_desired.publish(des)
