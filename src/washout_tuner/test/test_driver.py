@@ -102,3 +102,15 @@ def test_the_comparison_counts_axes_that_meet_the_criteria_with_a_lower_rms():
                   'mpc': run(good, good)})
     assert '| mpc | 2 | 2 | 1 |' in text and '0.300 ↓' in text
     assert '| classical_tuned | 2 | 0 | - |' in text
+
+
+def test_the_comparison_refuses_bad_folders_with_one_line(tmp_path, capsys):
+    from washout_tuner.comparison import main
+    (tmp_path / 'broken').mkdir()
+    (tmp_path / 'broken' / 'metrics.json').write_text('{', encoding='utf-8')
+    for args in ([str(tmp_path / 'out'), f'a={tmp_path / "missing"}'],
+                 [str(tmp_path / 'out'), f'a={tmp_path / "broken"}'], [str(tmp_path)]):
+        assert main(args) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith('comparison: error: ')
+    assert not (tmp_path / 'out').exists()                 # nothing written on a refusal

@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from motion_common.ros.cli import fail
+
 from .driver import PEAK, meets
 
 
@@ -106,19 +108,38 @@ def plot(out: Path, series: dict[str, dict[str, dict[str, np.ndarray]]]) -> list
     return written
 
 
+def _load(folder: str) -> dict:
+    path = Path(folder) / 'metrics.json'
+    try:
+        return json.loads(path.read_text(encoding='utf-8'))
+    except OSError as exc:
+        raise ValueError(f'{folder}: no evaluation there ({exc.strerror}: {path.name})') from exc
+    except json.JSONDecodeError as exc:
+        raise ValueError(f'{path}: not valid JSON ({exc.msg}, line {exc.lineno})') from exc
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) < 2 or any('=' not in a for a in argv[1:]):
-        print('comparison: error: usage: comparison OUT LABEL=EVALUATION_DIR ...',
-              file=sys.stderr)
-        return 2
+        return fail('comparison', 'usage: comparison OUT LABEL=EVALUATION_DIR ...')
     out = Path(argv[0])
-    out.mkdir(parents=True, exist_ok=True)
     dirs = dict(a.split('=', 1) for a in argv[1:])
-    runs = {k: json.loads((Path(v) / 'metrics.json').read_text()) for k, v in dirs.items()}
-    text = table(runs)
-    (out / 'comparison.md').write_text(text, encoding='utf-8')
-    plot(out, {k: read_series(Path(v)) for k, v in dirs.items()})
+    try:
+        runs = {k: _load(v) for k, v in dirs.items()}
+        bags = [set(m.get('bags', {})) for m in runs.values()]
+        if not bags[0] or any(b != bags[0] for b in bags):
+            raise ValueError('the evaluations must cover the same bags: '
+                             + '; '.join(f'{k}: {", ".join(sorted(b)) or "none"}'
+                                         for k, b in zip(runs, bags)))
+        text = table(runs)
+        series = {k: read_series(Path(v)) for k, v in dirs.items()}
+        out.mkdir(parents=True, exist_ok=True)
+        (out / 'comparison.md').write_text(text, encoding='utf-8')
+        plot(out, series)
+    except KeyError as exc:
+        return fail('comparison', f'not an offline evaluate output: it lacks {exc}')
+    except (ValueError, OSError) as exc:
+        return fail('comparison', exc)
     print(text)
     return 0
 
