@@ -305,6 +305,7 @@ class MpcCueing:
         self.budget = budget               # s per solve (0: none); over it → fallback
         self.fallbacks = 0
         self.solves = 0
+        self.forecast_misses = 0
         self.solve_seconds: list[float] = []
         self.set_params(params or MpcParams.defaults())
         self.reset()
@@ -338,7 +339,8 @@ class MpcCueing:
         self._since_plan = np.inf
         self._started = False
         self._plan = None
-        self._future: tuple[np.ndarray, np.ndarray] | None = None
+        self._forecast: tuple[np.ndarray, np.ndarray] | None = None
+        self._unlimited = False     # the forecast is the series' whole future (offline)
         self._t = 0.0
         self._felt = self._neutral_felt()
 
@@ -353,10 +355,31 @@ class MpcCueing:
         s.held[RX], s.held[RY] = -velocity[4], velocity[3]
         return self.step(0.0, u_in)
 
-    def use_future(self, t: np.ndarray, scaled: np.ndarray) -> None:
-        """Offline: the reference over the horizon is the series' own future (t (T,) s
-        from this filter's start, scaled (T, 6) input)."""
-        self._future = (np.asarray(t, float), np.asarray(scaled, float))
+    @property
+    def now(self) -> float:
+        """This filter's time (s since its start or last reset): the time base of
+        forecasts."""
+        return self._t
+
+    def use_future(self, t: np.ndarray, u_in: np.ndarray) -> None:
+        """Offline: the reference over the horizon is the series' own future, however
+        far (t (T,) s on this filter's time base, u_in (T, ≥3) the input, unscaled)."""
+        self.use_forecast(t, u_in)
+        self._unlimited = True
+
+    def use_forecast(self, t: np.ndarray, u_in: np.ndarray) -> None:
+        """A forecast of the vehicle's acceleration (t (T,) s on this filter's time base,
+        increasing; u_in (T, ≥3) m/s², unscaled), trusted ``prediction_preview`` s ahead of
+        the present; it replaces the last one.  A forecast that does not reach past the
+        present is not used (``forecast_misses`` counts the plans made without one while
+        a preview is asked for)."""
+        t = np.asarray(t, float)
+        u = np.asarray(u_in, float)[:, :3]
+        if t.ndim != 1 or t.size < 2 or u.shape[0] != t.size or np.any(np.diff(t) <= 0) \
+                or not (np.all(np.isfinite(t)) and np.all(np.isfinite(u))):
+            raise ValueError('a forecast needs ≥ 2 finite samples at increasing times')
+        self._forecast = (t, u)
+        self._unlimited = False
 
     def step(self, dt: float, u_in: np.ndarray) -> WashoutOutput:
         """Advance by dt (s) with the held input to the new input u_in (6,)."""
@@ -405,10 +428,9 @@ class MpcCueing:
         t_mid = g.t_mid + self.params.lead
         w = self.state.omega      # θ_x = −pitch, φ = roll
         now = np.array([self._u[0], self._u[1], self._u[2], -w[1], w[0], w[2]])
-        if self._future is not None:
-            t, scaled = self._future
-            times = self._t + t_mid
-            ref = np.stack([np.interp(times, t, scaled[:, i]) for i in range(3)], axis=1)
+        reach = self._forecast_reach()
+        if reach > 0.0:
+            ref = self._forecast_reference(t_mid, reach)
             return np.concatenate([ref, np.broadcast_to(now[3:], (g.h.size, 3))], axis=1)
         if self.params.reference == 'hold':
             return np.broadcast_to(now, (g.h.size, 6))
@@ -420,11 +442,56 @@ class MpcCueing:
             ref[:, :3] = np.exp(-t_mid[:, None] / tau[None, :]) * now[None, :3]
         tt = self.params.trend
         if self.params.reference == 'trend' and tt > 0.0:
-            carried = tt * (1.0 - np.exp(-t_mid / tt))
-            ref[:, :3] += fade * carried[:, None] * self.state.slope[None, :]
+            ref[:, :3] += fade * self._carried(t_mid)[:, None] * self.state.slope[None, :]
             a_max = self.params.a_max
             ref[:, :3] = np.clip(ref[:, :3], -a_max, a_max)
         return ref
+
+    def _carried(self, tau: np.ndarray) -> np.ndarray:
+        """How far (s) the present rate of change is carried on at τ ahead: τ_t(1 − e^(−τ/τ_t))."""
+        tt = self.params.trend
+        if self.params.reference != 'trend' or tt <= 0.0:
+            return np.zeros_like(tau)
+        return tt * (1.0 - np.exp(-tau / tt))
+
+    def _forecast_reach(self) -> float:
+        """How far ahead (s) the forecast is used now: inf for the offline bound, else up
+        to prediction_preview as far as the forecast goes; 0: none (a miss, when asked)."""
+        if self._forecast is not None and self._unlimited:
+            return np.inf
+        if self.params.preview <= 0.0:
+            return 0.0
+        reach = 0.0
+        if self._forecast is not None:
+            t = self._forecast[0]
+            if t[0] <= self._t + 1e-9:
+                reach = min(self.params.preview, t[-1] - self._t)
+        if reach <= 0.0:
+            self.forecast_misses += 1
+        return max(reach, 0.0)
+
+    def _forecast_reference(self, t_mid: np.ndarray, reach: float) -> np.ndarray:
+        """(N, 3) sf reference: the forecast up to ``reach`` ahead; beyond it the forecast's
+        end carried on along its rate of change and fading, as the trend prediction does
+        from the present (so a short preview joins the live prediction smoothly)."""
+        t, u = self._forecast
+        a_max = self.params.a_max
+
+        def forecast_at(times: np.ndarray) -> np.ndarray:
+            return tanh_scale(np.stack([np.interp(times, t, u[:, i]) for i in range(3)],
+                                       axis=-1), a_max)
+
+        ref = forecast_at(self._t + np.minimum(t_mid, reach))
+        if np.isinf(reach):
+            return ref
+        beyond = np.maximum(t_mid - reach, 0.0)
+        end = self._t + reach
+        back = min(RATE_FILTER, reach)      # the forecast's slope over its last 0.1 s
+        ends = forecast_at(np.array([end - back, end]))
+        slope = (ends[1] - ends[0]) / back if back > 0.0 else np.zeros(3)
+        fade = np.exp(-beyond / self.params.decay)[:, None]
+        ref = fade * (ref + self._carried(beyond)[:, None] * slope[None, :])
+        return np.clip(ref, -a_max, a_max)
 
     def _replan(self) -> None:
         prob, s = self._problem, self.state
@@ -471,8 +538,9 @@ def run_mpc(params: MpcParams, t: np.ndarray, u_in: np.ndarray, workspace: Works
     ``future`` the plan sees the series' future (the offline bound).  Arrays (T, ...)."""
     mpc = MpcCueing(params, workspace)
     if future:
-        mpc.use_future(t - t[0], np.concatenate([tanh_scale(u_in[:, :3], params.a_max),
-                                                 u_in[:, 3:]], axis=1))
+        mpc.use_future(t - t[0], u_in)
+    elif params.preview > 0.0:     # the bag is the vehicle model's record: it knows ahead
+        mpc.use_forecast(t - t[0], u_in)
     outs = [mpc.step(0.0 if k == 0 else float(t[k] - t[k - 1]), u_in[k])
             for k in range(t.size)]
     return WashoutOutput(*(np.array([getattr(o, f) for o in outs])

@@ -82,6 +82,14 @@ def _mpc_specs() -> list[ParamSpec]:
              'how long the input must stay within 0.05 m/s² + 5 % of a level before it '
              'counts as held'),):
         s.append(ParamSpec(name, attr, None, default, low, high, unit, desc))
+    # what the vehicle model knows ahead: a property of the simulator, not tuned
+    s.append(ParamSpec('prediction_preview', 'preview', None, 0.0, 0.0, 5.0, 's', 'how far '
+                       'ahead a forecast of the vehicle\'s acceleration (forecast_topic live; '
+                       'the bag\'s own future offline) is trusted: over it the reference is '
+                       'the forecast, beyond it the trend prediction carries on from the '
+                       'forecast\'s end; 0: no forecast (a truck\'s air brakes and '
+                       'powertrain give a vehicle model about 0.3-0.45 s, README)',
+                       tunable=False))
     # the hard limits of the plan: not tuned
     s += [ParamSpec('tilt.rate_limit', 'tilt_rate_limit', None, ANGULAR_VELOCITY_THRESHOLD,
                     1e-3, math.radians(30.0), 'rad/s', 'largest tilt rate (hard; 3 deg/s is '
@@ -138,6 +146,7 @@ class MpcParams:
     trend: float
     persistence: float
     hold_after: float
+    preview: float
     tilt_rate_limit: float
     tilt_max_angle: float
     accel_limit: float

@@ -183,3 +183,68 @@ def test_the_sustained_preset_loads_and_sustains_a_held_level():
     out = run_mpc(p, t, u, HX)
     felt = out.accel[:, 0] + G * np.sin(-out.rpy[:, 1])
     assert felt[-100:].mean() > 0.85 * 4.0 * np.tanh(0.25)       # most of the scaled 1 m/s²
+
+
+# -- a forecast of the vehicle's acceleration (prediction_preview) -------------------------
+def _ramp_forecast(m: MpcCueing, slope: float = 0.5) -> None:
+    """A forecast a_x(t) = slope·t (m/s², small enough that tanh scaling barely bends it)."""
+    t = np.arange(0.0, 3.0, 0.01)
+    u = np.zeros((t.size, 6))
+    u[:, 0] = slope * t
+    m.use_forecast(t, u)
+
+
+def test_the_reference_is_the_forecast_as_far_as_the_preview_then_its_trend_fading():
+    """The horizon's sf-x reference against the closed form of the documented prediction:
+    the forecast f(now + min(τ, P)); beyond P, (f(now + P) + ḟ·τ_t(1 − e^(−(τ−P)/τ_t)))
+    · e^(−(τ−P)/τ_d), each value tanh-scaled (eq. 3) where it is read from the forecast."""
+    p = MpcParams.defaults().with_values({'prediction_preview': 0.3})
+    m = MpcCueing(p, HX)
+    _ramp_forecast(m)
+    for k in range(51):                       # the first step sets the start: now = 0.5 s
+        m.step(0.01 if k else 0.0, np.zeros(6))
+    assert m.now == pytest.approx(0.5)
+    tau = m._problem.grid.t_mid + p.lead
+    a_max = p.a_max[0]
+    scaled = lambda a: a_max * np.tanh(a / a_max)      # noqa: E731
+    beyond = np.maximum(tau - 0.3, 0.0)
+    slope = (scaled(0.5 * 0.8) - scaled(0.5 * 0.7)) / 0.1
+    carried = p.trend * (1 - np.exp(-beyond / p.trend))
+    want = (scaled(0.5 * (0.5 + np.minimum(tau, 0.3))) + carried * slope) \
+        * np.exp(-beyond / p.decay)
+    np.testing.assert_allclose(m._reference()[:, 0], want, rtol=1e-9, atol=1e-12)
+    assert m.forecast_misses == 0
+
+
+def test_without_a_forecast_reaching_past_now_the_live_prediction_is_used_and_counted():
+    p = MpcParams.defaults().with_values({'prediction_preview': 0.3})
+    m, live = MpcCueing(p, HX), MpcCueing(MpcParams.defaults(), HX)
+    u = np.zeros(6)
+    u[0] = 1.0
+    t = np.array([0.0, 0.08])         # ends before the present
+    m.use_forecast(t, np.zeros((2, 6)))
+    for k in range(30):
+        m.step(0.01 if k else 0.0, u), live.step(0.01 if k else 0.0, u)
+    np.testing.assert_allclose(m._reference(), live._reference(), atol=1e-12)
+    assert m.forecast_misses == live.solves - 2 + 1 >= 4   # the plans at 0 and 0.05 s had
+    # it; the plans since (and the _reference() just called) had not
+    with pytest.raises(ValueError):
+        m.use_forecast(np.array([0.0, 0.0]), np.zeros((2, 6)))      # not increasing
+    with pytest.raises(ValueError):
+        m.use_forecast(np.array([0.0, 0.1]), np.full((2, 6), np.nan))
+
+
+def test_a_preview_moves_the_platform_no_earlier_than_the_forecast_knows():
+    """Causality: with a preview P the plan may move before the vehicle does (it makes
+    room for the onset: a spurious cue, README), but not before the forecast shows the
+    onset (now + P ≥ 4 s, at the next plan), and the braking is cued in its direction."""
+    t = np.arange(0, 801) * 0.01
+    u = np.zeros((t.size, 6))
+    u[t >= 4.0, 0] = -2.0                                      # a braking step at 4 s
+    for preview in (0.2, 0.4):
+        p = MpcParams.defaults().with_values({'prediction_preview': preview})
+        out = run_mpc(p, t, u, HX)
+        sf = out.accel[:, 0] + G * np.sin(-out.rpy[:, 1])
+        moving = np.flatnonzero(np.abs(out.accel[:, 0]) > 1e-9)[0]
+        assert 4.0 - preview - p.control_period <= t[moving] < 4.0
+        assert np.all(sf[(t > 4.1) & (t < 5.0)] < -0.5)
