@@ -7,9 +7,15 @@ stroke), with the MPC of mpc.py.  Parameters: the MPC's table (mpc_params.py: we
 horizon, prediction, limits; may be set at run time without a jump), the node settings it
 shares with the washout, ``reference`` (trend | decay | hold), ``compare``
 (specific_force | perceived) and ``vestibular_model``, ``geometry_file`` (the
-hexapod whose workspace the plan keeps to), ``solver`` (daqp | osqp), ``step_budget``.
+hexapod whose workspace the plan keeps to), ``solver`` (daqp | osqp), ``step_budget``,
+``forecast_topic``.
+With ``prediction_preview`` > 0 it also subscribes ``forecast_topic``
+(trajectory_msgs/MultiDOFJointTrajectory, motion_common.ros.messages.forecast_of: what the
+vehicle model knows of its acceleration ahead, stamped on the /vehicle/accel time base);
+the latest forecast is the reference as far as the preview reaches (mpc.py).  Without a
+fresh one the plan uses the live prediction (counted: forecast_misses).
 /diagnostics: solves, fallbacks (a failed or over-budget solve: the previous plan's next
-input is used instead) and the solve time.
+input is used instead), the solve time, forecasts used, refused and missed.
 """
 from __future__ import annotations
 
@@ -20,11 +26,13 @@ from collections.abc import Callable
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
+from motion_common.ros.messages import forecast_of
 from motion_common.ros.params import declare_float, described
-from motion_common.ros.qos import DIAGNOSTICS_DEPTH
+from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
 from motion_common.ros.runner import run_nodes
 
 from . import mpc_params
@@ -41,6 +49,10 @@ class MpcNode(CueingNode):
         self._names.update(mpc_params.TEXT)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
                                               DIAGNOSTICS_DEPTH)
+        self.forecasts = self.forecasts_refused = 0
+        self.create_subscription(MultiDOFJointTrajectory,
+                                 self.get_parameter('forecast_topic').value,
+                                 self._on_forecast, CHAIN_QOS)
         self.create_timer(1.0, self._diagnose)
 
     def declare_extra(self) -> None:
@@ -51,6 +63,9 @@ class MpcNode(CueingNode):
             read_only=True))
         self.declare_parameter('solver', 'daqp', described(
             'QP solver: ' + ', '.join(SOLVERS), read_only=True))
+        self.declare_parameter('forecast_topic', '/vehicle/accel_forecast', described(
+            'forecast of the vehicle\'s acceleration (trajectory_msgs/MultiDOFJointTrajectory'
+            '), used with prediction_preview > 0', read_only=True))
         default, low, high, unit, desc = mpc_params.NODE_NUMBERS['step_budget']
         self._budget = declare_float(self, 'step_budget', default, desc, low, high, unit,
                                      read_only=True)
@@ -77,6 +92,26 @@ class MpcNode(CueingNode):
         cueing.solve_seconds.clear()
         return cueing
 
+    def _on_forecast(self, msg: MultiDOFJointTrajectory) -> None:
+        """The latest forecast, put on the filter's time base through the last input's
+        stamp; refused (and warned about once a second) when malformed, non-finite, not
+        increasing in time or beyond the input limits."""
+        m, last = self.sup.filter, self.sup.clock.last_ns
+        if m.params.preview <= 0.0 or last is None:
+            return
+        try:
+            stamp, times, accel = forecast_of(msg)
+            bad = next((r for r in map(self.sup.check_input, accel) if r is not None), None)
+            if bad is not None:
+                raise ValueError(str(bad))
+            m.use_forecast(m.now + (stamp - last) * 1e-9 + times, accel)
+        except ValueError as exc:
+            self.forecasts_refused += 1
+            self.get_logger().warn(f'forecast refused: {exc} ({self.forecasts_refused} so '
+                                   'far)', throttle_duration_sec=1.0)
+            return
+        self.forecasts += 1
+
     def _diagnose(self) -> None:
         if not self.context.ok():
             return
@@ -89,6 +124,14 @@ class MpcNode(CueingNode):
                       else f'{m.solves} solves, none failed')
         st.values = [KeyValue(key='solves', value=str(m.solves)),
                      KeyValue(key='fallbacks', value=str(m.fallbacks))]
+        if m.params.preview > 0.0:
+            st.values += [KeyValue(key='forecasts', value=str(self.forecasts)),
+                          KeyValue(key='forecasts_refused', value=str(self.forecasts_refused)),
+                          KeyValue(key='forecast_misses', value=str(m.forecast_misses))]
+            if m.forecast_misses and st.level == DiagnosticStatus.OK:
+                st.level = DiagnosticStatus.WARN
+                st.message += (f'; {m.forecast_misses} plans without a forecast (the live '
+                               'prediction used)')
         if took.size:
             st.values += [KeyValue(key='solve_ms_p50', value=f'{np.percentile(took, 50):.3f}'),
                           KeyValue(key='solve_ms_max', value=f'{took.max():.3f}')]

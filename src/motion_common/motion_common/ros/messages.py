@@ -75,3 +75,21 @@ def doubles(values: np.ndarray) -> array.array:
     out = array.array('d')
     out.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
     return out
+
+
+def forecast_of(msg) -> tuple[int, np.ndarray, np.ndarray]:
+    """(stamp ns, times s after it (T,), accelerations (T, 6)) of a forecast of the
+    vehicle's acceleration as a trajectory_msgs/MultiDOFJointTrajectory: one joint (the
+    cab), each point's ``time_from_start`` and ``accelerations[0]`` (linear: a at the
+    driver's head, gravity excluded, m/s²; angular: α, rad/s², cab frame, as
+    /vehicle/accel).  Why this message: a standard one that carries accelerations at
+    future times.  Raises ValueError for a point without an acceleration."""
+    times, accel = [], []
+    for k, p in enumerate(msg.points):
+        if len(p.accelerations) < 1:
+            raise ValueError(f'point {k} has no acceleration')
+        a, w = p.accelerations[0].linear, p.accelerations[0].angular
+        d = p.time_from_start
+        times.append(d.sec + d.nanosec * 1e-9)
+        accel.append((a.x, a.y, a.z, w.x, w.y, w.z))
+    return stamp_ns(msg), np.array(times, float), np.array(accel, float).reshape(-1, 6)
