@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # mpc_cueing in place of washout: `evaluate --algorithm mpc --live` through the running
 # graph agrees with the offline MPC within 1 % of J (comparing raw, then perceived signals,
-# the switch set on the running node); composed with inverse_kinematics
+# the switch set on the running node; then with a 0.3 s preview fed by forecasts); composed with inverse_kinematics
 # (cueing_pipeline --algorithm mpc), a bag played at its own 100 Hz loses no sample.
 source "$(dirname "$0")/lib.sh"
 geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
@@ -30,6 +30,22 @@ raw, per = (json.load(open(p))['bags']['braking']['J'] for p in sys.argv[1:])
 print(f'braking J: compare raw {raw:.4g}, perceived {per:.4g}')
 assert abs(raw - per) > 1e-3 * raw
 PY
+log "prediction_preview 0.3 s: evaluate --live sends the bag's next 0.4 s as forecasts"
+printf 'mpc_cueing:\n  ros__parameters:\n    prediction_preview: 0.3\n' > "$WORK/preview.yaml"
+ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/braking" \
+  --params-file "$WORK/preview.yaml" --geometry "$geometry" --out "$WORK/live_preview" \
+  > "$WORK/live_preview.log" 2>&1 \
+  || { cat "$WORK/live_preview.log"; fail "evaluate --live with a preview failed"; }
+cat "$WORK/live_preview.log"
+python3 "$HELPERS/check_live.py" "$WORK/live_preview/metrics.json" 0.01 \
+  || fail "live and offline MPC (preview) disagree"
+python3 - "$WORK/live/metrics.json" "$WORK/live_preview/metrics.json" <<'PY' || fail "the preview had no effect"
+import json, sys
+raw, pre = (json.load(open(p))['bags']['braking']['J'] for p in sys.argv[1:])
+print(f'braking J: no preview {raw:.4g}, preview 0.3 s {pre:.4g}')
+assert abs(raw - pre) > 1e-3 * raw
+PY
+grep -q "forecast refused" "$WORK/mpc.log" && fail "the MPC refused a forecast" || true
 grep -q "fallbacks" "$WORK/mpc.log" && fail "the MPC fell back during the live run" || true
 for pid in "${pids[@]}"; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
 pids=()

@@ -11,6 +11,8 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>trajectory_msgs</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>motion_cueing</exec_depend>
   <exec_depend>hexapod_kinematics</exec_depend>
   <exec_depend>platform_sim</exec_depend>

@@ -130,3 +130,20 @@ def test_uniform_resampling():
     tg, ug = uniform(t, u)
     np.testing.assert_allclose(tg, [0, 0.01, 0.02, 0.03, 0.04])
     np.testing.assert_allclose(ug[:, 0], tg, atol=1e-12)
+
+
+def test_a_forecast_message_gives_back_its_times_and_accelerations():
+    """The live evaluator's forecast (trajectory_msgs/MultiDOFJointTrajectory) read as
+    mpc_cueing reads it; a point without an acceleration is refused."""
+    from motion_common.ros.messages import forecast_of
+    from washout_tuner.live import forecast_message
+    times = np.array([0.0, 0.01, 0.25, 1.5])
+    u = np.random.default_rng(3).normal(size=(4, 6))
+    msg = forecast_message(1_700_000_000_123_456_789, times, u)
+    stamp, t, a = forecast_of(msg)
+    assert stamp == 1_700_000_000_123_456_789
+    np.testing.assert_allclose(t, times, atol=1e-9)
+    np.testing.assert_allclose(a, u, rtol=1e-15)
+    msg.points[2].accelerations = []
+    with pytest.raises(ValueError, match='point 2'):
+        forecast_of(msg)

@@ -7,7 +7,10 @@ the user with ``ros2 run``).  For each candidate the evaluator
 3. replays the scenario into /vehicle/accel as fast as the graph keeps up: sample k is
    published once the head acceleration of sample k − ``window`` has come back (so no
    message is lost and none waits in a queue), with header stamps on the scenario's own
-   time grid (stamps drive every node's dt);
+   time grid (stamps drive every node's dt); for an MPC with a preview, each sample is
+   preceded by a forecast of the next ``prediction_preview`` + FORECAST_MARGIN s of the
+   scenario on /vehicle/accel_forecast (what a vehicle model that knows ahead would send;
+   the margin makes a forecast that overtakes its sample harmless);
 4. collects /platform/pose_cmd and /platform/head_accel by stamp and scores J with the
    offline chain's formulas.
 
@@ -25,13 +28,16 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from geometry_msgs.msg import AccelStamped, PoseStamped
+from builtin_interfaces.msg import Duration
+from geometry_msgs.msg import AccelStamped, PoseStamped, Twist
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rclpy.node import Node
+from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.messages import pose_of, set_accel, set_stamp, stamp_ns, xyz
+from motion_common.ros.messages import (pose_of, set_accel, set_stamp, set_xyz, stamp_ns,
+                                         xyz)
 from motion_common.ros.qos import TOOL_QOS as QOS
 from motion_common.ros.runner import make_executor
 from motion_cueing.mpc_params import MpcParams
@@ -44,6 +50,26 @@ from .errors import LiveError
 from .genes import Gene, decode
 from .problem import Problem
 
+FORECAST_MARGIN = 0.1   # s of forecast beyond the preview
+
+
+def forecast_message(stamp_ns: int, times: np.ndarray, u: np.ndarray
+                     ) -> MultiDOFJointTrajectory:
+    """A forecast of the vehicle's acceleration: u (T, 6) at ``times`` s after the stamp
+    (the format motion_common.ros.messages.forecast_of reads)."""
+    msg = MultiDOFJointTrajectory()
+    set_stamp(msg.header, stamp_ns)
+    msg.header.frame_id = 'cab'
+    msg.joint_names = ['cab']
+    for tk, uk in zip(times, u):
+        acc = Twist()
+        set_xyz(acc.linear, uk[:3])
+        set_xyz(acc.angular, uk[3:])
+        sec, nsec = divmod(int(round(tk * 1e9)), 1_000_000_000)
+        msg.points.append(MultiDOFJointTrajectoryPoint(
+            accelerations=[acc], time_from_start=Duration(sec=sec, nanosec=nsec)))
+    return msg
+
 
 class LiveGraph(Node):
     """The evaluator's node; ``cueing`` names the cueing node (washout or mpc_cueing)."""
@@ -52,6 +78,8 @@ class LiveGraph(Node):
         super().__init__('live_evaluator')
         self.cueing = cueing
         self.pub = self.create_publisher(AccelStamped, '/vehicle/accel', QOS)
+        self.pub_forecast = self.create_publisher(MultiDOFJointTrajectory,
+                                                  '/vehicle/accel_forecast', QOS)
         self.head: dict[int, np.ndarray] = {}
         self.cmd: dict[int, np.ndarray] = {}
         self.platform_pose = np.full(6, np.nan)
@@ -139,9 +167,10 @@ class LiveGraph(Node):
             return time.monotonic() - since[0] > 0.5
         self.spin_until(rest, timeout, 'the platform to come to rest at neutral')
 
-    def replay(self, t: np.ndarray, u: np.ndarray, window: int = 16, timeout: float = 10.0
-               ) -> tuple[np.ndarray, np.ndarray]:
-        """(head a_out (T, 3), pose_cmd (T, 6)) by stamp, every sample accounted for."""
+    def replay(self, t: np.ndarray, u: np.ndarray, window: int = 16, timeout: float = 10.0,
+               forecast: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """(head a_out (T, 3), pose_cmd (T, 6)) by stamp, every sample accounted for;
+        ``forecast`` s of the scenario ahead sent before each sample (0: none)."""
         self.head.clear()       # bounded memory over a long live tuning run
         self.cmd.clear()
         base = max(time.time_ns(), self.last_stamp + 1_000_000_000)
@@ -151,6 +180,9 @@ class LiveGraph(Node):
                 need = int(stamps[k - window])
                 self.spin_until(lambda: need in self.head, timeout,
                                 f'/platform/head_accel of sample {k - window}')
+            ahead = slice(k, int(np.searchsorted(t, t[k] + forecast, 'right')) + 1)
+            if forecast > 0.0 and k + 1 < t.size:     # the last sample has nothing ahead
+                self.pub_forecast.publish(forecast_message(int(s), t[ahead] - t[k], u[ahead]))
             msg = AccelStamped()
             set_stamp(msg.header, int(s))
             msg.header.frame_id = 'cab'
@@ -201,7 +233,8 @@ def evaluate_live(graph: LiveGraph, params: WashoutParams | MpcParams, t: np.nda
     graph.set_parameters(params)
     graph.wait_at_rest()
     t0 = time.monotonic()
-    head, cmd = graph.replay(t, u)
+    preview = params.preview if isinstance(params, MpcParams) else 0.0
+    head, cmd = graph.replay(t, u, forecast=preview + FORECAST_MARGIN if preview > 0 else 0.0)
     wall = time.monotonic() - t0
     a_out = np.vstack([head[1:], head[-1:]])          # the sensor's one-sample lag
     dt = float(t[1] - t[0])
