@@ -13,7 +13,10 @@ y (small-angle: a cab tilted back by θ feels g·sin θ forward; the chain compu
 one), sf = a for z.  Cost, integrated over the horizon: the error of sf against the
 vehicle's (tanh-scaled as the washout's, eq. 3), the tilt rate against the vehicle's roll
 and pitch rate, the yaw rate against the vehicle's, position and velocity towards neutral,
-the tilt towards level, input effort and the change of acceleration (jerk).  Hard
+the tilt towards level, input effort and the change of acceleration (jerk); with
+``weight.false_cue`` also a specific force felt opposite to the reference's sign beyond
+the 0.1 m/s² threshold (x and y, soft one-sided rows with slack variables, an exact
+penalty: the quadratic error alone does not mind the sign, a driver minds it most).  Hard
 constraints: input bounds, tilt angle, velocities, and the workspace: every actuator's
 extension within its stroke (less a margin), linearised through the IK Jacobian at the
 current pose (the limiter downstream still checks the exact pose).
@@ -28,7 +31,12 @@ lane changes well but tilts too little for a sustained braking (corr 0.51); carr
 trend on gives both (lane change corr 0.95, braking 0.91, random_linear 0.93 with 1 %
 false cues, measured with the first defaults, ideal platform).  Offline, ``future=True`` gives
 the plan the bag's own future: the bound a predictive vehicle model could reach, reported
-apart.  With ``prediction_persistence`` a level the input has held for a while is expected
+apart.  With ``prediction_preview`` P a forecast of the vehicle's acceleration (the
+vehicle model's, on forecast_topic live; the bag's own offline) is the reference up to P
+ahead and the trend prediction carries on from its end: what a truck's vehicle model can
+know ahead of its acceleration (air brakes: up to 0.45 s from the pedal to the brake
+chambers' pressure, FMVSS 121 S5.3.3), not the driver's intentions.  With
+``prediction_persistence`` a level the input has held for a while is expected
 to last the longer the longer it has been held (off by default: it sustains a level but
 cues its end late; README).  ``compare:=perceived`` puts the otolith and canal models on
 the error (mpc_perception.py); by default the cost compares the raw signals.
@@ -48,7 +56,7 @@ from typing import Protocol
 
 import numpy as np
 
-from motion_common.constants import G
+from motion_common.constants import G, TRANSLATIONAL_ACCELERATION_THRESHOLD
 from motion_common.vestibular import PARAMETER_SETS
 
 from .mpc_params import MpcParams
@@ -61,6 +69,10 @@ OMEGA_LEAK = 2.0      # s: the vehicle's angular velocity, from its α, forgets 
 RATE_FILTER = 0.1     # s: low-pass of the input's rate of change (reference:=trend)
 HOLD_BAND = 0.05      # m/s²: the input stays within this (+ HOLD_SHARE of the level) of a
 HOLD_SHARE = 0.05     # level for it to count as held (prediction_persistence)
+FALSE_CUE_THRESHOLD = TRANSLATIONAL_ACCELERATION_THRESHOLD   # m/s², Table 1
+INFINITE = 1e30       # an inactive bound (DAQP's infinity)
+SIGN_DEADBAND = 0.02  # m/s²: a reference this small has no sign to keep
+SLACK_CURVATURE = 1e-3   # 1/(m/s²): a little curvature on the slacks keeps the QP strict
 
 
 class Workspace(Protocol):
@@ -128,6 +140,8 @@ class _Problem:
         n = self.grid.h.size
         self.n = n
         self.nv = N_INPUTS * n
+        self.ns = 2 * n if p.w_false > 0.0 else 0     # false-cue slacks, sf x and y
+        self.nx = self.nv + self.ns                   # the QP's unknowns
         self._build_cost(p)
         self._build_constraints(p)
 
@@ -174,6 +188,16 @@ class _Problem:
                 self.m[i * n:(i + 1) * n] = flt.l @ self.m[i * n:(i + 1) * n]
         self.hessian = 2.0 * self.m.T @ (self.w[:, None] * self.m)
         self.gain = 2.0 * self.m.T * self.w[None, :]         # f = gain @ c
+        # the raw specific force x, y at mid-interval: sf = rows @ U + g·θ0
+        self.sf_rows = [self._rows({c: eye, r: G * g.svm}) for c, r in ((0, RX), (1, RY))]
+        self.linear = np.zeros(self.nx)     # f = gain @ c + linear
+        if self.ns:     # σ ≥ 0 per interval and axis, cost w_false·h·σ (exact penalty)
+            hh = np.concatenate([h, h])
+            self.hessian = np.block([[self.hessian, np.zeros((self.nv, self.ns))],
+                                     [np.zeros((self.ns, self.nv)),
+                                      np.diag(SLACK_CURVATURE * p.w_false * hh)]])
+            self.gain = np.vstack([self.gain, np.zeros((self.ns, self.gain.shape[1]))])
+            self.linear[self.nv:] = p.w_false * hh
 
     def offsets(self, s: MpcState, ref: np.ndarray,
                 felt: list[np.ndarray] | None = None) -> np.ndarray:
@@ -212,9 +236,12 @@ class _Problem:
         q[:, 5, self.block(YAW)] = g.sp
         self.pose_rows = q
 
-    def constraints(self, s: MpcState, ws: Workspace, pose: np.ndarray
+    def constraints(self, s: MpcState, ws: Workspace, pose: np.ndarray,
+                    ref: np.ndarray | None = None
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(A, upper, lower) of the general rows, the simple bounds first in upper/lower."""
+        """(A, upper, lower) of the general rows, the simple bounds first in upper/lower;
+        with false-cue slacks, ``ref`` (N, ≥2) gives the sign each interval's sf x, y
+        should have."""
         p, g, n = self.params, self.grid, self.n
         jac = ws.jacobian(pose)                                # (6, 6) ∂h/∂q at the pose
         h0 = ws.extensions(pose)
@@ -234,7 +261,34 @@ class _Problem:
                                 p.velocity_limit - vv, hi_ws])
         lower = np.concatenate([-self.upper_bounds, -p.tilt_max_angle - th,
                                 -p.velocity_limit - vv, lo_ws])
-        return np.vstack([self.fixed_rows, a_ws]), upper, lower
+        a = np.vstack([self.fixed_rows, a_ws])
+        if not self.ns:
+            return a, upper, lower
+        return self._with_false_cue_rows(s, a, upper, lower, ref)
+
+    def _with_false_cue_rows(self, s: MpcState, a: np.ndarray, upper: np.ndarray,
+                             lower: np.ndarray, ref: np.ndarray
+                             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Soft one-sided rows: where the reference has a sign (|ref| > SIGN_DEADBAND; the
+        criteria count a cue felt against even a small vehicle acceleration),
+        sign(ref)·sf + σ ≥ −threshold, so a cue the other way beyond it costs w_false·σ²
+        on top of its error (a cue too small costs only its error).  Why: the quadratic
+        error alone does not mind the sign, and a driver minds a cue the wrong way most."""
+        n, nv, ns = self.n, self.nv, self.ns
+        rows, lows = [], []
+        for c in range(2):
+            sign = np.sign(ref[:, c]) * (np.abs(ref[:, c]) > SIGN_DEADBAND)
+            slack = np.zeros((n, ns))
+            slack[:, c * n:(c + 1) * n] = np.eye(n)
+            rows.append(np.hstack([sign[:, None] * self.sf_rows[c], slack]))
+            low = -FALSE_CUE_THRESHOLD - sign * G * s.tilt[c]
+            lows.append(np.where(sign != 0.0, low, -INFINITE))
+        a = np.vstack([np.hstack([a, np.zeros((a.shape[0], ns))])] + rows)
+        nb = nv
+        upper = np.concatenate([upper[:nb], np.full(ns, INFINITE), upper[nb:],
+                                np.full(2 * n, INFINITE)])
+        lower = np.concatenate([lower[:nb], np.zeros(ns), lower[nb:]] + lows)
+        return a, upper, lower
 
 
 class DaqpSolver:
@@ -270,7 +324,7 @@ class OsqpSolver:
         self._osqp, self._sparse = osqp, sparse
         self._problem = problem
         self._solver = None
-        nv = problem.nv
+        nv = problem.nx
         self._eye = sparse.identity(nv, format='csc')
         self._nb = nv
 
@@ -496,8 +550,9 @@ class MpcCueing:
     def _replan(self) -> None:
         prob, s = self._problem, self.state
         pose = self._pose()
-        f = prob.gain @ prob.offsets(s, self._reference(), self._felt)
-        a, upper, lower = prob.constraints(s, self.workspace, pose)
+        ref = self._reference()
+        f = prob.gain @ prob.offsets(s, ref, self._felt) + prob.linear
+        a, upper, lower = prob.constraints(s, self.workspace, pose, ref)
         t0 = time.perf_counter()
         x = self._solver.solve(f, a, upper, lower)
         took = time.perf_counter() - t0
@@ -516,7 +571,7 @@ class MpcCueing:
         if self._plan is None:
             return None
         n = self._problem.n
-        blocks = self._plan.reshape(N_INPUTS, n)
+        blocks = self._plan[:N_INPUTS * n].reshape(N_INPUTS, n)
         return np.concatenate([blocks[:, 1:], blocks[:, -1:]], axis=1).ravel()
 
     def _pose(self) -> np.ndarray:

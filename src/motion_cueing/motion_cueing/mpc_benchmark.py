@@ -16,7 +16,18 @@ from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 
 from .mpc import SOLVERS, MpcCueing
-from .mpc_params import MpcParams
+from .mpc_params import MpcParams, load_mpc_params_file
+
+
+def preset(name: str) -> MpcParams:
+    """One of the package's parameter files (config/), from the install or the source."""
+    from pathlib import Path
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        share = Path(get_package_share_directory('motion_cueing'))
+    except (ImportError, LookupError):
+        share = Path(__file__).resolve().parents[1]
+    return load_mpc_params_file(str(share / 'config' / name))
 
 
 def _signal(seconds: float) -> tuple[np.ndarray, np.ndarray]:
@@ -34,6 +45,8 @@ def step_times(solver: str, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
                params: MpcParams) -> tuple[np.ndarray, np.ndarray, int]:
     """(every step's wall time, every solve's, fallbacks) in s."""
     mpc = MpcCueing(params, hexapod, solver=solver)
+    if params.preview > 0.0:          # the signal is its own forecast (as offline)
+        mpc.use_forecast(t - t[0], u)
     steps = np.empty(t.size)
     for k in range(t.size):
         t0 = time.perf_counter()
@@ -73,8 +86,8 @@ def main() -> None:
               f'{np.percentile(s, 99):.3f} ms, max {s.max():.3f} ms, {fallbacks} failed of '
               f'{s.size}')
     for label, p in (('compare:=perceived', params.with_values({'compare': 'perceived'})),
-                     ('sustained preset', params.with_values({'prediction_persistence': 1.0,
-                                                              'tilt.max_angle': 0.122}))):
+                     ('sustained preset', preset('mpc_sustained.yaml')),
+                     ('preview preset (+ false-cue slacks)', preset('mpc_preview.yaml'))):
         ms = step_times('daqp', t, u, hexapod, p)[0][1:] * 1e3
         print(f'  {label}: step p50 {np.percentile(ms, 50):.3f} ms, p99 '
               f'{np.percentile(ms, 99):.3f} ms, max {ms.max():.3f} ms')

@@ -248,3 +248,52 @@ def test_a_preview_moves_the_platform_no_earlier_than_the_forecast_knows():
         moving = np.flatnonzero(np.abs(out.accel[:, 0]) > 1e-9)[0]
         assert 4.0 - preview - p.control_period <= t[moving] < 4.0
         assert np.all(sf[(t > 4.1) & (t < 5.0)] < -0.5)
+
+
+# -- false cues: soft one-sided rows (weight.false_cue) -----------------------------------
+def _tilted_against(w_false: float) -> tuple[MpcCueing, np.ndarray, np.ndarray]:
+    """A platform tilted to give +0.6 m/s² forward when the vehicle brakes at −1 m/s²:
+    the tilt can come back only at 3 °/s, so the plan must choose between translation,
+    an error, and a cue the wrong way.  Returns (mpc, the plan, its sf x per interval)."""
+    p = MpcParams.defaults().with_values({'weight.false_cue': w_false})
+    mpc = MpcCueing(p, HX)
+    u = np.zeros(6)
+    u[0] = -1.0
+    mpc.step(0.0, u)
+    mpc.state.tilt[0] = 0.6 / G
+    mpc._replan()
+    prob = mpc._problem
+    x = mpc._plan
+    sf = prob.sf_rows[0] @ x[:prob.nv] + G * mpc.state.tilt[0]
+    return mpc, x, sf
+
+
+def test_a_cue_the_wrong_way_costs_more_than_its_error_with_the_false_cue_weight():
+    """Without the weight the plan lets the tilt's +0.6 m/s² be felt against the braking
+    for a while; with a large one its planned sf stays at most the 0.1 m/s² threshold the
+    wrong way (translation and tilt can do it here); with a mild one some excess is left,
+    and every slack is exactly the excess max(0, sf − 0.1) (an exact penalty's optimum)."""
+    _, _, sf_plain = _tilted_against(0.0)
+    mpc, x, sf = _tilted_against(1e4)
+    prob = mpc._problem
+    assert prob.nx == prob.nv + 2 * prob.n and _tilted_against(0.0)[0]._problem.nx == prob.nv
+    assert sf_plain.max() > 0.2
+    assert sf.max() <= 0.1 + 1e-6                   # translation and tilt can do it here
+    _, x3, sf3 = _tilted_against(3.0)                # a mild weight: some excess is left
+    slack = x3[prob.nv:prob.nv + prob.n]
+    assert 0.1 + 1e-3 < sf3.max() < sf_plain.max()
+    np.testing.assert_allclose(slack, np.maximum(0.0, sf3 - 0.1), atol=1e-6)
+
+
+def test_daqp_and_osqp_agree_with_the_false_cue_slacks():
+    mpc, x_d, _ = _tilted_against(3.0)
+    prob, s = mpc._problem, mpc.state
+    ref = mpc._reference()
+    f = prob.gain @ prob.offsets(s, ref) + prob.linear
+    a, upper, lower = prob.constraints(s, HX, mpc._pose(), ref)
+    x_o = OsqpSolver(prob).solve(f, a, upper, lower)
+    x_d = mpc._solver.solve(f, a, upper, lower)
+
+    def cost(x):
+        return 0.5 * x @ prob.hessian @ x + f @ x
+    assert x_o is not None and cost(x_d) == pytest.approx(cost(x_o), rel=1e-4, abs=1e-6)
