@@ -114,3 +114,19 @@ def test_the_comparison_refuses_bad_folders_with_one_line(tmp_path, capsys):
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and err[0].startswith('comparison: error: ')
     assert not (tmp_path / 'out').exists()                 # nothing written on a refusal
+
+
+def test_a_cue_felt_while_the_vehicle_has_none_counts_as_spurious_not_false():
+    """1 s of braking at −2 m/s² in 10 s; the cue follows it and lingers at −0.3 m/s² for
+    0.5 s after (a tilt coming back), and pushes +0.2 m/s² for 0.25 s before (a platform
+    making room): 0.75 s of 10 felt with no vehicle acceleration, none of it opposite to
+    a vehicle acceleration."""
+    dt = 0.01
+    t = np.arange(1000) * dt
+    vehicle = np.where((t >= 4.0) & (t < 5.0), -2.0, 0.0)
+    cue = vehicle.copy()
+    cue[(t >= 5.0) & (t < 5.5)] = -0.3
+    cue[(t >= 3.75) & (t < 4.0)] = 0.2
+    v = driver_view(vehicle, cue, dt)
+    assert v['spurious_cues'] == pytest.approx(0.075, abs=1e-9)
+    assert v['false_cues'] == 0.0

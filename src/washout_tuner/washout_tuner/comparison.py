@@ -3,7 +3,8 @@ feels with each cueing, side by side, from ``evaluate`` outputs.
 
 Writes OUT/comparison.md (a table per bag: J, and per axis whose vehicle acceleration
 exceeds 0.5 m/s² the RMS error, correlation and delay against the vehicle's acceleration,
-the share of false cues (felt opposite to the vehicle above 0.1 m/s²), the largest
+the share of false cues (felt opposite to the vehicle above 0.1 m/s²) and of spurious
+ones (felt while the vehicle's is below it), the largest
 excursions, feasibility) and OUT/compare_<bag>.png (the vehicle's acceleration and every
 run's reproduced one, x and y).  The criteria of a cue a driver takes for the vehicle's
 (correlation ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %) are marked ✓ or ✗, an RMS error
@@ -29,11 +30,19 @@ from .driver import PEAK, meets
 BASELINE = 'classical_tuned'   # the run whose RMS error every other run is measured against
 
 
+def spurious(axis: dict) -> str:
+    """' / 3.3 %': the share of the time felt while the vehicle's acceleration is below the
+    threshold (evaluations older than the measure have none: '')."""
+    v = axis.get('spurious_cues')
+    return '' if v is None else f' / {100 * v:.1f} %'
+
+
 def table(runs: dict[str, dict]) -> str:
     """Markdown: a row per bag and run (↓: RMS error below the baseline run's on that axis),
     then per run how many axes meet the criteria, and meet them with a lower RMS error
     than the baseline (the issue's must-show)."""
-    head = ('| bag | cueing | J | axis: RMS error (m/s²), corr, delay (s), false cues | '
+    head = ('| bag | cueing | J | axis: RMS error (m/s²), corr, delay (s), false cues '
+            '(/ felt while the vehicle\'s is not) | '
             'largest x, y (m), roll, pitch (°) | feasible |')
     rows = [head, '|---|---|---|---|---|---|']
     bags = next(iter(runs.values()))['bags']
@@ -53,7 +62,7 @@ def table(runs: dict[str, dict]) -> str:
                 t[0], t[1], t[2] = t[0] + 1, t[1] + ok, t[2] + (ok and lower)
                 cells.append(f"{ax}: {a['vehicle_rms_error']:.3f}{' ↓' if lower else ''}, "
                              f"{a['vehicle_correlation']:.2f}, {a['vehicle_delay']:+.2f}, "
-                             f"{100 * a['false_cues']:.1f} % {'✓' if ok else '✗'}")
+                             f"{100 * a['false_cues']:.1f} %{spurious(a)} {'✓' if ok else '✗'}")
             e = r['largest_excursion']
             rows.append(f"| {bag} | {label} | {r['J']:.3g} | {'; '.join(cells) or '-'} | "
                         f"{e['x']:.2f}, {e['y']:.2f}, {math.degrees(e['roll']):.1f}, "

@@ -34,11 +34,16 @@ def driver_view(vehicle: np.ndarray, cue: np.ndarray, dt: float) -> dict[str, fl
     """What the driver feels of one axis against the vehicle's own acceleration (unscaled):
     RMS error, correlation, delay (s, positive = the cue late), the share of the time the
     cue is felt opposite to the vehicle (|cue| above the 0.1 m/s² threshold of Table 1,
-    with the other sign), and the vehicle's peak (an axis counts where it exceeds PEAK)."""
+    with the other sign), the share it is felt while the vehicle's is below the threshold
+    (spurious: a tilt still coming back, a platform making room; reported, not a
+    criterion), and the vehicle's peak (an axis counts where it exceeds PEAK)."""
     f = fidelity(vehicle, cue, dt, max_delay=MAX_DELAY)
-    opposite = (np.abs(cue) > TRANSLATIONAL_ACCELERATION_THRESHOLD) & (cue * vehicle < 0.0)
+    felt = np.abs(cue) > TRANSLATIONAL_ACCELERATION_THRESHOLD
+    opposite = felt & (cue * vehicle < 0.0)
+    spurious = felt & (np.abs(vehicle) < TRANSLATIONAL_ACCELERATION_THRESHOLD)
     return {'vehicle_rms_error': f.rms_error, 'vehicle_correlation': f.correlation,
             'vehicle_delay': f.delay, 'false_cues': float(np.mean(opposite)),
+            'spurious_cues': float(np.mean(spurious)),
             'vehicle_peak': float(np.abs(vehicle).max())}
 
 
