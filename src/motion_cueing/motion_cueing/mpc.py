@@ -71,6 +71,7 @@ HOLD_BAND = 0.05      # m/s²: the input stays within this (+ HOLD_SHARE of the 
 HOLD_SHARE = 0.05     # level for it to count as held (prediction_persistence)
 FALSE_CUE_THRESHOLD = TRANSLATIONAL_ACCELERATION_THRESHOLD   # m/s², Table 1
 INFINITE = 1e30       # an inactive bound (DAQP's infinity)
+FORECAST_MAX_AGE = 0.5   # s: a forecast that began longer ago is stale (its sender stopped)
 SIGN_DEADBAND = 0.02  # m/s²: a reference this small has no sign to keep
 SLACK_CURVATURE = 1e-3   # 1/(m/s²): a little curvature on the slacks keeps the QP strict
 
@@ -395,6 +396,7 @@ class MpcCueing:
         self._plan = None
         self._forecast: tuple[np.ndarray, np.ndarray] | None = None
         self._unlimited = False     # the forecast is the series' whole future (offline)
+        self._recorded = False      # the forecast is a recorded series (never stale)
         self._t = 0.0
         self._felt = self._neutral_felt()
 
@@ -421,12 +423,14 @@ class MpcCueing:
         self.use_forecast(t, u_in)
         self._unlimited = True
 
-    def use_forecast(self, t: np.ndarray, u_in: np.ndarray) -> None:
+    def use_forecast(self, t: np.ndarray, u_in: np.ndarray, recorded: bool = False) -> None:
         """A forecast of the vehicle's acceleration (t (T,) s on this filter's time base,
         increasing; u_in (T, ≥3) m/s², unscaled), trusted ``prediction_preview`` s ahead of
         the present; it replaces the last one.  A forecast that does not reach past the
-        present is not used (``forecast_misses`` counts the plans made without one while
-        a preview is asked for)."""
+        present, or began more than FORECAST_MAX_AGE ago, or lies in the future, is not
+        used (``forecast_misses`` counts the plans made without one while a preview is
+        asked for).  ``recorded``: a recorded series standing for a forecast sent with
+        every sample (offline), never stale."""
         t = np.asarray(t, float)
         u = np.asarray(u_in, float)[:, :3]
         if t.ndim != 1 or t.size < 2 or u.shape[0] != t.size or np.any(np.diff(t) <= 0) \
@@ -434,6 +438,7 @@ class MpcCueing:
             raise ValueError('a forecast needs ≥ 2 finite samples at increasing times')
         self._forecast = (t, u)
         self._unlimited = False
+        self._recorded = recorded
 
     def step(self, dt: float, u_in: np.ndarray) -> WashoutOutput:
         """Advance by dt (s) with the held input to the new input u_in (6,)."""
@@ -518,7 +523,8 @@ class MpcCueing:
         reach = 0.0
         if self._forecast is not None:
             t = self._forecast[0]
-            if t[0] <= self._t + 1e-9:
+            fresh = self._recorded or self._t - FORECAST_MAX_AGE <= t[0] + 1e-9
+            if fresh and t[0] <= self._t + 1e-9:
                 reach = min(self.params.preview, t[-1] - self._t)
         if reach <= 0.0:
             self.forecast_misses += 1
@@ -595,7 +601,7 @@ def run_mpc(params: MpcParams, t: np.ndarray, u_in: np.ndarray, workspace: Works
     if future:
         mpc.use_future(t - t[0], u_in)
     elif params.preview > 0.0:     # the bag is the vehicle model's record: it knows ahead
-        mpc.use_forecast(t - t[0], u_in)
+        mpc.use_forecast(t - t[0], u_in, recorded=True)
     outs = [mpc.step(0.0 if k == 0 else float(t[k] - t[k - 1]), u_in[k])
             for k in range(t.size)]
     return WashoutOutput(*(np.array([getattr(o, f) for o in outs])

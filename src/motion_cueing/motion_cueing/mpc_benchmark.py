@@ -46,7 +46,7 @@ def step_times(solver: str, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
     """(every step's wall time, every solve's, fallbacks) in s."""
     mpc = MpcCueing(params, hexapod, solver=solver)
     if params.preview > 0.0:          # the signal is its own forecast (as offline)
-        mpc.use_forecast(t - t[0], u)
+        mpc.use_forecast(t - t[0], u, recorded=True)
     steps = np.empty(t.size)
     for k in range(t.size):
         t0 = time.perf_counter()

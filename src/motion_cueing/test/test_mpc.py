@@ -191,7 +191,7 @@ def _ramp_forecast(m: MpcCueing, slope: float = 0.5) -> None:
     t = np.arange(0.0, 3.0, 0.01)
     u = np.zeros((t.size, 6))
     u[:, 0] = slope * t
-    m.use_forecast(t, u)
+    m.use_forecast(t, u, recorded=True)
 
 
 def test_the_reference_is_the_forecast_as_far_as_the_preview_then_its_trend_fading():
@@ -232,6 +232,20 @@ def test_without_a_forecast_reaching_past_now_the_live_prediction_is_used_and_co
         m.use_forecast(np.array([0.0, 0.0]), np.zeros((2, 6)))      # not increasing
     with pytest.raises(ValueError):
         m.use_forecast(np.array([0.0, 0.1]), np.full((2, 6), np.nan))
+
+
+def test_a_forecast_older_than_its_max_age_is_not_used():
+    """A vehicle model that sent one long forecast and stopped: used while fresh, then
+    the plans go on with the live prediction, counted."""
+    from motion_cueing.mpc import FORECAST_MAX_AGE
+    p = MpcParams.defaults().with_values({'prediction_preview': 0.3})
+    m = MpcCueing(p, HX)
+    t = np.arange(0.0, 5.0, 0.01)
+    m.use_forecast(t, np.zeros((t.size, 6)))
+    for k in range(101):                                    # 1 s, a plan every 50 ms
+        m.step(0.01 if k else 0.0, np.zeros(6))
+    stale_plans = sum(1 for j in range(0, 101, 5) if j * 0.01 > FORECAST_MAX_AGE + 1e-9)
+    assert m.forecast_misses == stale_plans == 10
 
 
 def test_a_preview_moves_the_platform_no_earlier_than_the_forecast_knows():
