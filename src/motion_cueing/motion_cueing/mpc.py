@@ -507,7 +507,8 @@ class MpcCueing:
         return ref
 
     def _carried(self, tau: np.ndarray) -> np.ndarray:
-        """How far (s) the present rate of change is carried on at τ ahead: τ_t(1 − e^(−τ/τ_t))."""
+        """How far (s) the present rate of change is carried on at τ ahead:
+        τ_t(1 − e^(−τ/τ_t)) (reference:=trend; 0 otherwise)."""
         tt = self.params.trend
         if self.params.reference != 'trend' or tt <= 0.0:
             return np.zeros_like(tau)

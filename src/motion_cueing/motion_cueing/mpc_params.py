@@ -91,26 +91,29 @@ def _mpc_specs() -> list[ParamSpec]:
                        'ahead a forecast of the vehicle\'s acceleration (forecast_topic live; '
                        'the bag\'s own future offline) is trusted: over it the reference is '
                        'the forecast, beyond it the trend prediction carries on from the '
-                       'forecast\'s end; 0: no forecast (a truck\'s air brakes and '
-                       'powertrain give a vehicle model about 0.3-0.45 s, README)',
+                       'forecast\'s end; 0: no forecast (a truck\'s air brakes give a '
+                       'vehicle model up to 0.45 s, README)',
                        tunable=False))
-    # the hard limits of the plan: not tuned
-    s += [ParamSpec('tilt.rate_limit', 'tilt_rate_limit', None, ANGULAR_VELOCITY_THRESHOLD,
-                    1e-3, math.radians(30.0), 'rad/s', 'largest tilt rate (hard; 3 deg/s is '
-                    'the angular velocity perception threshold, Table 1)', tunable=False),
-          ParamSpec('tilt.max_angle', 'tilt_max_angle', None, math.radians(20.0),
-                    math.radians(1.0), math.radians(30.0), 'rad', 'largest tilt angle (hard)',
-                    tunable=False),
-          ParamSpec('limit.accel', 'accel_limit', None, 6.0, 0.1, 20.0, 'm/s^2', 'largest '
-                    'translational acceleration of the platform (hard)', tunable=False),
-          ParamSpec('limit.velocity', 'velocity_limit', None, 0.8, 0.01, 5.0, 'm/s', 'largest '
-                    'translational velocity of the platform (hard)', tunable=False),
-          ParamSpec('limit.yaw_accel', 'yaw_accel_limit', None, 2.0, 0.01, 50.0, 'rad/s^2',
-                    'largest yaw acceleration (hard)', tunable=False),
-          ParamSpec('limit.stroke_margin', 'stroke_margin', None, 0.02, 0.0, 0.2, 'm', 'extra '
-                    'margin on every actuator\'s stroke for the linearised workspace',
-                    tunable=False)]
-    return s
+    return s + _limit_specs()
+
+
+def _limit_specs() -> list[ParamSpec]:
+    """The hard limits of the plan: not tuned."""
+    return [ParamSpec('tilt.rate_limit', 'tilt_rate_limit', None, ANGULAR_VELOCITY_THRESHOLD,
+                      1e-3, math.radians(30.0), 'rad/s', 'largest tilt rate (hard; 3 deg/s is '
+                      'the angular velocity perception threshold, Table 1)', tunable=False),
+            ParamSpec('tilt.max_angle', 'tilt_max_angle', None, math.radians(20.0),
+                      math.radians(1.0), math.radians(30.0), 'rad', 'largest tilt angle (hard)',
+                      tunable=False),
+            ParamSpec('limit.accel', 'accel_limit', None, 6.0, 0.1, 20.0, 'm/s^2', 'largest '
+                      'translational acceleration of the platform (hard)', tunable=False),
+            ParamSpec('limit.velocity', 'velocity_limit', None, 0.8, 0.01, 5.0, 'm/s', 'largest '
+                      'translational velocity of the platform (hard)', tunable=False),
+            ParamSpec('limit.yaw_accel', 'yaw_accel_limit', None, 2.0, 0.01, 50.0, 'rad/s^2',
+                      'largest yaw acceleration (hard)', tunable=False),
+            ParamSpec('limit.stroke_margin', 'stroke_margin', None, 0.02, 0.0, 0.2, 'm', 'extra '
+                      'margin on every actuator\'s stroke for the linearised workspace',
+                      tunable=False)]
 
 
 SPECS: tuple[ParamSpec, ...] = tuple(_mpc_specs())

@@ -196,8 +196,8 @@ def _ramp_forecast(m: MpcCueing, slope: float = 0.5) -> None:
 
 def test_the_reference_is_the_forecast_as_far_as_the_preview_then_its_trend_fading():
     """The horizon's sf-x reference against the closed form of the documented prediction:
-    the forecast f(now + min(τ, P)); beyond P, (f(now + P) + ḟ·τ_t(1 − e^(−(τ−P)/τ_t)))
-    · e^(−(τ−P)/τ_d), each value tanh-scaled (eq. 3) where it is read from the forecast."""
+    the forecast f(now + min(τ, P)); beyond P,
+    (f(now + P) + ḟ·τ_t(1 − e^(−(τ−P)/τ_t)))·e^(−(τ−P)/τ_d), each value tanh-scaled (eq. 3) where it is read from the forecast."""
     p = MpcParams.defaults().with_values({'prediction_preview': 0.3})
     m = MpcCueing(p, HX)
     _ramp_forecast(m)

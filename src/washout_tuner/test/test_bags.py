@@ -136,7 +136,7 @@ def test_a_forecast_message_gives_back_its_times_and_accelerations():
     """The live evaluator's forecast (trajectory_msgs/MultiDOFJointTrajectory) read as
     mpc_cueing reads it; a point without an acceleration is refused."""
     from motion_common.ros.messages import forecast_of
-    from washout_tuner.live import forecast_message
+    from washout_tuner.forecast import forecast_message
     times = np.array([0.0, 0.01, 0.25, 1.5])
     u = np.random.default_rng(3).normal(size=(4, 6))
     msg = forecast_message(1_700_000_000_123_456_789, times, u)

@@ -1,11 +1,15 @@
 """ROS 2 nodes ``play`` and ``record``: bags to topics and topics to bags, without ros2cli.
 
-``play BAG [--rate R] [--loop] [--loop-pause P] [--start-offset S] [--topic T …]`` (as
-``ros2 bag play``; or ``--ros-args -p bag:=DIR -p rate:=1.0 …``) publishes every message of
+``play BAG [--rate R] [--loop] [--loop-pause P] [--start-offset S] [--topic T …]
+[--forecast F]`` (as ``ros2 bag play``; or ``--ros-args -p bag:=DIR -p rate:=1.0 …``)
+publishes every message of
 the bag (or of the chosen topics) as it was recorded (the serialized CDR bytes, so any
 message type the ROS installation knows), spaced as the bag's receive times divided by
 the rate, first waiting up to ``wait_timeout`` s for ``wait_for_subscribers`` subscribers
-on each topic.  Exits when done unless looping; each pass of a loop starts after
+on each topic; with ``forecast`` F > 0 also, before each /vehicle/accel sample
+(AccelStamped), the bag's next F s of it on /vehicle/accel_forecast (forecast.py: what a
+vehicle model that knows ahead would send, for mpc_cueing's prediction_preview).  Exits
+when done unless looping; each pass of a loop starts after
 ``loop_pause`` s of silence, so that the graph takes its stamps as a new time base.  A
 bag without a vehicle acceleration topic, or with nothing left to play, is one error line.
 
@@ -23,18 +27,25 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from motion_common.ros.cli import split_ros_args
+from motion_common.ros.messages import accel_of, stamp_ns
 from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import TOOL_QOS as QOS
 from motion_common.ros.runner import run_nodes
 
 from .bags import SUPPORTED, TYPESTORE
+from .forecast import TOPIC as FORECAST_TOPIC
+from .forecast import ahead, forecast_message
+
+ACCEL_TOPIC = '/vehicle/accel'
 
 
 STORAGE = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
@@ -61,6 +72,9 @@ class Player(Node):
                                         'of a loop; must exceed the washout\'s '
                                         'input_timeout', 0.0, 600.0, 's')
         self.declare_parameter('topics', [''], described('topics to play (default: all)'))
+        self.forecast = declare_float(self, 'forecast', 0.0, 'also send, before each '
+                                      f'{ACCEL_TOPIC} sample, the bag\'s next this many s '
+                                      f'of it on {FORECAST_TOPIC} (0: none)', 0.0, 10.0, 's')
         self.declare_parameter('wait_for_subscribers', 1, described(
             'subscribers to wait for on each topic before playing'))
         self.wait_timeout = declare_float(self, 'wait_timeout', 20.0, 'longest wait for '
@@ -69,7 +83,7 @@ class Player(Node):
         if not bag or not Path(bag).exists():
             raise ValueError(f'no bag at {bag!r} (ros2 run washout_tuner play BAG)')
         topics = [t for t in self.get_parameter('topics').value if t]
-        self.messages, self.pubs = [], {}
+        self.messages, self.pubs, self.types = [], {}, {}
         try:
             self._read(Path(bag), topics, int(offset * 1e9))
         except (ValueError, KeyError):
@@ -80,6 +94,8 @@ class Player(Node):
         if not self.messages:
             raise ValueError(f'{bag}: nothing to play (start_offset {offset:g} s is past '
                              'the end, or the topics have no messages)')
+        if self.forecast > 0.0:
+            self._prepare_forecasts(Path(bag))
         self.get_logger().info(f'play: {len(self.messages)} messages on '
                                f'{", ".join(sorted(self.pubs))} at rate {self.rate:g}')
 
@@ -95,6 +111,7 @@ class Player(Node):
                                  + ', '.join(SUPPORTED) + '; has: ' + ', '.join(sorted(
                                      f'{c.topic} [{c.msgtype}]' for c in conns)) + ')')
             for c in conns:
+                self.types[c.topic] = c.msgtype
                 if c.topic not in self.pubs:
                     self.pubs[c.topic] = self.create_publisher(message_class(c.msgtype),
                                                                c.topic, QOS)
@@ -104,11 +121,39 @@ class Player(Node):
                 if ns - start >= offset_ns:
                     self.messages.append((ns, c.topic, bytes(raw)))
 
+    def _prepare_forecasts(self, bag: Path) -> None:
+        """The /vehicle/accel samples to be played (stamps, values): the forecasts' source."""
+        if self.types.get(ACCEL_TOPIC) != 'geometry_msgs/msg/AccelStamped':
+            raise ValueError(f'{bag}: --forecast needs {ACCEL_TOPIC} as '
+                             'geometry_msgs/msg/AccelStamped in what is played')
+        msgs = [TYPESTORE.deserialize_cdr(raw, self.types[ACCEL_TOPIC])
+                for _, topic, raw in self.messages if topic == ACCEL_TOPIC]
+        self.accel_stamps = np.array([stamp_ns(m) for m in msgs], dtype=np.int64)
+        self.accel_values = np.array([accel_of(m) for m in msgs]).reshape(-1, 6)
+        if self.accel_stamps.size < 2 or np.any(np.diff(self.accel_stamps) <= 0):
+            raise ValueError(f'{bag}: --forecast needs ≥ 2 {ACCEL_TOPIC} samples with '
+                             'increasing stamps')
+        self.pub_forecast = self.create_publisher(MultiDOFJointTrajectory, FORECAST_TOPIC, QOS)
+        self._sample = 0
+
+    def _send_forecast(self) -> None:
+        """Before the next /vehicle/accel sample: the bag's next ``forecast`` s from it."""
+        k, st = self._sample % self.accel_stamps.size, self.accel_stamps
+        self._sample += 1
+        if k + 1 >= st.size:
+            return                              # the last sample has nothing ahead
+        nxt = ahead(st, k, self.forecast)
+        self.pub_forecast.publish(forecast_message(int(st[k]), (st[nxt] - st[k]) * 1e-9,
+                                                   self.accel_values[nxt]))
+
     def wait(self) -> None:
         need = int(self.get_parameter('wait_for_subscribers').value)
         end = time.monotonic() + self.wait_timeout
+        pubs = [(p, need) for p in self.pubs.values()]
+        if self.forecast > 0.0:          # the cueing node only
+            pubs.append((self.pub_forecast, min(need, 1)))
         while time.monotonic() < end and any(
-                p.get_subscription_count() < need for p in self.pubs.values()):
+                p.get_subscription_count() < n for p, n in pubs):
             rclpy.spin_once(self, timeout_sec=0.05)
         time.sleep(0.5)   # matched is not yet connected: give discovery a moment
 
@@ -122,6 +167,8 @@ class Player(Node):
                 delay = due - time.monotonic()
                 if delay > 0:
                     time.sleep(delay)
+                if self.forecast > 0.0 and topic == ACCEL_TOPIC:
+                    self._send_forecast()
                 self.pubs[topic].publish(raw)
                 sent += 1
             if not self.get_parameter('loop').value:
@@ -214,11 +261,14 @@ def _play_arguments(argv: list[str]) -> tuple[list[Parameter], list[str]]:
                     "must exceed the washout's input_timeout)")
     ap.add_argument('--start-offset', type=float, help='skip this many seconds, s')
     ap.add_argument('--topic', action='append', help='a topic to play (repeatable)')
+    ap.add_argument('--forecast', type=float, help='also send the bag\'s next F s of '
+                    '/vehicle/accel before each sample on /vehicle/accel_forecast, s')
     args = ap.parse_args(own)
     overrides = []
     for name, value in (('bag', args.bag), ('rate', args.rate), ('loop_pause',
                         args.loop_pause), ('start_offset', args.start_offset),
-                        ('topics', args.topic), ('loop', True if args.loop else None)):
+                        ('topics', args.topic), ('loop', True if args.loop else None),
+                        ('forecast', args.forecast)):
         if value is not None:
             overrides.append(Parameter(name, value=value))
     return overrides, [argv[0]] + ros_args

@@ -28,16 +28,14 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from builtin_interfaces.msg import Duration
-from geometry_msgs.msg import AccelStamped, PoseStamped, Twist
+from geometry_msgs.msg import AccelStamped, PoseStamped
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rclpy.node import Node
-from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.messages import (pose_of, set_accel, set_stamp, set_xyz, stamp_ns,
-                                         xyz)
+from motion_common.ros.messages import pose_of, set_accel, set_stamp, stamp_ns, xyz
 from motion_common.ros.qos import TOOL_QOS as QOS
 from motion_common.ros.runner import make_executor
 from motion_cueing.mpc_params import MpcParams
@@ -47,29 +45,11 @@ from motion_cueing.washout import tanh_scale
 from .chain import Scores, Weights, candidate, candidates, evaluate_batch, score_series
 from .driver import driver_fitness
 from .errors import LiveError
+from .forecast import MARGIN as FORECAST_MARGIN
+from .forecast import TOPIC as FORECAST_TOPIC
+from .forecast import ahead, forecast_message
 from .genes import Gene, decode
 from .problem import Problem
-
-FORECAST_MARGIN = 0.1   # s of forecast beyond the preview
-
-
-def forecast_message(stamp_ns: int, times: np.ndarray, u: np.ndarray
-                     ) -> MultiDOFJointTrajectory:
-    """A forecast of the vehicle's acceleration: u (T, 6) at ``times`` s after the stamp
-    (the format motion_common.ros.messages.forecast_of reads)."""
-    msg = MultiDOFJointTrajectory()
-    set_stamp(msg.header, stamp_ns)
-    msg.header.frame_id = 'cab'
-    msg.joint_names = ['cab']
-    for tk, uk in zip(times, u):
-        acc = Twist()
-        set_xyz(acc.linear, uk[:3])
-        set_xyz(acc.angular, uk[3:])
-        sec, nsec = divmod(int(round(tk * 1e9)), 1_000_000_000)
-        msg.points.append(MultiDOFJointTrajectoryPoint(
-            accelerations=[acc], time_from_start=Duration(sec=sec, nanosec=nsec)))
-    return msg
-
 
 class LiveGraph(Node):
     """The evaluator's node; ``cueing`` names the cueing node (washout or mpc_cueing)."""
@@ -79,7 +59,7 @@ class LiveGraph(Node):
         self.cueing = cueing
         self.pub = self.create_publisher(AccelStamped, '/vehicle/accel', QOS)
         self.pub_forecast = self.create_publisher(MultiDOFJointTrajectory,
-                                                  '/vehicle/accel_forecast', QOS)
+                                                  FORECAST_TOPIC, QOS)
         self.head: dict[int, np.ndarray] = {}
         self.cmd: dict[int, np.ndarray] = {}
         self.platform_pose = np.full(6, np.nan)
@@ -180,9 +160,10 @@ class LiveGraph(Node):
                 need = int(stamps[k - window])
                 self.spin_until(lambda: need in self.head, timeout,
                                 f'/platform/head_accel of sample {k - window}')
-            ahead = slice(k, int(np.searchsorted(t, t[k] + forecast, 'right')) + 1)
             if forecast > 0.0 and k + 1 < t.size:     # the last sample has nothing ahead
-                self.pub_forecast.publish(forecast_message(int(s), t[ahead] - t[k], u[ahead]))
+                nxt = ahead(stamps, k, forecast)
+                self.pub_forecast.publish(forecast_message(int(s), (stamps[nxt] - s) * 1e-9,
+                                                           u[nxt]))
             msg = AccelStamped()
             set_stamp(msg.header, int(s))
             msg.header.frame_id = 'cab'

@@ -1,0 +1,41 @@
+"""Forecasts of the vehicle's acceleration as mpc_cueing reads them (its forecast_topic,
+trajectory_msgs/MultiDOFJointTrajectory; motion_common.ros.messages.forecast_of): what a
+vehicle model that knows its acceleration ahead would send.  The tools build them from a
+recorded series: ``evaluate --live`` and ``play --forecast`` send, before each sample, the
+series' next seconds from that sample on.
+"""
+from __future__ import annotations
+
+import numpy as np
+from builtin_interfaces.msg import Duration
+from geometry_msgs.msg import Twist
+from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
+
+from motion_common.ros.messages import set_stamp, set_xyz
+
+TOPIC = '/vehicle/accel_forecast'
+MARGIN = 0.1   # s of forecast sent beyond the preview: one that overtakes its sample is harmless
+
+
+def forecast_message(stamp_ns: int, times: np.ndarray, u: np.ndarray
+                     ) -> MultiDOFJointTrajectory:
+    """u (T, 6) (a m/s² at the head, gravity excluded; α rad/s²; cab frame) at ``times`` s
+    after the stamp, one joint: the cab."""
+    msg = MultiDOFJointTrajectory()
+    set_stamp(msg.header, stamp_ns)
+    msg.header.frame_id = 'cab'
+    msg.joint_names = ['cab']
+    for tk, uk in zip(times, u):
+        acc = Twist()
+        set_xyz(acc.linear, uk[:3])
+        set_xyz(acc.angular, uk[3:])
+        sec, nsec = divmod(int(round(tk * 1e9)), 1_000_000_000)
+        msg.points.append(MultiDOFJointTrajectoryPoint(
+            accelerations=[acc], time_from_start=Duration(sec=sec, nanosec=nsec)))
+    return msg
+
+
+def ahead(stamps_ns: np.ndarray, k: int, seconds: float) -> slice:
+    """The samples from k to the first at or beyond ``seconds`` after it."""
+    end = int(np.searchsorted(stamps_ns, stamps_ns[k] + int(seconds * 1e9), 'right')) + 1
+    return slice(k, min(end, stamps_ns.size))

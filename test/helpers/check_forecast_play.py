@@ -1,0 +1,42 @@
+"""The pose commands the graph gave while ``play --forecast`` fed mpc_cueing (the probe's
+JSON) against the offline MPC with the same parameters on the same bag, whose forecast
+is the bag itself: equal where the forecasts arrived (they reach beyond the preview, so
+one overtaking its sample changes nothing).
+
+  check_forecast_play.py PLAYED.json BAG PARAMS.yaml TOLERANCE_M
+"""
+import json
+import sys
+
+import numpy as np
+
+from hexapod_kinematics.geometry import truck_cab_hexapod
+from hexapod_kinematics.kinematics import Hexapod
+from motion_cueing.mpc import run_mpc
+from motion_cueing.mpc_params import load_mpc_params_file
+from washout_tuner.bags import read_scenario
+
+
+def main() -> int:
+    played, bag, params_file, tol = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
+    g = json.load(open(played))
+    t, u, _ = read_scenario(bag)
+    params = load_mpc_params_file(params_file)
+    off = run_mpc(params, t, u, Hexapod(truck_cab_hexapod()))
+    pose_off = np.concatenate([off.position, off.rpy], axis=1)
+    poses = g['poses']            # [stamp ns (int: exact), x, y, z, roll, pitch, yaw]
+    sent = np.array(g['accel'], dtype=np.int64)
+    assert sent.size == t.size, f'{sent.size} samples seen of {t.size}'
+    index = {int(s): k for k, s in enumerate(sent)}
+    rows = [(index[int(p[0])], p[1:]) for p in poses if int(p[0]) in index]
+    k = np.array([r[0] for r in rows])
+    live = np.array([r[1] for r in rows])
+    diff = np.abs(live - pose_off[k]).max()
+    moved = np.abs(pose_off[:, 0]).max()
+    print(f'{len(rows)} pose commands against the offline MPC with a '
+          f'{params.preview:g} s preview: largest difference {diff:.2e} (x up to {moved:.3f} m)')
+    return 0 if diff <= tol and len(rows) == t.size else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

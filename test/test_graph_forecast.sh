@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# mpc_cueing with a forecast of the vehicle's acceleration (config/mpc_preview.yaml):
+# `play --forecast` sends the bag's next 0.5 s before each sample, and the graph's pose
+# commands equal the offline MPC's on the same bag (whose forecast is the bag itself);
+# malformed forecasts sent meanwhile (NaN, times backwards, a point without an
+# acceleration, 1e6 m/s²) are refused one by one, and nothing non-finite leaves the node.
+source "$(dirname "$0")/lib.sh"
+geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
+preset="$MC_ROOT/src/motion_cueing/config/mpc_preview.yaml"
+start pipeline ros2 run motion_cueing cueing_pipeline --algorithm mpc --ros-args \
+  --params-file "$preset" -p geometry_file:="$geometry" -p input_timeout:=1.0
+pipe=$LAST_PID
+start platform ros2 run platform_sim platform --ros-args -p tier:=linear -p command_timeout:=1.0 -p geometry_file:="$geometry"; p=$LAST_PID
+wait_log pipeline "cueing_pipeline ready"
+wait_log platform "ready"
+start listen python3 "$HELPERS/time_base_probe.py" listen "$WORK/played.json" --seconds 28
+l=$LAST_PID
+wait_log listen listening
+start faults python3 "$HELPERS/forecast_faults.py"; f=$LAST_PID
+ros2 run washout_tuner play "$MC_ROOT/bags/braking" --forecast 0.5 --ros-args \
+  -p wait_for_subscribers:=2 > "$WORK/play.log" 2>&1 || { cat "$WORK/play.log"; fail "play"; }
+wait "$f" || fail "the faults publisher"
+wait "$l" || fail "listener"
+cat "$WORK/faults.log"
+python3 "$HELPERS/check_forecast_play.py" "$WORK/played.json" "$MC_ROOT/bags/braking" \
+  "$preset" 1e-6 || fail "the graph's pose commands differ from the offline MPC with the forecast"
+refused=$(grep -c "forecast refused" "$WORK/pipeline.log" || true)
+log "$refused of 4 malformed forecasts refused (warned once each)"
+[ "$refused" -eq 4 ] || { cat "$WORK/pipeline.log"; fail "expected 4 refusals, got $refused"; }
+python3 - "$WORK/played.json" <<'PY' || fail "a non-finite pose command"
+import json, math, sys
+poses = json.load(open(sys.argv[1]))['poses']
+assert poses and all(math.isfinite(v) for p in poses for v in p[1:]), 'non-finite pose'
+print(f'{len(poses)} pose commands, all finite')
+PY
+stop "$pipe" || fail "cueing_pipeline did not stop cleanly"
+stop "$p" || fail "platform did not stop cleanly"
+log "PASS"
