@@ -14,9 +14,10 @@ one), sf = a for z.  Cost, integrated over the horizon: the error of sf against 
 vehicle's (tanh-scaled as the washout's, eq. 3), the tilt rate against the vehicle's roll
 and pitch rate, the yaw rate against the vehicle's, position and velocity towards neutral,
 the tilt towards level, input effort and the change of acceleration (jerk); with
-``weight.false_cue`` also a specific force felt opposite to the reference's sign beyond
-the 0.1 m/s² threshold (x and y, soft one-sided rows with slack variables, an exact
-penalty: the quadratic error alone does not mind the sign, a driver minds it most).  Hard
+``weight.false_cue`` also a specific force felt beyond the 0.1 m/s² threshold opposite to
+the reference's sign, or where the reference has none (x and y, soft rows with slack
+variables, an exact penalty: the quadratic error alone does not mind the sign, a driver
+minds it most).  Hard
 constraints: input bounds, tilt angle, velocities, and the workspace: every actuator's
 extension within its stroke (less a margin), linearised through the IK Jacobian at the
 current pose (the limiter downstream still checks the exact pose).
@@ -270,24 +271,30 @@ class _Problem:
     def _with_false_cue_rows(self, s: MpcState, a: np.ndarray, upper: np.ndarray,
                              lower: np.ndarray, ref: np.ndarray
                              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Soft one-sided rows: where the reference has a sign (|ref| > SIGN_DEADBAND; the
-        criteria count a cue felt against even a small vehicle acceleration),
-        sign(ref)·sf + σ ≥ −threshold, so a cue the other way beyond it costs w_false·σ²
-        on top of its error (a cue too small costs only its error).  Why: the quadratic
-        error alone does not mind the sign, and a driver minds a cue the wrong way most."""
+        """Soft rows on the felt specific force (x, y), per interval: where the reference
+        has a sign (|ref| > SIGN_DEADBAND; the criteria count a cue felt against even a
+        small vehicle acceleration) sign(ref)·sf + σ ≥ −threshold, so a cue the other way
+        beyond it costs w_false·σ on top of its error; where it has none, |sf| ≤
+        threshold + σ, so a cue felt with no vehicle acceleration (a platform making room,
+        a tilt lingering) costs the same.  A cue too small costs only its error.  Why: the
+        quadratic error does not mind the sign, a driver minds a cue the wrong way, or out
+        of nowhere, most."""
         n, nv, ns = self.n, self.nv, self.ns
         rows, lows = [], []
         for c in range(2):
-            sign = np.sign(ref[:, c]) * (np.abs(ref[:, c]) > SIGN_DEADBAND)
+            signed = np.abs(ref[:, c]) > SIGN_DEADBAND
             slack = np.zeros((n, ns))
             slack[:, c * n:(c + 1) * n] = np.eye(n)
-            rows.append(np.hstack([sign[:, None] * self.sf_rows[c], slack]))
-            low = -FALSE_CUE_THRESHOLD - sign * G * s.tilt[c]
-            lows.append(np.where(sign != 0.0, low, -INFINITE))
+            sf0 = G * s.tilt[c]
+            # signed: sign·sf + σ ≥ −thr; unsigned: +sf + σ ≥ −thr and −sf + σ ≥ −thr
+            for side, active in ((1.0, np.ones(n, bool)), (-1.0, ~signed)):
+                sign = np.where(signed, np.sign(ref[:, c]), side)
+                rows.append(np.hstack([sign[:, None] * self.sf_rows[c], slack]))
+                lows.append(np.where(active, -FALSE_CUE_THRESHOLD - sign * sf0, -INFINITE))
         a = np.vstack([np.hstack([a, np.zeros((a.shape[0], ns))])] + rows)
         nb = nv
         upper = np.concatenate([upper[:nb], np.full(ns, INFINITE), upper[nb:],
-                                np.full(2 * n, INFINITE)])
+                                np.full(4 * n, INFINITE)])
         lower = np.concatenate([lower[:nb], np.zeros(ns), lower[nb:]] + lows)
         return a, upper, lower
 

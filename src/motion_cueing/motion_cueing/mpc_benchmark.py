@@ -75,8 +75,10 @@ def main() -> None:
     print(f'machine: a 1 ms sleep wakes late by p50 {np.percentile(late, 50):.3f}, '
           f'p99 {np.percentile(late, 99):.3f} ms')
     n = params.intervals.size
-    print(f'QP: {6 * n} unknowns, {6 * n} bounds, {11 * n} rows (tilt, velocity, '
-          f'{6 * n} workspace); a solve every {params.control_period * 1e3:.0f} ms')
+    slack = 2 * n if params.w_false > 0.0 else 0
+    print(f'QP: {6 * n + slack} unknowns ({slack} false-cue slacks), {6 * n + slack} bounds, '
+          f'{11 * n + 2 * slack} rows (tilt, velocity, {6 * n} workspace, {2 * slack} '
+          f'false-cue); a solve every {params.control_period * 1e3:.0f} ms')
     result = {}
     for name in SOLVERS:
         steps, solves, fallbacks = step_times(name, t, u, hexapod, params)
@@ -87,7 +89,9 @@ def main() -> None:
               f'{s.size}')
     for label, p in (('compare:=perceived', params.with_values({'compare': 'perceived'})),
                      ('sustained preset', preset('mpc_sustained.yaml')),
-                     ('preview preset (+ false-cue slacks)', preset('mpc_preview.yaml'))):
+                     ('preview preset', preset('mpc_preview.yaml')),
+                     ('without the false-cue slacks', params.with_values(
+                         {'weight.false_cue': 0.0}))):
         ms = step_times('daqp', t, u, hexapod, p)[0][1:] * 1e3
         print(f'  {label}: step p50 {np.percentile(ms, 50):.3f} ms, p99 '
               f'{np.percentile(ms, 99):.3f} ms, max {ms.max():.3f} ms')

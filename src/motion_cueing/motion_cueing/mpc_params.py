@@ -82,10 +82,11 @@ def _mpc_specs() -> list[ParamSpec]:
              'how long the input must stay within 0.05 m/s² + 5 % of a level before it '
              'counts as held'),):
         s.append(ParamSpec(name, attr, None, default, low, high, unit, desc))
-    s.append(ParamSpec('weight.false_cue', 'w_false', None, 0.0, 0.0, 1e5, '1/(m^2 s^3)',
-                       'weight of a specific force felt opposite to the predicted vehicle\'s '
-                       '(beyond the 0.1 m/s^2 threshold, x and y), on top of its error; '
-                       '0: off (no slack variables in the QP)', tunable=False))
+    s.append(ParamSpec('weight.false_cue', 'w_false', None, 3.0, 0.0, 1e5, '1/(m^2 s^3)',
+                       'weight of a specific force felt (beyond the 0.1 m/s^2 threshold, x '
+                       'and y) opposite to the predicted vehicle\'s, or where it predicts '
+                       'none, on top of its error; 0: off (no slack variables in the QP)',
+                       tunable=False))
     # what the vehicle model knows ahead: a property of the simulator, not tuned
     s.append(ParamSpec('prediction_preview', 'preview', None, 0.0, 0.0, 5.0, 's', 'how far '
                        'ahead a forecast of the vehicle\'s acceleration (forecast_topic live; '

@@ -85,8 +85,9 @@ def test_daqp_and_osqp_find_the_same_plan():
     for k in range(t.size):
         mpc.step(0.0 if k == 0 else 0.01, u[k])
     prob, s = mpc._problem, mpc.state
-    f = prob.gain @ prob.offsets(s, mpc._reference())
-    a, upper, lower = prob.constraints(s, HX, mpc._pose())
+    ref = mpc._reference()
+    f = prob.gain @ prob.offsets(s, ref) + prob.linear
+    a, upper, lower = prob.constraints(s, HX, mpc._pose(), ref)
     x_d = mpc._solver.solve(f, a, upper, lower)
     x_o = OsqpSolver(prob).solve(f, a, upper, lower)
     assert x_d is not None and x_o is not None
@@ -98,7 +99,7 @@ def test_daqp_and_osqp_find_the_same_plan():
     # workspace is active, so only the total cost must agree for it
     first = slice(None, 5 * prob.n, prob.n)
     np.testing.assert_allclose(x_o[first], x_d[first], atol=2e-3 * np.abs(x_d).max())
-    nb = prob.nv
+    nb = prob.nx
     assert np.all(x_d <= upper[:nb] + 1e-9) and np.all(a @ x_d <= upper[nb:] + 1e-6)
 
 
@@ -265,14 +266,15 @@ def test_a_preview_moves_the_platform_no_earlier_than_the_forecast_knows():
 
 
 # -- false cues: soft one-sided rows (weight.false_cue) -----------------------------------
-def _tilted_against(w_false: float) -> tuple[MpcCueing, np.ndarray, np.ndarray]:
+def _tilted_against(w_false: float, vehicle: float = -1.0
+                    ) -> tuple[MpcCueing, np.ndarray, np.ndarray]:
     """A platform tilted to give +0.6 m/s² forward when the vehicle brakes at −1 m/s²:
     the tilt can come back only at 3 °/s, so the plan must choose between translation,
     an error, and a cue the wrong way.  Returns (mpc, the plan, its sf x per interval)."""
     p = MpcParams.defaults().with_values({'weight.false_cue': w_false})
     mpc = MpcCueing(p, HX)
     u = np.zeros(6)
-    u[0] = -1.0
+    u[0] = vehicle
     mpc.step(0.0, u)
     mpc.state.tilt[0] = 0.6 / G
     mpc._replan()
@@ -297,6 +299,19 @@ def test_a_cue_the_wrong_way_costs_more_than_its_error_with_the_false_cue_weight
     slack = x3[prob.nv:prob.nv + prob.n]
     assert 0.1 + 1e-3 < sf3.max() < sf_plain.max()
     np.testing.assert_allclose(slack, np.maximum(0.0, sf3 - 0.1), atol=1e-6)
+
+
+def test_a_cue_felt_with_no_vehicle_acceleration_costs_as_much_with_the_weight():
+    """The same tilt with the vehicle at rest: the plain plan lets +0.6 m/s² be felt for a
+    while; with a large weight it is brought within the 0.1 m/s² threshold both ways, the
+    slack again exactly the excess max(0, |sf| − 0.1)."""
+    _, _, plain = _tilted_against(0.0, vehicle=0.0)
+    mpc, x, sf = _tilted_against(1e4, vehicle=0.0)
+    prob = mpc._problem
+    assert plain.max() > 0.2 and np.abs(sf).max() <= 0.1 + 1e-6
+    _, x3, sf3 = _tilted_against(3.0, vehicle=0.0)
+    np.testing.assert_allclose(x3[prob.nv:prob.nv + prob.n],
+                               np.maximum(0.0, np.abs(sf3) - 0.1), atol=1e-6)
 
 
 def test_daqp_and_osqp_agree_with_the_false_cue_slacks():
