@@ -1,6 +1,8 @@
 """Check an `evaluate --live` metrics.json against its own offline figures:
 `check_live.py METRICS TOLERANCE` (relative difference of J, live against offline, same
-tier; the pose commands equal to 1e-6)."""
+tier; the pose commands equal to 1e-5 m: the same computation, up to the QP solver's
+tolerance, DAQP's primal_tol 1e-6 on the constraints, which the MPC's false-cue rows
+reach: measured 4e-6 m on braking, 1e-15 without them)."""
 import json
 import sys
 
@@ -11,4 +13,4 @@ for name, b in m['bags'].items():
     print(f'{name}: live J {b["J"]:.4g}, offline J {b["offline"]["J"]:.4g}, '
           f'difference {100 * d:.3f} % (tolerance {100 * tol:g} %)')
     assert d < tol, name
-    assert b['pose_cmd_max_difference_to_offline'] < 1e-6, b['pose_cmd_max_difference_to_offline']
+    assert b['pose_cmd_max_difference_to_offline'] < 1e-5, b['pose_cmd_max_difference_to_offline']

@@ -73,7 +73,7 @@ HOLD_SHARE = 0.05     # level for it to count as held (prediction_persistence)
 FALSE_CUE_THRESHOLD = TRANSLATIONAL_ACCELERATION_THRESHOLD   # m/s², Table 1
 INFINITE = 1e30       # an inactive bound (DAQP's infinity)
 FORECAST_MAX_AGE = 0.5   # s: a forecast that began longer ago is stale (its sender stopped)
-SIGN_DEADBAND = 0.02  # m/s²: a reference this small has no sign to keep
+FELT_ALLOWANCE = 10.0  # 1: how fast the false-cue bound recedes in the reference's direction
 SLACK_CURVATURE = 1e-3   # 1/(m/s²): a little curvature on the slacks keeps the QP strict
 
 
@@ -271,26 +271,28 @@ class _Problem:
     def _with_false_cue_rows(self, s: MpcState, a: np.ndarray, upper: np.ndarray,
                              lower: np.ndarray, ref: np.ndarray
                              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Soft rows on the felt specific force (x, y), per interval: where the reference
-        has a sign (|ref| > SIGN_DEADBAND; the criteria count a cue felt against even a
-        small vehicle acceleration) sign(ref)·sf + σ ≥ −threshold, so a cue the other way
-        beyond it costs w_false·σ on top of its error; where it has none, |sf| ≤
-        threshold + σ, so a cue felt with no vehicle acceleration (a platform making room,
-        a tilt lingering) costs the same.  A cue too small costs only its error.  Why: the
-        quadratic error does not mind the sign, a driver minds a cue the wrong way, or out
-        of nowhere, most."""
+        """Soft rows on the felt specific force (x, y), per interval, both ways:
+
+            sf + σ ≥ −thr − k·max(0, −ref)   and   −sf + σ ≥ −thr − k·max(0, ref)
+
+        (thr the 0.1 m/s² threshold, k = FELT_ALLOWANCE): a cue felt against the
+        reference's sign, or out of nowhere where the reference is nil (a platform making
+        room, a tilt lingering), costs w_false·σ on top of its error; in the reference's
+        direction the bound recedes k times as fast as the reference grows, so it only
+        acts where the reference is about nil, and continuously (a bound that switched at
+        some |ref| would make the plan jump when the reference crosses it).  A cue too
+        small costs only its error.  Why: the quadratic error does not mind the sign, a
+        driver minds a cue the wrong way, or out of nowhere, most."""
         n, nv, ns = self.n, self.nv, self.ns
         rows, lows = [], []
         for c in range(2):
-            signed = np.abs(ref[:, c]) > SIGN_DEADBAND
             slack = np.zeros((n, ns))
             slack[:, c * n:(c + 1) * n] = np.eye(n)
             sf0 = G * s.tilt[c]
-            # signed: sign·sf + σ ≥ −thr; unsigned: +sf + σ ≥ −thr and −sf + σ ≥ −thr
-            for side, active in ((1.0, np.ones(n, bool)), (-1.0, ~signed)):
-                sign = np.where(signed, np.sign(ref[:, c]), side)
-                rows.append(np.hstack([sign[:, None] * self.sf_rows[c], slack]))
-                lows.append(np.where(active, -FALSE_CUE_THRESHOLD - sign * sf0, -INFINITE))
+            for side in (1.0, -1.0):
+                rows.append(np.hstack([side * self.sf_rows[c], slack]))
+                lows.append(-FALSE_CUE_THRESHOLD - side * sf0
+                            - FELT_ALLOWANCE * np.maximum(0.0, -side * ref[:, c]))
         a = np.vstack([np.hstack([a, np.zeros((a.shape[0], ns))])] + rows)
         nb = nv
         upper = np.concatenate([upper[:nb], np.full(ns, INFINITE), upper[nb:],
@@ -396,6 +398,11 @@ class MpcCueing:
         return None if perception is None else perception.neutral()
 
     def reset(self) -> None:
+        """Neutral, and the solver started cold: a new stream plans exactly as the offline
+        run of the same series does (a warm start from another stream's working set can
+        end on another near-optimal vertex where the false-cue slacks make the optimum
+        flat: 4 µm apart, measured).  A cold first solve costs about 1 ms."""
+        self._solver = SOLVERS[self._solver_name](self._problem)
         self.state = MpcState.neutral()
         self._u = np.zeros(6)
         self._since_plan = np.inf
