@@ -42,8 +42,9 @@ to last the longer the longer it has been held (off by default: it sustains a le
 cues its end late; README).  ``compare:=perceived`` puts the otolith and canal models on
 the error (mpc_perception.py); by default the cost compares the raw signals.
 
-The QP (condensed: the inputs are the unknowns, 6 per interval) is solved with DAQP, a
-dual active-set solver for small dense QPs, warm-started from the last working set; it was
+The QP (condensed: the inputs are the unknowns, 6 per interval, and 2 false-cue slacks per
+interval with weight.false_cue > 0) is solved with DAQP, a dual active-set solver for
+small dense QPs, warm-started from the last working set (cold at a reset); it was
 chosen by scripts/benchmark mpc against OSQP on the same problems (README).  A solve that
 fails never reaches the platform: the previous plan's next input is used instead and
 counted (``fallbacks``).  The plan is made again every ``control_period``; its first input
