@@ -29,7 +29,7 @@ helps=(
   "hexapod_kinematics fk" "hexapod_kinematics workspace" "platform_sim platform"
   "platform_sim identify" "vestibular_monitor monitor" "washout_tuner make_bags"
   "washout_tuner evaluate" "washout_tuner tune" "washout_tuner play" "washout_tuner record"
-  "washout_tuner latency" "washout_tuner latency_relay")
+  "washout_tuner latency" "washout_tuner latency_relay" "washout_tuner variants")
 for h in "${helps[@]}"; do
   rc=0; timeout 120 ros2 run $h --help > help.out 2>&1 || rc=$?
   { [ "$rc" = 0 ] && ! grep -q Traceback help.out && grep -qi "usage\|parameters of" help.out; } \
@@ -84,6 +84,9 @@ bad=(
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p horizon:=0.05"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --params-file typo.yaml"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
+  "variants|washout_tuner variants missing.yaml"
+  "variants|washout_tuner variants typo.yaml"
+  "play|washout_tuner play $bag --forecast -1"
 )
 printf '%-18s %-4s %s\n' "executable" "exit" "what it said" > table.txt
 for row in "${bad[@]}"; do

@@ -130,3 +130,21 @@ def test_a_cue_felt_while_the_vehicle_has_none_counts_as_spurious_not_false():
     v = driver_view(vehicle, cue, dt)
     assert v['spurious_cues'] == pytest.approx(0.075, abs=1e-9)
     assert v['false_cues'] == 0.0
+
+
+def test_the_variants_are_the_shipped_manoeuvres_with_other_numbers(capsys):
+    """Peaks as named (2 and 4 m/s² braking, a 2 m/s² step, 0.7 of the slalom's 2.5 m/s²),
+    other random seeds than the shipped random_linear's; a missing file is one line."""
+    from washout_tuner.scenarios import random_linear
+    from washout_tuner.variants import main, variants
+    v = variants()
+    peak = {name: float(np.abs(u[:, :2]).max()) for name, (_, u) in v.items()}
+    assert peak['braking at 2 m/s²'] == pytest.approx(2.0)
+    assert peak['braking at 4 m/s²'] == pytest.approx(4.0)
+    assert peak['step of 2 m/s²'] == pytest.approx(2.0)
+    assert peak['slalom at 0.7 of the sway'] == pytest.approx(0.7 * 2.5, rel=1e-3)
+    shipped = random_linear()[1]
+    assert all(not np.allclose(v[f'random_linear seed {s}'][1], shipped) for s in (1, 2, 3))
+    assert main(['/nonexistent/tuned.yaml']) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith('variants: error:')

@@ -1,0 +1,113 @@
+"""``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...``: the
+MPC against a tuned classical filter on manoeuvres neither was tuned or chosen on.
+
+The shipped bags are also where the MPC's defaults and presets were chosen, so the
+comparison there cannot say how they do on something new.  These are the same kinds of
+manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
+from the scenario generators, never written as bags and never used for a choice.  Per
+axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation ≥
+0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
+the vehicle is below the classical filter's; the linear platform tier; a tally per MPC.
+An MPC with a prediction_preview gets each series as its forecast, as ``evaluate`` does.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from hexapod_kinematics.geometry import truck_cab_hexapod
+from hexapod_kinematics.kinematics import Hexapod
+from motion_common.ros.cli import fail
+from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
+from motion_cueing.params import WashoutParams, load_params_file
+
+from . import scenarios as sc
+from .chain import Weights
+from .driver import PEAK, meets
+from .problem import Scenario
+from .reporting import scenario_report
+
+TIER = 'linear'
+
+
+def _scaled(series: tuple[np.ndarray, np.ndarray], k: float
+            ) -> tuple[np.ndarray, np.ndarray]:
+    t, u = series
+    return t, u * k
+
+
+def variants() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): the shipped manoeuvres with other numbers."""
+    out = {f'random_linear seed {s}': sc.random_linear(seed=s) for s in (1, 2, 3)}
+    out.update({
+        'braking at 2 m/s²': _scaled(sc.braking(), 2.0 / 3.0),
+        'braking at 4 m/s²': _scaled(sc.braking(), 4.0 / 3.0),
+        'lane_change at 30 m/s': sc.lane_change(speed=30.0),
+        'slalom at 0.7 of the sway': _scaled(sc.slalom(), 0.7),
+        'step of 2 m/s²': _scaled(sc.unit_step(), 2.0),
+        'double_lane_change 1.3 times': _scaled(sc.double_lane_change(), 1.3),
+    })
+    return out
+
+
+def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod
+            ) -> tuple[list[str], dict[str, tuple[int, int, int]]]:
+    """(a line per variant, per MPC (axes, meeting the criteria, meeting them with the
+    lower RMS error))."""
+    reference, weights = WashoutParams(), Weights()
+    tally = {label: [0, 0, 0] for label in mpcs}
+    lines = []
+    for name, (t, u) in variants().items():
+        scen = Scenario(name, t, u)
+        base, _ = scenario_report(classical, scen, hexapod, TIER, weights, reference=reference)
+        cells = []
+        for label, params in mpcs.items():
+            r, _ = scenario_report(params, scen, hexapod, TIER, weights, reference=reference)
+            for ax, a in r['axes'].items():
+                if a['vehicle_peak'] <= PEAK:
+                    continue
+                ok = meets(a)
+                c = base['axes'][ax]['vehicle_rms_error']
+                lower = a['vehicle_rms_error'] < c
+                n = tally[label]
+                n[0], n[1], n[2] = n[0] + 1, n[1] + ok, n[2] + (ok and lower)
+                cells.append(f"{label} {ax}: {a['vehicle_rms_error']:.3f}{' ↓' if lower else ''}"
+                             f" (classical {c:.3f}), {a['vehicle_correlation']:.2f}, "
+                             f"{a['vehicle_delay']:+.2f} s, {100 * a['false_cues']:.1f} % "
+                             f"{'✓' if ok else '✗'}")
+        lines.append(f'{name}: ' + '; '.join(cells))
+    return lines, {k: tuple(v) for k, v in tally.items()}
+
+
+def _mpcs(specs: list[str]) -> dict[str, MpcParams]:
+    out = {}
+    for spec in specs or ['default']:
+        label, _, path = spec.partition('=')
+        out[label] = MpcParams.defaults() if not path and label == 'default' else \
+            load_mpc_params_file(path or label)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog='variants', description=__doc__.split('\n\n')[0])
+    ap.add_argument('classical', help='the tuned classical washout (tuned.yaml of tune)')
+    ap.add_argument('mpc', nargs='*', help='LABEL=PARAMS.yaml of an MPC, or "default" '
+                    '(default: the MPC defaults)')
+    args = ap.parse_args(argv)
+    try:
+        classical = load_params_file(args.classical)
+        mpcs = _mpcs(args.mpc)
+    except (OSError, ValueError, KeyError) as exc:
+        return fail('variants', exc)
+    lines, tally = compare(classical, mpcs, Hexapod(truck_cab_hexapod()))
+    print('\n'.join(lines))
+    for label, (n, ok, both) in tally.items():
+        print(f'{label}: {ok} of {n} axes meet the criteria, {both} of them with an RMS '
+              'error below the classical filter\'s')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
