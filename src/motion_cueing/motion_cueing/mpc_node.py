@@ -9,10 +9,11 @@ shares with the washout, ``reference`` (trend | decay | hold), ``compare``
 (specific_force | perceived) and ``vestibular_model``, ``geometry_file`` (the
 hexapod whose workspace the plan keeps to), ``solver`` (daqp | osqp), ``step_budget``,
 ``forecast_topic``.
-With ``prediction_preview`` > 0 it also subscribes ``forecast_topic``
-(trajectory_msgs/MultiDOFJointTrajectory, motion_common.ros.messages.forecast_of: what the
-vehicle model knows of its acceleration ahead, stamped on the /vehicle/accel time base);
-the latest forecast is the reference as far as the preview reaches (mpc.py).  Without a
+It also subscribes ``forecast_topic`` (trajectory_msgs/MultiDOFJointTrajectory,
+motion_common.ros.messages.forecast_of: what the vehicle model knows of its acceleration
+ahead, stamped on the /vehicle/accel time base), used with ``prediction_preview`` > 0 (and
+ignored otherwise): the latest forecast is the reference as far as the preview reaches
+(mpc.py).  Without a
 fresh one the plan uses the live prediction (counted: forecast_misses).
 /diagnostics: solves, fallbacks (a failed or over-budget solve: the previous plan's next
 input is used instead), the solve time, forecasts used, refused and missed.
@@ -86,7 +87,8 @@ class MpcNode(CueingNode):
         hexapod = Hexapod(HexapodGeometry.from_yaml(path) if path else truck_cab_hexapod())
         hexapod.warm_up()
         cueing = MpcCueing(params, hexapod, solver=solver, budget=self._budget)
-        cueing.step(0.0, np.zeros(6))      # the first solve sets the solver up
+        cueing.step(0.0, np.zeros(6))      # the first solve loads the solver (a reset
+        # then starts it cold again, as every new stream does)
         cueing.reset()
         cueing.solves = cueing.fallbacks = 0
         cueing.solve_seconds.clear()
