@@ -103,7 +103,7 @@ class MpcNode(CueingNode):
             return
         try:
             stamp, times, accel = forecast_of(msg)
-            bad = next((r for r in map(self.sup.check_input, accel) if r is not None), None)
+            bad = self.sup.check_input(accel)
             if bad is not None:
                 raise ValueError(str(bad))
             m.use_forecast(m.now + (stamp - last) * 1e-9 + times, accel)

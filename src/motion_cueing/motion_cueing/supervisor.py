@@ -124,20 +124,21 @@ class CueingSupervisor:
 
     # -- inputs -------------------------------------------------------------------------
     def check_input(self, u: np.ndarray) -> Refusal | None:
-        """None if u (6,) is usable, else why it is refused."""
+        """None if u (6,) is usable, else why it is refused; u (T, 6), a series (a
+        forecast), is refused as a whole if any of its samples would be."""
         u = np.asarray(u, dtype=float)
-        if u.shape != (6,):
+        if u.ndim not in (1, 2) or u.shape[-1] != 6:
             return Refusal(RefusalKind.WRONG_SHAPE, f'expected 6, got shape {u.shape}')
         if not np.all(np.isfinite(u)):
             return Refusal(RefusalKind.NOT_FINITE)
-        if np.any(np.abs(u[:3]) > self.settings.max_input_accel):
+        if np.any(np.abs(u[..., :3]) > self.settings.max_input_accel):
             return Refusal(RefusalKind.TOO_LARGE,
-                           f'linear acceleration {np.abs(u[:3]).max():.3g} m/s^2 exceeds '
+                           f'linear acceleration {np.abs(u[..., :3]).max():.3g} m/s^2 exceeds '
                            f'{self.settings.max_input_accel:g} m/s^2')
-        if np.any(np.abs(u[3:]) > self.settings.max_input_angular_accel):
+        if np.any(np.abs(u[..., 3:]) > self.settings.max_input_angular_accel):
             return Refusal(RefusalKind.TOO_LARGE,
-                           f'angular acceleration {np.abs(u[3:]).max():.3g} rad/s^2 exceeds '
-                           f'{self.settings.max_input_angular_accel:g} rad/s^2')
+                           f'angular acceleration {np.abs(u[..., 3:]).max():.3g} rad/s^2 '
+                           f'exceeds {self.settings.max_input_angular_accel:g} rad/s^2')
         return None
 
     def on_input(self, stamp_ns: int, u: np.ndarray, wall: float

@@ -205,3 +205,18 @@ def test_a_stamp_from_the_past_inside_a_running_stream_is_still_refused():
     drive(sup, 100)
     cmd, reason = sup.on_input(50 * NS, STEP, 1.0)   # 0.5 s back, no silence
     assert cmd is None and reason.kind is RefusalKind.STAMP_NOT_ADVANCING
+
+
+def test_a_series_is_refused_as_a_whole_if_any_sample_would_be():
+    """A forecast (T, 6) checked at once, by the rules of one sample."""
+    sup = CueingSupervisor()
+    series = np.zeros((4, 6))
+    assert sup.check_input(series) is None
+    nan, big, spin = series.copy(), series.copy(), series.copy()
+    nan[2, 1] = np.nan
+    big[3, 0] = 1e6
+    spin[1, 5] = 1e6
+    assert sup.check_input(nan).kind is RefusalKind.NOT_FINITE
+    assert sup.check_input(big).kind is RefusalKind.TOO_LARGE
+    assert 'angular' in sup.check_input(spin).detail
+    assert sup.check_input(np.zeros((4, 5))).kind is RefusalKind.WRONG_SHAPE
