@@ -496,13 +496,14 @@ class MpcCueing:
         if perception is not None:
             self._felt = perception.advance(self._felt, dt, e0, self._errors(scaled))
 
-    def _reference(self) -> np.ndarray:
-        """(N, 6): sf x, y, z and ω for θ_x, φ, ψ at the intervals' midpoints."""
+    def _reference(self, reach: float | None = None) -> np.ndarray:
+        """(N, 6): sf x, y, z and ω for θ_x, φ, ψ at the intervals' midpoints; ``reach``:
+        how far the forecast is used (default: as _forecast_reach says now)."""
         g = self._problem.grid
         t_mid = g.t_mid + self.params.lead
         w = self.state.omega      # θ_x = −pitch, φ = roll
         now = np.array([self._u[0], self._u[1], self._u[2], -w[1], w[0], w[2]])
-        reach = self._forecast_reach()
+        reach = self._forecast_reach() if reach is None else reach
         if reach > 0.0:
             ref = self._forecast_reference(t_mid, reach)
             return np.concatenate([ref, np.broadcast_to(now[3:], (g.h.size, 3))], axis=1)
@@ -531,7 +532,7 @@ class MpcCueing:
 
     def _forecast_reach(self) -> float:
         """How far ahead (s) the forecast is used now: inf for the offline bound, else up
-        to prediction_preview as far as the forecast goes; 0: none (a miss, when asked)."""
+        to prediction_preview as far as the forecast goes; 0: none."""
         if self._forecast is not None and self._unlimited:
             return np.inf
         if self.params.preview <= 0.0:
@@ -542,8 +543,6 @@ class MpcCueing:
             fresh = self._recorded or self._t - FORECAST_MAX_AGE <= t[0] + 1e-9
             if fresh and t[0] <= self._t + 1e-9:
                 reach = min(self.params.preview, t[-1] - self._t)
-        if reach <= 0.0:
-            self.forecast_misses += 1
         return max(reach, 0.0)
 
     def _forecast_reference(self, t_mid: np.ndarray, reach: float) -> np.ndarray:
@@ -572,7 +571,10 @@ class MpcCueing:
     def _replan(self) -> None:
         prob, s = self._problem, self.state
         pose = self._pose()
-        ref = self._reference()
+        reach = self._forecast_reach()
+        if reach <= 0.0 and self.params.preview > 0.0:
+            self.forecast_misses += 1          # a plan without the forecast asked for
+        ref = self._reference(reach)
         f = prob.gain @ prob.offsets(s, ref, self._felt) + prob.linear
         a, upper, lower = prob.constraints(s, self.workspace, pose, ref)
         t0 = time.perf_counter()

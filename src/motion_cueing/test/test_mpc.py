@@ -227,8 +227,8 @@ def test_without_a_forecast_reaching_past_now_the_live_prediction_is_used_and_co
     for k in range(30):
         m.step(0.01 if k else 0.0, u), live.step(0.01 if k else 0.0, u)
     np.testing.assert_allclose(m._reference(), live._reference(), atol=1e-12)
-    assert m.forecast_misses == live.solves - 2 + 1 >= 4   # the plans at 0 and 0.05 s had
-    # it; the plans since (and the _reference() just called) had not
+    assert m.forecast_misses == live.solves - 2 >= 4   # the plans at 0 and 0.05 s had it,
+    # the plans since had not
     with pytest.raises(ValueError):
         m.use_forecast(np.array([0.0, 0.0]), np.zeros((2, 6)))      # not increasing
     with pytest.raises(ValueError):
