@@ -15,36 +15,30 @@ ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/brak
   || { cat "$WORK/live.log"; fail "evaluate --algorithm mpc --live failed"; }
 cat "$WORK/live.log"
 python3 "$HELPERS/check_live.py" "$WORK/live/metrics.json" 0.01 || fail "live and offline MPC disagree"
+# live_variant NAME YAML_LINE WHAT: evaluate --live on braking with one parameter set on
+# the running node; within 1 % of offline, and braking's J differs from the defaults' run
+live_variant() {
+  local name=$1 what=$3
+  printf 'mpc_cueing:\n  ros__parameters:\n    %s\n' "$2" > "$WORK/$name.yaml"
+  ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/braking" \
+    --params-file "$WORK/$name.yaml" --geometry "$geometry" --out "$WORK/live_$name" \
+    > "$WORK/live_$name.log" 2>&1 \
+    || { cat "$WORK/live_$name.log"; fail "evaluate --live with $what failed"; }
+  cat "$WORK/live_$name.log"
+  python3 "$HELPERS/check_live.py" "$WORK/live_$name/metrics.json" 0.01 \
+    || fail "live and offline MPC ($what) disagree"
+  python3 - "$WORK/live/metrics.json" "$WORK/live_$name/metrics.json" "$what" <<'PY' \
+    || fail "$what had no effect"
+import json, sys
+raw, other = (json.load(open(p))['bags']['braking']['J'] for p in sys.argv[1:3])
+print(f'braking J: defaults {raw:.4g}, {sys.argv[3]} {other:.4g}')
+assert abs(raw - other) > 1e-3 * raw
+PY
+}
 log "compare:=perceived, set on the running node by evaluate --live"
-printf 'mpc_cueing:\n  ros__parameters:\n    compare: perceived\n' > "$WORK/perceived.yaml"
-ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/braking" \
-  --params-file "$WORK/perceived.yaml" --geometry "$geometry" --out "$WORK/live_perceived" \
-  > "$WORK/live_perceived.log" 2>&1 \
-  || { cat "$WORK/live_perceived.log"; fail "evaluate --live with compare:=perceived failed"; }
-cat "$WORK/live_perceived.log"
-python3 "$HELPERS/check_live.py" "$WORK/live_perceived/metrics.json" 0.01 \
-  || fail "live and offline MPC (perceived) disagree"
-python3 - "$WORK/live/metrics.json" "$WORK/live_perceived/metrics.json" <<'PY' || fail "compare:=perceived had no effect"
-import json, sys
-raw, per = (json.load(open(p))['bags']['braking']['J'] for p in sys.argv[1:])
-print(f'braking J: compare raw {raw:.4g}, perceived {per:.4g}')
-assert abs(raw - per) > 1e-3 * raw
-PY
+live_variant perceived "compare: perceived" "compare:=perceived"
 log "prediction_preview 0.3 s: evaluate --live sends the bag's next 0.4 s as forecasts"
-printf 'mpc_cueing:\n  ros__parameters:\n    prediction_preview: 0.3\n' > "$WORK/preview.yaml"
-ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/braking" \
-  --params-file "$WORK/preview.yaml" --geometry "$geometry" --out "$WORK/live_preview" \
-  > "$WORK/live_preview.log" 2>&1 \
-  || { cat "$WORK/live_preview.log"; fail "evaluate --live with a preview failed"; }
-cat "$WORK/live_preview.log"
-python3 "$HELPERS/check_live.py" "$WORK/live_preview/metrics.json" 0.01 \
-  || fail "live and offline MPC (preview) disagree"
-python3 - "$WORK/live/metrics.json" "$WORK/live_preview/metrics.json" <<'PY' || fail "the preview had no effect"
-import json, sys
-raw, pre = (json.load(open(p))['bags']['braking']['J'] for p in sys.argv[1:])
-print(f'braking J: no preview {raw:.4g}, preview 0.3 s {pre:.4g}')
-assert abs(raw - pre) > 1e-3 * raw
-PY
+live_variant preview "prediction_preview: 0.3" "a 0.3 s preview"
 grep -q "forecast refused" "$WORK/mpc.log" && fail "the MPC refused a forecast" || true
 grep -q "fallbacks" "$WORK/mpc.log" && fail "the MPC fell back during the live run" || true
 for pid in "${pids[@]}"; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
