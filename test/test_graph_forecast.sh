@@ -13,12 +13,12 @@ pipe=$LAST_PID
 start platform ros2 run platform_sim platform --ros-args -p tier:=linear -p command_timeout:=1.0 -p geometry_file:="$geometry"; p=$LAST_PID
 wait_log pipeline "cueing_pipeline ready"
 wait_log platform "ready"
-start listen python3 "$HELPERS/time_base_probe.py" listen "$WORK/played.json" --seconds 28
+start listen python3 "$HELPERS/time_base_probe.py" listen "$WORK/played.json" --seconds 40
 l=$LAST_PID
 wait_log listen listening
-start faults python3 "$HELPERS/forecast_faults.py"; f=$LAST_PID
+start faults python3 "$HELPERS/forecast_faults.py"; f=$LAST_PID   # it listens to /vehicle/accel too
 ros2 run washout_tuner play "$MC_ROOT/bags/braking" --forecast 0.5 --ros-args \
-  -p wait_for_subscribers:=2 > "$WORK/play.log" 2>&1 || { cat "$WORK/play.log"; fail "play"; }
+  -p wait_for_subscribers:=3 > "$WORK/play.log" 2>&1 || { cat "$WORK/play.log"; fail "play"; }
 wait "$f" || fail "the faults publisher"
 wait "$l" || fail "listener"
 cat "$WORK/faults.log"

@@ -36,18 +36,25 @@ def main() -> int:
     rclpy.init()
     node = rclpy.create_node('time_base_probe')
     got = {'accel': [], 'pose_cmd': [], 'head_accel': [], 'poses': [], 'sent': []}
-    node.create_subscription(AccelStamped, '/vehicle/accel',
-                             lambda m: got['accel'].append(stamp_ns(m)), QOS)
-    node.create_subscription(AccelStamped, '/platform/head_accel',
-                             lambda m: got['head_accel'].append(stamp_ns(m)), QOS)
+    subs = {'/vehicle/accel': node.create_subscription(
+                AccelStamped, '/vehicle/accel', lambda m: got['accel'].append(stamp_ns(m)), QOS),
+            '/platform/head_accel': node.create_subscription(
+                AccelStamped, '/platform/head_accel',
+                lambda m: got['head_accel'].append(stamp_ns(m)), QOS)}
 
     def on_pose(m):
         got['pose_cmd'].append(stamp_ns(m))
         got['poses'].append([stamp_ns(m)] + [float(v) for v in pose_of(m)])
-    node.create_subscription(PoseStamped, '/platform/pose_cmd', on_pose, QOS)
+    subs['/platform/pose_cmd'] = node.create_subscription(PoseStamped, '/platform/pose_cmd',
+                                                          on_pose, QOS)
     pub = node.create_publisher(AccelStamped, '/vehicle/accel', QOS)
     spin_until(node, lambda: node.count_publishers('/platform/head_accel') > 0, 30.0,
                'the platform')
+    # "listening" only once every publisher the graph has of what is recorded is matched:
+    # discovered is not yet connected, and the first samples would be missed
+    spin_until(node, lambda: all(sub.get_publisher_count() >= node.count_publishers(topic)
+                                 for topic, sub in subs.items()), 30.0,
+               'the subscriptions to match their publishers')
     if args.mode == 'listen':
         print('listening', flush=True)
         spin_for(node, args.seconds)
