@@ -50,11 +50,11 @@ def main() -> int:
     pub = node.create_publisher(AccelStamped, '/vehicle/accel', QOS)
     spin_until(node, lambda: node.count_publishers('/platform/head_accel') > 0, 30.0,
                'the platform')
-    # "listening" only once every publisher the graph has of what is recorded is matched:
-    # discovered is not yet connected, and the first samples would be missed
-    spin_until(node, lambda: all(sub.get_publisher_count() >= node.count_publishers(topic)
-                                 for topic, sub in subs.items()), 30.0,
-               'the subscriptions to match their publishers')
+    # "listening" only once the pose commands of a running cueing node are connected:
+    # discovered is not yet matched, and the first commands would be missed
+    if args.mode == 'listen' and node.count_publishers('/platform/pose_cmd') > 0:
+        spin_until(node, lambda: subs['/platform/pose_cmd'].get_publisher_count() > 0, 30.0,
+                   'the pose-command subscription to match')
     if args.mode == 'listen':
         print('listening', flush=True)
         spin_for(node, args.seconds)
