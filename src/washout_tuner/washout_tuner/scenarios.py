@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from .suspension import QuarterCar, cosine_bump
+
 RATE = 100.0  # Hz
 
 
@@ -84,21 +86,30 @@ def slalom(duration: float = 20.0, rate: float = RATE, speed: float = 15.0
     return t, u
 
 
-def road_bumps(duration: float = 15.0, rate: float = RATE, speed: float = 15.0
+def road_bumps(duration: float = 15.0, rate: float = RATE, speed: float = 15.0,
+               wheelbase: float = 4.0, height: float = 0.05, fine: float = 10_000.0
                ) -> tuple[np.ndarray, np.ndarray]:
-    """Two 5 cm bumps (front then rear axle, wheelbase 4 m) every 4 s: heave and pitch
-    acceleration from a half-sine road profile."""
+    """A cosine bump (5 cm high, 0.6 m long) every 4 s under the front then the rear axle: heave and
+    pitch acceleration of the body through a quarter-car at each axle (suspension.py).
+
+    The cab sits over the front axle (a cab-over truck), so the head's heave is the front
+    axle's body motion; pitch is (z_rear − z_front)/wheelbase (nose up when the front
+    rises: negative about y, REP 103).  The road is resolved at `fine` Hz and the body's
+    response sampled at `rate`: both integrate to zero velocity once the ringing has died
+    out (the body ends at rest where it began)."""
     t = _t(duration, rate)
-    u = np.zeros((t.size, 6))
-    length = 0.6                             # m, bump length
-    tb = length / speed
+    tf = np.arange(int(round(duration * fine)) + 1) / fine
+    length = 0.6                              # m
+    front = np.zeros_like(tf)
     for start in np.arange(2.0, duration - 2.0, 4.0):
-        for delay, share in ((0.0, 1.0), (4.0 / speed, 0.8)):
-            x = (t - start - delay) / tb
-            inside = (x >= 0) & (x <= 1)
-            z_dd = np.where(inside, 0.05 * (math.pi / tb) ** 2 * np.sin(math.pi * x), 0.0)
-            u[:, 2] += share * z_dd * 0.3    # body response: 30 % passes the suspension
-            u[:, 4] += (1 if delay == 0 else -1) * share * z_dd * 0.3 / 4.0
+        front += cosine_bump((tf - start) * speed / length, height)
+    rear = np.interp(tf - wheelbase / speed, tf, front, left=0.0)
+    axle = QuarterCar()
+    a_front = np.interp(t, tf, axle.body_acceleration(tf, front))
+    a_rear = np.interp(t, tf, axle.body_acceleration(tf, rear))
+    u = np.zeros((t.size, 6))
+    u[:, 2] = a_front
+    u[:, 4] = (a_rear - a_front) / wheelbase
     return t, u
 
 
