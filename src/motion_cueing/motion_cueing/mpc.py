@@ -61,6 +61,7 @@ import numpy as np
 from motion_common.constants import G, TRANSLATIONAL_ACCELERATION_THRESHOLD
 from motion_common.vestibular import PARAMETER_SETS
 
+from .heave_feedthrough import HeaveFeedthrough
 from .mpc_params import MpcParams
 from .mpc_perception import HorizonPerception
 from .washout import WashoutOutput, tanh_scale
@@ -381,13 +382,18 @@ class MpcCueing:
 
     @property
     def desired(self) -> np.ndarray:
-        return self._u.copy()
+        """The scaled vehicle input now (the whole heave, not only the planned band)."""
+        return self._desired.copy()
 
     def set_params(self, params: MpcParams) -> None:
         """New parameters; the platform state is kept, so the pose stays continuous."""
         old = getattr(self, '_problem', None)
         self._problem = _Problem(params)
         self._solver = SOLVERS[self._solver_name](self._problem)
+        if old is None:
+            self._heave = HeaveFeedthrough(params.feedthrough())
+        else:
+            self._heave.set_params(params.feedthrough())
         self._plan: np.ndarray | None = None
         # the perception filters' state carries over while the same organs are modelled
         if old is None or old.perception is None or self._problem.perception is None \
@@ -405,7 +411,9 @@ class MpcCueing:
         flat: 4 µm apart, measured).  A cold first solve costs about 1 ms."""
         self._solver = SOLVERS[self._solver_name](self._problem)
         self.state = MpcState.neutral()
+        self._heave.reset()
         self._u = np.zeros(6)
+        self._desired = np.zeros(6)
         self._since_plan = np.inf
         self._started = False
         self._plan = None
@@ -459,7 +467,10 @@ class MpcCueing:
         """Advance by dt (s) with the held input to the new input u_in (6,)."""
         p = self.params
         u = np.asarray(u_in, dtype=float)
-        scaled = np.concatenate([tanh_scale(u[:3], p.a_max), u[3:]])
+        self._desired = np.concatenate([tanh_scale(u[:3], p.a_max), u[3:]])
+        planned = u[:3].copy()       # the heave's low band (all of it with the split off)
+        planned[2] = self._heave.step(dt if self._started else 0.0, u[2])
+        scaled = np.concatenate([tanh_scale(planned, p.a_max), u[3:]])
         if self._started and dt > 0.0:
             self._advance(dt, scaled)
         self._started = True
@@ -498,17 +509,27 @@ class MpcCueing:
 
     def _reference(self, reach: float | None = None) -> np.ndarray:
         """(N, 6): sf x, y, z and ω for θ_x, φ, ψ at the intervals' midpoints; ``reach``:
-        how far the forecast is used (default: as _forecast_reach says now)."""
+        how far the forecast is used (default: as _forecast_reach says now).  With the
+        heave feedthrough on, the forecast's heave is not used: the MPC plans only the
+        heave's low band, which the live prediction gives (a forecast of it would need
+        the split filter run ahead)."""
         g = self._problem.grid
         t_mid = g.t_mid + self.params.lead
         w = self.state.omega      # θ_x = −pitch, φ = roll
         now = np.array([self._u[0], self._u[1], self._u[2], -w[1], w[0], w[2]])
         reach = self._forecast_reach() if reach is None else reach
-        if reach > 0.0:
-            ref = self._forecast_reference(t_mid, reach)
-            return np.concatenate([ref, np.broadcast_to(now[3:], (g.h.size, 3))], axis=1)
+        if reach <= 0.0:
+            return self._live_reference(t_mid, now)
+        ref = np.concatenate([self._forecast_reference(t_mid, reach),
+                              np.broadcast_to(now[3:], (g.h.size, 3))], axis=1)
+        if self.params.heave_split > 0.0:
+            ref[:, 2] = self._live_reference(t_mid, now)[:, 2]
+        return ref
+
+    def _live_reference(self, t_mid: np.ndarray, now: np.ndarray) -> np.ndarray:
+        """The prediction from what is known now (reference:=trend, decay or hold)."""
         if self.params.reference == 'hold':
-            return np.broadcast_to(now, (g.h.size, 6))
+            return np.array(np.broadcast_to(now, (t_mid.size, 6)))
         fade = np.exp(-t_mid / self.params.decay)[:, None]
         ref = fade * now[None, :]
         if self.params.persistence > 0.0:     # a level held long is expected to last
@@ -603,11 +624,14 @@ class MpcCueing:
         return np.array([s.p[0], s.p[1], s.p[2], s.tilt[1], -s.tilt[0], s.yaw])
 
     def _output(self) -> WashoutOutput:
-        s = self.state
+        """The plan's pose now, with the heave feedthrough added to z."""
+        s, hv = self.state, self._heave
         a = s.held
         tilt = np.array([s.tilt[1], -s.tilt[0], 0.0])
-        return WashoutOutput(desired=self._u.copy(), position=s.p.copy(), velocity=s.v.copy(),
-                             accel=a[:3].copy(), rpy=self._pose()[3:],
+        feed = np.array([0.0, 0.0, 1.0])
+        return WashoutOutput(desired=self._desired.copy(), position=s.p + hv.offset * feed,
+                             velocity=s.v + hv.velocity * feed,
+                             accel=a[:3] + hv.accel * feed, rpy=self._pose()[3:],
                              rpy_rate=np.array([a[RY], -a[RX], s.yaw_rate]), tilt=tilt)
 
 

@@ -6,7 +6,10 @@ horizon (so their units are those of 1/(error² · s)); the ``weight.*`` ranges 
 log-mapped by the tuner, since a factor matters, not a difference.  Defaults: chosen by
 hand on the shipped bags, then the weights that ``tune --algorithm mpc --fitness driver``
 found on random_linear + braking (population 24 × 15; rounded), which met the criteria on
-the same axes with a lower RMS error on random_linear x (README); meant to be tuned.
+the same axes with a lower RMS error on random_linear x (README); meant to be tuned.  The
+heave weights (z) were chosen by hand on road_bumps once its heave was made physical (a
+quarter-car; the tuning bags have none): the earlier ones, a jerk weight 0.02 against a
+force weight 0.3, kept the planned heave all but still.
 """
 from __future__ import annotations
 
@@ -19,6 +22,7 @@ import numpy as np
 from motion_common.constants import ANGULAR_VELOCITY_THRESHOLD
 from motion_common.vestibular import PARAMETER_SETS
 
+from .heave_feedthrough import FeedthroughParams
 from .params import SETTING_BY_NAME, TEXT_SETTINGS, ParamSpec, as_float, check_settings
 from .params import SPEC_BY_NAME as WASHOUT_SPECS
 from .params import is_ros_own, load_params_and_settings, unknown_message
@@ -35,13 +39,13 @@ def _mpc_specs() -> list[ParamSpec]:
         s.append(ParamSpec(w.name, 'a_max', i, w.default, w.low, w.high, w.unit,
                            w.description))
     for name, attr, default, low, high, unit, desc in (
-            ('weight.specific_force', 'w_force', (1.0, 0.75, 0.3), 1e-4, 1e4, '1/(m^2 s^3)',
+            ('weight.specific_force', 'w_force', (1.0, 0.75, 1.0), 1e-4, 1e4, '1/(m^2 s^3)',
              'weight of the specific-force error against the vehicle\'s'),
-            ('weight.position', 'w_position', (0.7, 0.6, 2.0), 1e-4, 1e4, '1/(m^2 s)',
+            ('weight.position', 'w_position', (0.7, 0.6, 0.3), 1e-4, 1e4, '1/(m^2 s)',
              'weight pulling the platform\'s translation towards neutral'),
-            ('weight.velocity', 'w_velocity', (0.85, 0.4, 1.0), 1e-4, 1e4, 's/m^2',
+            ('weight.velocity', 'w_velocity', (0.85, 0.4, 0.3), 1e-4, 1e4, 's/m^2',
              'weight pulling the platform\'s translational velocity towards zero'),
-            ('weight.jerk', 'w_jerk', (0.02, 0.02, 0.02), 1e-6, 1e2, 's^3/m^2',
+            ('weight.jerk', 'w_jerk', (0.02, 0.02, 0.001), 1e-6, 1e2, 's^3/m^2',
              'weight of the change of the platform\'s acceleration (smoothness)')):
         for i, ax in enumerate(AXES):
             s.append(ParamSpec(f'{name}.{ax}', attr, i, default[i], low, high, unit,
@@ -95,7 +99,26 @@ def _mpc_specs() -> list[ParamSpec]:
                        'forecast\'s end; 0: no forecast (a truck\'s air brakes give a '
                        'vehicle model up to 0.45 s, README)',
                        tunable=False))
-    return s + _limit_specs()
+    return s + _heave_specs() + _limit_specs()
+
+
+def _heave_specs() -> list[ParamSpec]:
+    """The heave feedthrough (heave_feedthrough.py): properties of the platform and of the
+    split, not tuned (the tuning bags have no heave)."""
+    return [ParamSpec('heave.split_frequency', 'heave_split', None, 1.0, 0.0, 10.0, 'Hz',
+                      'above it the vehicle\'s heave goes straight to the platform (led by '
+                      'the actuators\' lag), below it the MPC plans it; 0: the MPC plans '
+                      'all of it', tunable=False),
+            ParamSpec('heave.feedthrough_limit', 'heave_limit', None, 0.015, 0.0, 0.05, 'm',
+                      'largest heave command offset of the feedthrough (within the stroke '
+                      'margin; its displacement fades out smoothly at 2/3 of it)',
+                      tunable=False),
+            ParamSpec('actuator.omega', 'actuator_omega', None, 38.9, 1.0, 500.0, 'rad/s',
+                      'natural frequency of the actuators\' position loop (identified from '
+                      'the hydraulic tier; the feedthrough commands ahead of its lag)',
+                      tunable=False),
+            ParamSpec('actuator.zeta', 'actuator_zeta', None, 0.7, 0.05, 5.0, '1',
+                      'damping ratio of the actuators\' position loop', tunable=False)]
 
 
 def _limit_specs() -> list[ParamSpec]:
@@ -156,6 +179,10 @@ class MpcParams:
     persistence: float
     hold_after: float
     preview: float
+    heave_split: float
+    heave_limit: float
+    actuator_omega: float
+    actuator_zeta: float
     tilt_rate_limit: float
     tilt_max_angle: float
     accel_limit: float
@@ -186,6 +213,11 @@ class MpcParams:
         merged = {**self.as_dict(), **self.text_values(), **values}
         return MpcParams(**_values_to_fields(merged))
 
+    def feedthrough(self) -> FeedthroughParams:
+        """The heave feedthrough's parameters (heave_feedthrough.py)."""
+        return FeedthroughParams(self.heave_split, self.heave_limit,
+                                 self.actuator_omega, self.actuator_zeta)
+
     @property
     def intervals(self) -> np.ndarray:
         """The horizon's interval lengths (s): control_period, then geometric growth."""
@@ -212,6 +244,9 @@ def _values_to_fields(values: Mapping[str, Any]) -> dict[str, Any]:
         if v not in allowed:
             raise ValueError(f'{name} must be one of {", ".join(allowed)}, got {v!r}')
         out[name] = v
+    if out['heave_limit'] > out['stroke_margin']:
+        raise ValueError('heave.feedthrough_limit must be within limit.stroke_margin (the '
+                         'plan keeps that room for it)')
     if out['control_period'] * 2 > out['horizon']:
         raise ValueError('horizon must be at least twice the control_period')
     return out
