@@ -148,3 +148,29 @@ def test_the_variants_are_the_shipped_manoeuvres_with_other_numbers(capsys):
     assert main(['/nonexistent/tuned.yaml']) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith('variants: error:')
+
+
+def test_the_mpc_gives_the_road_bumps_heave_through_the_actuators():
+    """The quarter-car's jolts (wheel hop near 9 Hz) through the linear tier: with the
+    heave feedthrough the felt heave follows the vehicle's (correlation ≥ 0.9, no delay);
+    planned alone, every 50 ms, it cannot (correlation below 0.5)."""
+    from hexapod_kinematics.geometry import truck_cab_hexapod
+    from hexapod_kinematics.kinematics import Hexapod
+    from motion_cueing.mpc_params import MpcParams
+    from motion_cueing.params import WashoutParams
+    from washout_tuner.chain import Weights
+    from washout_tuner.problem import Scenario
+    from washout_tuner.reporting import scenario_report
+    from washout_tuner.scenarios import road_bumps
+    hx = Hexapod(truck_cab_hexapod())
+    scen = Scenario('road_bumps', *road_bumps())
+    felt = {}
+    for split in (1.0, 0.0):
+        p = MpcParams.defaults().with_values({'heave.split_frequency': split})
+        r, _ = scenario_report(p, scen, hx, 'linear', Weights(), reference=WashoutParams())
+        felt[split] = r['axes']['z']
+        assert r['feasible']
+    assert felt[1.0]['vehicle_correlation'] >= 0.9
+    assert abs(felt[1.0]['vehicle_delay']) <= 0.02
+    assert felt[0.0]['vehicle_correlation'] < 0.5
+    assert felt[1.0]['vehicle_rms_error'] < 0.5 * felt[0.0]['vehicle_rms_error']

@@ -48,6 +48,9 @@ def variants() -> dict[str, tuple[np.ndarray, np.ndarray]]:
         'slalom at 0.7 of the sway': _scaled(sc.slalom(), 0.7),
         'step of 2 m/s²': _scaled(sc.unit_step(), 2.0),
         'double_lane_change 1.3 times': _scaled(sc.double_lane_change(), 1.3),
+        'road_bumps at 10 m/s': sc.road_bumps(speed=10.0),
+        'road_bumps at 22 m/s': sc.road_bumps(speed=22.0),
+        'road_bumps 8 cm high': sc.road_bumps(height=0.08),
     })
     return out
 
