@@ -9,8 +9,9 @@ reads, expressed in the cab frame and offset as the topic contract asks, is
 
 so a cab at rest tilted back by θ (pitch −θ, REP 103) reads +g·sin θ forward.  The gyro
 reads the body angular velocity ω_b = Rᵀ E(rpy) d(rpy)/dt.  Offline the derivatives are
-central differences (second order, no delay); ``HeadSensor`` does the same causally for a
-stream, from the last three samples (a lag of one sample: 1 ms at the node's 1 kHz).
+central differences (second order, no delay; the acceleration from each sample and its
+two neighbours); ``HeadSensor`` uses the same stencil causally for a stream, from the
+last three samples (a lag of one sample: 1 ms at the node's 1 kHz).
 """
 from __future__ import annotations
 
@@ -38,11 +39,25 @@ def specific_force(pose: np.ndarray, head_accel_world: np.ndarray) -> np.ndarray
     return _specific_force(pose[..., 3:], head_accel_world)
 
 
+def second_difference(x: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """d²x/dt² (..., T, k) along axis −2 from each sample and its two neighbours (the
+    three-point stencil, for uneven steps too; the ends take their neighbour's): the
+    stencil the live HeadSensor uses one sample late.  (np.gradient twice spans four
+    steps and passes a 9 Hz jolt at 90 % of the three-point's 97 %: live and offline
+    differed by 0.1-0.2 % of J on smooth bags and 80 % on road_bumps.)"""
+    h = np.diff(t)
+    slope = np.diff(x, axis=-2) / h[:, None]
+    acc = np.empty_like(x)
+    acc[..., 1:-1, :] = 2.0 * np.diff(slope, axis=-2) / (h[1:] + h[:-1])[:, None]
+    acc[..., 0, :], acc[..., -1, :] = acc[..., 1, :], acc[..., -2, :]
+    return acc
+
+
 def head_signals_series(t: np.ndarray, pose: np.ndarray, head_minus_cor: np.ndarray
                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(a_out, ω_b, ω̇_b) along a pose series (..., T, 6) sampled at t (T,)."""
     x = head_positions(pose, head_minus_cor)
-    acc = np.gradient(np.gradient(x, t, axis=-2), t, axis=-2)
+    acc = second_difference(x, t)
     rate = np.gradient(pose, t, axis=-2)
     w = body_rates(pose, rate)
     return specific_force(pose, acc), w, np.gradient(w, t, axis=-2)
