@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # mpc_cueing in place of washout: `evaluate --algorithm mpc --live` through the running
-# graph agrees with the offline MPC within 1 % of J (comparing raw, then perceived signals,
+# graph agrees with the offline MPC within 1 % of J (braking, lane change and road bumps, whose
+# heave goes through the feedthrough; comparing raw, then perceived signals,
 # the switch set on the running node; then with a 0.3 s preview fed by forecasts); composed with inverse_kinematics
 # (cueing_pipeline --algorithm mpc), a bag played at its own 100 Hz loses no sample.
 source "$(dirname "$0")/lib.sh"
@@ -11,7 +12,7 @@ start ik ros2 run hexapod_kinematics inverse_kinematics --ros-args -p geometry_f
 start platform ros2 run platform_sim platform --ros-args -p tier:=linear -p command_timeout:=1.0 -p geometry_file:="$geometry"; p=$LAST_PID
 for n in mpc ik platform; do wait_log "$n" "ready"; done
 ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/braking" \
-  --bag "$MC_ROOT/bags/lane_change" --geometry "$geometry" --out "$WORK/live" > "$WORK/live.log" 2>&1 \
+  --bag "$MC_ROOT/bags/lane_change" --bag "$MC_ROOT/bags/road_bumps" --geometry "$geometry" --out "$WORK/live" > "$WORK/live.log" 2>&1 \
   || { cat "$WORK/live.log"; fail "evaluate --algorithm mpc --live failed"; }
 cat "$WORK/live.log"
 python3 "$HELPERS/check_live.py" "$WORK/live/metrics.json" 0.01 || fail "live and offline MPC disagree"
