@@ -43,8 +43,9 @@ def second_difference(x: np.ndarray, t: np.ndarray) -> np.ndarray:
     """d²x/dt² (..., T, k) along axis −2 from each sample and its two neighbours (the
     three-point stencil, for uneven steps too; the ends take their neighbour's): the
     stencil the live HeadSensor uses one sample late.  (np.gradient twice spans four
-    steps and passes a 9 Hz jolt at 90 % of the three-point's 97 %: live and offline
-    differed by 0.1-0.2 % of J on smooth bags and 80 % on road_bumps.)"""
+    steps and passes a 9 Hz jolt at 90 % of the three-point's 97 %: live and offline J
+    differed by 80 % on road_bumps; on the smooth bags the stencil moved J by 0.001-
+    0.004 %, the live/offline gap of 0.1-0.2 % there is the linearised offline tier.)"""
     h = np.diff(t)
     slope = np.diff(x, axis=-2) / h[:, None]
     acc = np.empty_like(x)
