@@ -217,6 +217,29 @@ def test_the_reference_is_the_forecast_as_far_as_the_preview_then_its_trend_fadi
     assert m.forecast_misses == 0
 
 
+def test_with_the_heave_feedthrough_the_forecast_does_not_plan_the_heave():
+    """A forecast of a 3 m/s² heave leaves the plan's heave reference as the live
+    prediction of the low band (the feedthrough takes the rest); with the split off the
+    forecast's heave is planned as x and y are."""
+    t = np.arange(0.0, 2.0, 0.01)
+    f = np.zeros((t.size, 6))
+    f[:, 0], f[:, 2] = 1.0, 3.0
+    refs = {}
+    for split in (1.0, 0.0):
+        p = MpcParams.defaults().with_values({'prediction_preview': 0.4,
+                                              'heave.split_frequency': split})
+        m, live = MpcCueing(p, HX), MpcCueing(p.with_values({'prediction_preview': 0.0}), HX)
+        m.use_forecast(t, f, recorded=True)
+        for k in range(10):
+            m.step(0.01 if k else 0.0, np.zeros(6)), live.step(0.01 if k else 0.0, np.zeros(6))
+        refs[split] = (m._reference(), live._reference())
+    ref, live_ref = refs[1.0]
+    np.testing.assert_allclose(ref[:, 2], live_ref[:, 2], atol=1e-12)
+    ax_max, az_max = MpcParams.defaults().a_max[[0, 2]]
+    assert ref[0, 0] == pytest.approx(ax_max * np.tanh(1.0 / ax_max))   # x: the forecast
+    assert refs[0.0][0][0, 2] == pytest.approx(az_max * np.tanh(3.0 / az_max))
+
+
 def test_without_a_forecast_reaching_past_now_the_live_prediction_is_used_and_counted():
     p = MpcParams.defaults().with_values({'prediction_preview': 0.3})
     m, live = MpcCueing(p, HX), MpcCueing(MpcParams.defaults(), HX)
