@@ -47,6 +47,7 @@ class HeaveFeedthrough:
 
     def __init__(self, params: FeedthroughParams = FeedthroughParams()) -> None:
         self.params = params
+        self.limited = 0                # steps whose command offset was clipped (all time)
         self.reset()
 
     def reset(self) -> None:
@@ -88,12 +89,18 @@ class HeaveFeedthrough:
             self.position = soft * th
             self.velocity = slope * xd
             self.accel = slope * xdd - 2.0 / soft * th * slope * xd * xd
+        self._count_limited()
         return float(a_z) - self.accel
 
     @property
     def offset(self) -> float:
         """The heave command's offset (m): the displacement led by the actuators' lag,
         h_cmd = z + (2ζ/ω)ż + z̈/ω², within ±limit."""
+        return float(np.clip(self._led(), -self.params.limit, self.params.limit))
+
+    def _led(self) -> float:
         p = self.params
-        h = self.position + 2.0 * p.zeta / p.omega * self.velocity + self.accel / p.omega ** 2
-        return float(np.clip(h, -p.limit, p.limit))
+        return self.position + 2.0 * p.zeta / p.omega * self.velocity + self.accel / p.omega ** 2
+
+    def _count_limited(self) -> None:
+        self.limited += int(abs(self._led()) > self.params.limit)

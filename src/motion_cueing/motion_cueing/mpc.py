@@ -435,6 +435,11 @@ class MpcCueing:
         return self.step(0.0, u_in)
 
     @property
+    def heave_limited(self) -> int:
+        """Steps whose heave feedthrough offset was clipped at its limit (since start)."""
+        return self._heave.limited
+
+    @property
     def now(self) -> float:
         """This filter's time (s since its start or last reset): the time base of
         forecasts."""

@@ -134,6 +134,9 @@ class MpcNode(CueingNode):
                 st.level = DiagnosticStatus.WARN
                 st.message += (f'; {m.forecast_misses} plans without a forecast (the live '
                                'prediction used)')
+        if m.params.heave_split > 0.0:     # heave jolts clipped at the feedthrough's limit
+            st.values.append(KeyValue(key='heave_feedthrough_limited_steps',
+                                      value=str(m.heave_limited)))
         if took.size:
             st.values += [KeyValue(key='solve_ms_p50', value=f'{np.percentile(took, 50):.3f}'),
                           KeyValue(key='solve_ms_max', value=f'{took.max():.3f}')]

@@ -105,8 +105,13 @@ def test_off_plans_everything_and_a_live_switch_does_not_jump():
     assert abs(offsets[-1]) < 1e-4                              # back at neutral
 
 
-def test_bad_numbers_stay_bounded():
+def test_bad_numbers_stay_bounded_and_the_clipping_is_counted():
     f = HeaveFeedthrough()
     for k, ak in enumerate([0.0, 1e3, -1e3, 50.0, 0.0]):
         f.step(DT if k else 0.0, ak)
         assert math.isfinite(f.offset) and abs(f.offset) <= 0.015
+    assert f.limited >= 1
+    quiet = HeaveFeedthrough()
+    for k in range(100):
+        quiet.step(DT if k else 0.0, 0.3 * math.sin(k * 0.5))
+    assert quiet.limited == 0
