@@ -10,8 +10,9 @@ reads, expressed in the cab frame and offset as the topic contract asks, is
 so a cab at rest tilted back by θ (pitch −θ, REP 103) reads +g·sin θ forward.  The gyro
 reads the body angular velocity ω_b = Rᵀ E(rpy) d(rpy)/dt.  Offline the derivatives are
 central differences (second order, no delay; the acceleration from each sample and its
-two neighbours); ``HeadSensor`` uses the same stencil causally for a stream, from the
-last three samples (a lag of one sample: 1 ms at the node's 1 kHz).
+two neighbours); ``HeadSensor`` gives the same causally for a stream, from the last
+three samples, one sample late (the acceleration and the rate centred on the middle one,
+in its attitude).
 """
 from __future__ import annotations
 
@@ -65,7 +66,10 @@ def head_signals_series(t: np.ndarray, pose: np.ndarray, head_minus_cor: np.ndar
 
 
 class HeadSensor:
-    """Causal head accelerometer and gyro for a stream of poses at a fixed step."""
+    """Causal head accelerometer and gyro for a stream of poses at a fixed step: what it
+    returns after the pose of step k describes step k − 1, as the offline series does
+    (the acceleration from k − 2, k − 1, k; the rate centred on k − 1; both in the frame
+    of the cab's attitude at k − 1; ω̇ the backward difference of that rate)."""
 
     def __init__(self, head_minus_cor: np.ndarray, dt: float) -> None:
         self.offset = np.asarray(head_minus_cor, dtype=float)
@@ -75,17 +79,21 @@ class HeadSensor:
         self._w_prev: np.ndarray | None = None
 
     def update(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(a_out, ω_b, ω̇_b) after the pose of the newest step."""
+        """(a_out, ω_b, ω̇_b) after the pose of the newest step (of the step before it,
+        once there are three)."""
         pose = np.asarray(pose, dtype=float)
         self._x = (self._x + [head_positions(pose, self.offset)])[-3:]
-        self._pose = (self._pose + [pose])[-2:]
+        self._pose = (self._pose + [pose])[-3:]
         dt = self.dt
         if len(self._x) == 3:
             acc = (self._x[2] - 2 * self._x[1] + self._x[0]) / (dt * dt)
+            at = self._pose[1]                 # the attitude the acceleration belongs to
+            rate = (self._pose[2] - self._pose[0]) / (2 * dt)
         else:
-            acc = np.zeros(3)
-        rate = (self._pose[-1] - self._pose[0]) / dt if len(self._pose) == 2 else np.zeros(6)
-        w = body_rates(pose, rate)
+            acc, at = np.zeros(3), self._pose[-1]
+            rate = (self._pose[-1] - self._pose[0]) / dt if len(self._pose) == 2 \
+                else np.zeros(6)
+        w = body_rates(at, rate)
         dw = np.zeros(3) if self._w_prev is None else (w - self._w_prev) / dt
         self._w_prev = w
-        return specific_force(pose, acc), w, dw
+        return specific_force(at, acc), w, dw

@@ -85,20 +85,24 @@ def test_head_signals_of_a_known_motion():
 
 
 def test_the_offline_head_sensor_reads_what_the_live_one_reads_a_sample_later():
-    """A jolt at 100 Hz (a 9 Hz ring, as road_bumps' wheel hop): the live HeadSensor's
-    reading at sample k + 1 equals the offline series' at k (the same three-point stencil,
-    exactly: a wider one attenuated the jolt and made live and offline J differ), and a
-    sampled parabola's acceleration is exact."""
+    """A jolt at 100 Hz (a 9 Hz ring, as road_bumps' wheel hop) on a pitching and
+    rolling cab: the live HeadSensor's accelerometer and gyro at sample k + 1 equal the
+    offline series' at k (the same three-point stencil, the same attitude: a wider
+    stencil attenuated the jolt, the newest attitude turned the reading a sample early;
+    either made live and offline J differ), and a sampled parabola's acceleration is
+    exact."""
     t = np.arange(0.0, 1.0, 0.01)
     pose = np.zeros((t.size, 6))
     pose[:, 2] = 0.003 * np.exp(-3.0 * t) * np.sin(2 * math.pi * 9.0 * t)
     pose[:, 0] = 0.02 * np.sin(2 * math.pi * 2.0 * t)
-    offset = np.array([0.3, 0.0, 0.8])     # (no rotation: the live one turns the reading
-                                           # by the newest sample's attitude)
-    a, _, _ = head_signals_series(t, pose, offset)
+    pose[:, 4] = 0.1 * np.sin(2 * math.pi * 1.0 * t)     # pitching: the attitude counts
+    pose[:, 3] = 0.05 * np.sin(2 * math.pi * 0.7 * t)
+    offset = np.array([0.3, 0.0, 0.8])
+    a, w, _ = head_signals_series(t, pose, offset)
     sensor = HeadSensor(offset, 0.01)
-    live = np.array([sensor.update(q)[0] for q in pose])
-    np.testing.assert_allclose(live[2:], a[1:-1], atol=1e-9)
+    live = [sensor.update(q) for q in pose]
+    np.testing.assert_allclose(np.array([x[0] for x in live])[2:], a[1:-1], atol=1e-9)
+    np.testing.assert_allclose(np.array([x[1] for x in live])[2:], w[1:-1], atol=1e-9)
     pose[:, 2] = 0.4 * t * t
     a, _, _ = head_signals_series(t, pose * [0, 0, 1, 0, 0, 0], np.zeros(3))
     np.testing.assert_allclose(a[:, 2], 0.8, atol=1e-9)
