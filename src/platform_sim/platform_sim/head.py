@@ -46,7 +46,8 @@ def second_difference(x: np.ndarray, t: np.ndarray) -> np.ndarray:
     stencil the live HeadSensor uses one sample late.  (np.gradient twice spans four
     steps and passes a 9 Hz jolt at 90 % of the three-point's 97 %: live and offline J
     differed by 80 % on road_bumps; on the smooth bags the stencil moved J by 0.001-
-    0.004 %: their live/offline gap of 0.1-0.2 % has another cause, not traced.)"""
+    0.004 %: their live/offline gap of 0.1-0.65 % was the live sensor turning the
+    reading by the newest attitude, HeadSensor.)"""
     h = np.diff(t)
     slope = np.diff(x, axis=-2) / h[:, None]
     acc = np.empty_like(x)
