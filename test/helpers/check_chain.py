@@ -19,8 +19,9 @@ from motion_cueing.params import WashoutParams
 from washout_tuner.bags import TYPESTORE, read_scenario
 from washout_tuner.chain import evaluate_batch
 
-TOL_MAX = 0.02    # m/s², largest |live − offline| of a_out
-TOL_RMS = 0.003   # m/s² (measured: 1.6e-3 on lane_change; the offline linear tier is linearised)
+TOL_MAX = 0.01    # m/s², largest |live − offline| of a_out (measured 2.0e-3 on lane_change)
+TOL_RMS = 5e-4    # m/s² (measured 9e-5; 1.6e-3 while the live sensor turned the reading by
+#                   the newest sample's attitude)
 
 
 def stamp(m):
