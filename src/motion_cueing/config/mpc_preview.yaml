@@ -5,9 +5,10 @@
 # (evaluate, tune) the bag's own next 0.4 s stands for it.  A cue felt opposite to the
 # predicted vehicle's, or with none predicted, costs more than its error (weight.false_cue,
 # as the defaults: soft rows in the QP), and the tilt is kept within 6.3 deg so that a held
-# level can be given back in about 2.1 s at the 3 deg/s threshold.  Measured on the shipped bags (README, "A forecast
-# of what comes"): every axis but road_bumps' heave meets correlation >= 0.8,
-# |delay| <= 0.15 s, false cues <= 2 % with a lower RMS error than the tuned classical.
+# level can be given back in about 2.1 s at the 3 deg/s threshold.  Measured on the shipped
+# bags (README, "A forecast of what comes"): every axis meets correlation >= 0.8,
+# |delay| <= 0.15 s, false cues <= 2 % with a lower RMS error than the tuned classical
+# (road_bumps' heave through the defaults' feedthrough: the forecast is not used for it).
 # Without a forecast on forecast_topic the node plans as with the defaults' prediction
 # and counts it on /diagnostics (forecast_misses).
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
