@@ -12,8 +12,12 @@
 # Without a forecast on forecast_topic the node plans as with the defaults' prediction
 # and counts it on /diagnostics (forecast_misses).
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
+# The pose is commanded as planned (actuator.lag_compensation 0): with the forecast the
+# cue is already in time, and commanded ahead of the actuators' lag as well it came
+# early enough to be felt the wrong way around the slalom's reversals (false cues 3.4 %).
 mpc_cueing:
   ros__parameters:
+    actuator.lag_compensation: 0.0
     prediction_preview: 0.4
     weight.false_cue: 3.0
     tilt.max_angle: 0.11

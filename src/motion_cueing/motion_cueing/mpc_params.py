@@ -118,7 +118,11 @@ def _heave_specs() -> list[ParamSpec]:
                       'the hydraulic tier; the feedthrough commands ahead of its lag)',
                       tunable=False),
             ParamSpec('actuator.zeta', 'actuator_zeta', None, 0.7, 0.05, 5.0, '1',
-                      'damping ratio of the actuators\' position loop', tunable=False)]
+                      'damping ratio of the actuators\' position loop', tunable=False),
+            ParamSpec('actuator.lag_compensation', 'lag_compensation', None, 1.0, 0.0, 1.0,
+                      '1', 'share of the actuators\' lag the plan\'s pose is commanded '
+                      'ahead of (h_cmd = q + k(2ζ/ω q̇ + q̈/ω²)); the heave feedthrough is '
+                      'always led in full', tunable=False)]
 
 
 def _limit_specs() -> list[ParamSpec]:
@@ -183,6 +187,7 @@ class MpcParams:
     heave_limit: float
     actuator_omega: float
     actuator_zeta: float
+    lag_compensation: float
     tilt_rate_limit: float
     tilt_max_angle: float
     accel_limit: float

@@ -64,8 +64,8 @@ def test_a_surge_step_is_cued_at_once_in_its_direction_and_sustained_by_tilt():
     assert 1.0 <= onset <= 1.15                                # within 0.15 s of the step
     assert np.all(felt[t < 1.0] == 0.0) and felt.min() > -0.1  # never the wrong way
     assert felt[-100:].mean() > 0.5                            # sustained, by tilt
-    rate = np.abs(np.diff(out.rpy[:, 1])) / 0.01
-    assert rate.max() <= math.radians(3.0) + 1e-9              # the tilt-rate limit
+    rate = np.abs(np.diff(out.tilt[:, 1])) / 0.01             # the plan's (the command
+    assert rate.max() <= math.radians(3.0) + 1e-9              # leads it: the actuators)
 
 
 def test_every_commanded_pose_is_within_the_workspace_under_aggressive_input():
@@ -349,3 +349,40 @@ def test_daqp_and_osqp_agree_with_the_false_cue_slacks():
     def cost(x):
         return 0.5 * x @ prob.hessian @ x + f @ x
     assert x_o is not None and cost(x_d) == pytest.approx(cost(x_o), rel=1e-4, abs=1e-6)
+
+
+def test_the_pose_is_commanded_ahead_of_the_actuators_lag():
+    """The plan does not depend on actuator.lag_compensation (k = 0: the command is the
+    plan); with k = 1 the linear tier's platform (ω 38.9 rad/s, ζ 0.7) follows the plan
+    several times closer than the plain command does on a lane change."""
+    from platform_sim.tiers import linear_batch
+    t = np.arange(0.0, 8.0, 0.01)
+    u = np.zeros((t.size, 6))
+    u[:, 1] = np.where((t > 1) & (t < 5), 1.5 * np.sin(2 * np.pi * (t - 1) / 4), 0.0)
+    plain = run_mpc(MpcParams.defaults().with_values({'actuator.lag_compensation': 0.0}),
+                    t, u, HX)
+    led = run_mpc(MpcParams.defaults(), t, u, HX)
+    np.testing.assert_allclose(led.velocity, plain.velocity, atol=1e-9)   # the same plan
+    plan = np.concatenate([plain.position, plain.rpy], axis=1)
+    errors = []
+    for out in (plain, led):
+        pose, _ = linear_batch(HX, np.concatenate([out.position, out.rpy], axis=1)[None], 0.01)
+        errors.append(np.abs(pose[0][:, 1] - plan[:, 1]).max())
+    assert errors[1] < errors[0] / 3
+
+
+def test_switching_the_lag_compensation_live_moves_the_command_without_a_jump():
+    """During a lane change, k 1 → 0 on the running filter: the lead goes within
+    LEAD_RAMP, no command step larger than the motion's own plus 1 mm."""
+    t = np.arange(0.0, 6.0, 0.01)
+    u = np.zeros((t.size, 6))
+    u[:, 1] = np.where((t > 1) & (t < 5), 1.5 * np.sin(2 * np.pi * (t - 1) / 4), 0.0)
+    m = MpcCueing(MpcParams.defaults(), HX)
+    poses = []
+    for k in range(t.size):
+        if k == 250:
+            m.set_params(m.params.with_values({'actuator.lag_compensation': 0.0}))
+        out = m.step(0.01 if k else 0.0, u[k])
+        poses.append(np.r_[out.position, out.rpy])
+    steps = np.abs(np.diff(np.array(poses), axis=0)).max(axis=1)
+    assert steps[248:262].max() < steps[230:248].max() + 1e-3
