@@ -74,7 +74,9 @@ def _mpc_specs() -> list[ParamSpec]:
             ('prediction_lead', 'lead', 0.13, 0.0, 0.5, 's',
              'lag planned ahead for: the reference over the horizon is the prediction this '
              'much later (the actuators, 2ζ/ω ≈ 36 ms, and the held input, half a control '
-             'period; 0.13 s: the braking\'s delay 0.28 s at 0 → 0.14 s, measured)'),
+             'period; 0.13 s: the braking\'s delay 0.28 s at 0 → 0.14 s, measured before '
+             'the pose was commanded ahead of the actuators\' lag, which takes 0.02-0.04 s '
+             'more off)'),
             ('prediction_trend', 'trend', 0.5, 0.0, 5.0, 's',
              'how far the input\'s present rate of change is carried on '
              '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),
