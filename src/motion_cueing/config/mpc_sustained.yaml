@@ -4,8 +4,8 @@
 # so that it can be taken back within about 2.3 s at the 3 deg/s threshold when the level
 # ends.  Measured on the shipped bags (README, "The reference over the horizon"): RMS error
 # against the vehicle lower than the tuned classical filter on 10 of 10 axes (defaults:
-# 7), but a later cue after a sustained level ends (braking delay 0.32 s against 0.10 s)
-# and more false cues where a held level reverses quickly (random_linear 4.2/2.8 %).
+# 7), but a later cue after a sustained level ends (braking delay 0.28 s against 0.07 s)
+# and more false cues where a held level reverses quickly (random_linear 4.0/2.9 %).
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
 mpc_cueing:
   ros__parameters:
