@@ -49,6 +49,10 @@ chosen by scripts/benchmark mpc against OSQP on the same problems (README).  A s
 fails never reaches the platform: the previous plan's next input is used instead and
 counted (``fallbacks``).  The plan is made again every ``control_period``; its first input
 is held in between, exactly so live and offline.
+
+What is commanded: the plan's pose led past the actuators' lag (``actuator.lag_compensation``,
+_output), and the heave above ``heave.split_frequency`` passed straight through, led alike
+(heave_feedthrough.py): the plan, made every 50 ms, cannot follow a road's jolts.
 """
 from __future__ import annotations
 
