@@ -174,3 +174,14 @@ def test_the_mpc_gives_the_road_bumps_heave_through_the_actuators():
     assert abs(felt[1.0]['vehicle_delay']) <= 0.02
     assert felt[0.0]['vehicle_correlation'] < 0.5
     assert felt[1.0]['vehicle_rms_error'] < 0.5 * felt[0.0]['vehicle_rms_error']
+
+
+def test_the_comparison_plots_the_axes_the_criteria_count():
+    """road_bumps: its heave (x and y are empty); a lane change, random_linear, nothing
+    above the 0.5 m/s² peak: x and y (a false x cue on a lane change shows)."""
+    from washout_tuner.comparison import plotted_axes
+    from washout_tuner.scenarios import lane_change, random_linear, road_bumps
+    assert plotted_axes(road_bumps()[1][:, :3]) == [2]
+    assert plotted_axes(lane_change()[1][:, :3]) == [0, 1]
+    assert plotted_axes(random_linear()[1][:, :3]) == [0, 1]
+    assert plotted_axes(np.zeros((10, 3))) == [0, 1]

@@ -91,6 +91,15 @@ def read_series(folder: Path) -> dict[str, dict[str, np.ndarray]]:
     return out
 
 
+def plotted_axes(a_in: np.ndarray) -> list[int]:
+    """The axes a comparison plot shows: x and y (a cue felt on the axis the vehicle does
+    not use shows there too), or, where the heave is one the criteria count (its vehicle
+    acceleration above PEAK), the counted axes (road_bumps: its heave, not its empty x and
+    y)."""
+    counted = [i for i in range(3) if np.abs(a_in[:, i]).max() > PEAK]
+    return counted if 2 in counted else [0, 1]
+
+
 def plot(out: Path, series: dict[str, dict[str, dict[str, np.ndarray]]]) -> list[Path]:
     import matplotlib
     matplotlib.use('Agg')
@@ -98,17 +107,24 @@ def plot(out: Path, series: dict[str, dict[str, dict[str, np.ndarray]]]) -> list
     written = []
     first = next(iter(series.values()))
     for bag, s0 in first.items():
-        fig, axs = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True)
-        for i, ax in enumerate('xy'):
-            axs[i].plot(s0['t'], s0['a_in'][:, i], 'k', lw=2, label='vehicle')
+        shown = plotted_axes(s0['a_in'])
+        panels = shown if len(shown) > 1 else shown * 2     # one axis: whole, and zoomed
+        fig, axs = plt.subplots(len(panels), 1, figsize=(11, 6.5), squeeze=False)
+        axs = axs[:, 0]
+        for j, i in enumerate(panels):
+            ax = 'xyz'[i]
+            axs[j].plot(s0['t'], s0['a_in'][:, i], 'k', lw=2, label='vehicle')
             for k, (label, runs) in enumerate(series.items()):
-                axs[i].plot(runs[bag]['t'], runs[bag]['a_out'][:, i], f'C{k}', lw=1.2,
+                axs[j].plot(runs[bag]['t'], runs[bag]['a_out'][:, i], f'C{k}', lw=1.2,
                             label=label)
-            axs[i].set_ylabel(f'{ax} (m/s²)')
-            axs[i].grid(True, alpha=0.3)
+            axs[j].set_ylabel(f'{ax} (m/s²)')
+            axs[j].set_xlabel('time (s)')
+            axs[j].grid(True, alpha=0.3)
+        if len(shown) == 1:         # around the vehicle's largest peak: a jolt's shape
+            peak = s0['t'][np.argmax(np.abs(s0['a_in'][:, shown[0]]))]
+            axs[1].set_xlim(peak - 0.5, peak + 1.0)
         axs[0].legend(loc='upper right', fontsize=8)
         axs[0].set_title(f'{bag}: what the driver feels (specific force at the head)')
-        axs[1].set_xlabel('time (s)')
         fig.tight_layout()
         path = out / f'compare_{bag}.png'
         fig.savefig(path, dpi=90)
