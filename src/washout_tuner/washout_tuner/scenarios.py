@@ -103,10 +103,11 @@ def road_bumps(duration: float = 15.0, rate: float = RATE, speed: float = 15.0,
     front = np.zeros_like(tf)
     for start in np.arange(2.0, duration - 2.0, 4.0):
         front += cosine_bump((tf - start) * speed / length, height)
-    rear = np.interp(tf - wheelbase / speed, tf, front, left=0.0)
-    axle = QuarterCar()
-    a_front = np.interp(t, tf, axle.body_acceleration(tf, front))
-    a_rear = np.interp(t, tf, axle.body_acceleration(tf, rear))
+    # the rear axle meets the same road wheelbase/speed later, on the same suspension, from
+    # rest: its response is the front one delayed (a linear, time-invariant system)
+    body = QuarterCar().body_acceleration(tf, front)
+    a_front = np.interp(t, tf, body)
+    a_rear = np.interp(t - wheelbase / speed, tf, body, left=0.0)
     u = np.zeros((t.size, 6))
     u[:, 2] = a_front
     u[:, 4] = (a_rear - a_front) / wheelbase
