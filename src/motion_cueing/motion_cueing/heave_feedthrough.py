@@ -31,6 +31,13 @@ import numpy as np
 SOFT_SHARE = 2.0 / 3.0    # the displacement's tanh scale, as a share of the limit
 
 
+def actuator_lead(velocity, accel, omega: float, zeta: float):
+    """What to add to a commanded position so that actuators h/h_cmd = ω²/(s² + 2ζωs + ω²)
+    arrive at it on time: (2ζ/ω)·velocity + accel/ω² (the model's inverse; floats or
+    arrays, m or rad)."""
+    return 2.0 * zeta / omega * velocity + accel / (omega * omega)
+
+
 @dataclass(frozen=True)
 class FeedthroughParams:
     split: float = 1.0         # Hz: above it the heave goes straight through; 0: off
@@ -51,12 +58,13 @@ class HeaveFeedthrough:
         self.reset()
 
     def reset(self) -> None:
-        self._x = np.zeros(2)           # x, ẋ of x = a/(s + ω_s)²
+        self._x = (0.0, 0.0)            # x, ẋ of x = a/(s + ω_s)²
         self._held = 0.0                # m/s², the input over the next step
         self._last_split = FeedthroughParams.split   # Hz, what "off" returns to neutral with
         self.position = 0.0             # m
         self.velocity = 0.0             # m/s
         self.accel = 0.0                # m/s²
+        self._offset = 0.0              # m, the command offset of the last step
 
     def set_params(self, params: FeedthroughParams) -> None:
         """New parameters; the state carries over, so the offset stays continuous (off:
@@ -75,7 +83,7 @@ class HeaveFeedthrough:
             e, decay = x - eq, math.exp(-w * dt)
             x, xd = (eq + decay * ((1.0 + w * dt) * e + dt * xd),
                      decay * (-w * w * dt * e + (1.0 - w * dt) * xd))
-            self._x = np.array([x, xd])
+            self._x = (x, xd)
         self._held = a_in
         if split > 0.0:
             self._last_split = split
@@ -89,18 +97,14 @@ class HeaveFeedthrough:
             self.position = soft * th
             self.velocity = slope * xd
             self.accel = slope * xdd - 2.0 / soft * th * slope * xd * xd
-        self._count_limited()
+        p = self.params
+        led = self.position + actuator_lead(self.velocity, self.accel, p.omega, p.zeta)
+        self.limited += int(abs(led) > p.limit)
+        self._offset = min(max(led, -p.limit), p.limit)
         return float(a_z) - self.accel
 
     @property
     def offset(self) -> float:
-        """The heave command's offset (m): the displacement led by the actuators' lag,
-        h_cmd = z + (2ζ/ω)ż + z̈/ω², within ±limit."""
-        return float(np.clip(self._led(), -self.params.limit, self.params.limit))
-
-    def _led(self) -> float:
-        p = self.params
-        return self.position + 2.0 * p.zeta / p.omega * self.velocity + self.accel / p.omega ** 2
-
-    def _count_limited(self) -> None:
-        self.limited += int(abs(self._led()) > self.params.limit)
+        """The heave command's offset (m) of the last step: the displacement led by the
+        actuators' lag, h_cmd = z + (2ζ/ω)ż + z̈/ω², within ±limit."""
+        return self._offset

@@ -65,7 +65,7 @@ import numpy as np
 from motion_common.constants import G, TRANSLATIONAL_ACCELERATION_THRESHOLD
 from motion_common.vestibular import PARAMETER_SETS
 
-from .heave_feedthrough import HeaveFeedthrough
+from .heave_feedthrough import HeaveFeedthrough, actuator_lead
 from .mpc_params import MpcParams
 from .mpc_perception import HorizonPerception
 from .washout import WashoutOutput, tanh_scale
@@ -653,14 +653,14 @@ class MpcCueing:
         tilt = np.array([s.tilt[1], -s.tilt[0], 0.0])
         feed = np.array([0.0, 0.0, 1.0])
         rpy_rate = np.array([a[RY], -a[RX], s.yaw_rate])
-        k, lag = self._lead_share, 2.0 * p.actuator_zeta / p.actuator_omega
-        inertia = 1.0 / p.actuator_omega ** 2
-        position = s.p + k * (lag * s.v + inertia * a[:3]) + hv.offset * feed
-        rpy = self._pose()[3:] + k * lag * rpy_rate
-        rpy[2] += k * inertia * a[YAW]
-        if self._dt > 0.0:    # the tilt's rate steps: its acceleration as one step's impulse
-            rpy[:2] += k * inertia * (rpy_rate[:2] - self._last_rate) / self._dt
+        # the tilt's rate steps at a replan: its acceleration as one step's impulse
+        rpy_accel = np.array([0.0, 0.0, a[YAW]])
+        if self._dt > 0.0:
+            rpy_accel[:2] = (rpy_rate[:2] - self._last_rate) / self._dt
         self._last_rate = rpy_rate[:2].copy()
+        k, w, z = self._lead_share, p.actuator_omega, p.actuator_zeta
+        position = s.p + k * actuator_lead(s.v, a[:3], w, z) + hv.offset * feed
+        rpy = self._pose()[3:] + k * actuator_lead(rpy_rate, rpy_accel, w, z)
         return WashoutOutput(desired=self._desired.copy(), position=position,
                              velocity=s.v + hv.velocity * feed,
                              accel=a[:3] + hv.accel * feed, rpy=rpy,
