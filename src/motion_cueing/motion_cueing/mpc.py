@@ -202,6 +202,10 @@ class _Problem:
         self.sf_rows = [self._rows({c: eye, r: G * g.svm}) for c, r in ((0, RX), (1, RY))]
         self.linear = np.zeros(self.nx)     # f = gain @ c + linear
         if self.ns:     # σ ≥ 0 per interval and axis, cost w_false·h·σ (exact penalty)
+            slack = np.eye(self.ns)         # the rows ±sf + σ, x then y, each way
+            self.false_cue_rows = np.vstack([
+                np.hstack([side * self.sf_rows[c], slack[c * n:(c + 1) * n]])
+                for c in range(2) for side in (1.0, -1.0)])
             hh = np.concatenate([h, h])
             self.hessian = np.block([[self.hessian, np.zeros((self.nv, self.ns))],
                                      [np.zeros((self.ns, self.nv)),
@@ -292,16 +296,10 @@ class _Problem:
         small costs only its error.  Why: the quadratic error does not mind the sign, a
         driver minds a cue the wrong way, or out of nowhere, most."""
         n, nv, ns = self.n, self.nv, self.ns
-        rows, lows = [], []
-        for c in range(2):
-            slack = np.zeros((n, ns))
-            slack[:, c * n:(c + 1) * n] = np.eye(n)
-            sf0 = G * s.tilt[c]
-            for side in (1.0, -1.0):
-                rows.append(np.hstack([side * self.sf_rows[c], slack]))
-                lows.append(-FALSE_CUE_THRESHOLD - side * sf0
-                            - FELT_ALLOWANCE * np.maximum(0.0, -side * ref[:, c]))
-        a = np.vstack([np.hstack([a, np.zeros((a.shape[0], ns))])] + rows)
+        lows = [-FALSE_CUE_THRESHOLD - side * G * s.tilt[c]
+                - FELT_ALLOWANCE * np.maximum(0.0, -side * ref[:, c])
+                for c in range(2) for side in (1.0, -1.0)]     # as false_cue_rows
+        a = np.vstack([np.hstack([a, np.zeros((a.shape[0], ns))]), self.false_cue_rows])
         nb = nv
         upper = np.concatenate([upper[:nb], np.full(ns, INFINITE), upper[nb:],
                                 np.full(4 * n, INFINITE)])
