@@ -105,8 +105,9 @@ def _mpc_specs() -> list[ParamSpec]:
 
 
 def _heave_specs() -> list[ParamSpec]:
-    """The heave feedthrough (heave_feedthrough.py): properties of the platform and of the
-    split, not tuned (the tuning bags have no heave)."""
+    """The heave feedthrough (heave_feedthrough.py) and the actuators' model the command
+    is led by: properties of the platform and of the split, not tuned (the tuning bags have
+    no heave)."""
     return [ParamSpec('heave.split_frequency', 'heave_split', None, 1.0, 0.0, 10.0, 'Hz',
                       'above it the vehicle\'s heave goes straight to the platform (led by '
                       'the actuators\' lag), below it the MPC plans it; 0: the MPC plans '
