@@ -315,8 +315,9 @@ def load_params_and_settings(path: str, node_name: str = 'washout', check=None
             doc = yaml.safe_load(f)
     except yaml.YAMLError as exc:
         raise ValueError(f'{path}: not valid YAML ({str(exc).splitlines()[0]})') from exc
+    values = ros_parameters_of(doc, node_name, path)      # its errors name the file
     try:
-        return (check or validate)(ros_parameters_of(doc, node_name, path))
+        return (check or validate)(values)
     except (ValueError, KeyError) as exc:
         raise ValueError(f'{path}: {exc}') from exc
 
