@@ -31,10 +31,15 @@ def main() -> int:
     rows = [(index[int(p[0])], p[1:]) for p in poses if int(p[0]) in index]
     k = np.array([r[0] for r in rows])
     live = np.array([r[1] for r in rows])
-    diff = np.abs(live - pose_off[k]).max()
+    per_sample = np.abs(live - pose_off[k]).max(axis=1)
+    diff = per_sample.max()
     moved = np.abs(pose_off[:, 0]).max()
     print(f'{len(rows)} pose commands against the offline MPC with a '
           f'{params.preview:g} s preview: largest difference {diff:.2e} (x up to {moved:.3f} m)')
+    off = np.flatnonzero(per_sample > tol)
+    if off.size:
+        print(f'{off.size} differ by more than {tol:g}, the first at sample {k[off[0]]} '
+              f'(t = {t[k[off[0]]] - t[0]:.2f} s)')
     return 0 if diff <= tol and len(rows) == t.size else 1
 
 

@@ -461,16 +461,29 @@ class MpcCueing:
     def use_forecast(self, t: np.ndarray, u_in: np.ndarray, recorded: bool = False) -> None:
         """A forecast of the vehicle's acceleration (t (T,) s on this filter's time base,
         increasing; u_in (T, ≥3) m/s², unscaled), trusted ``prediction_preview`` s ahead of
-        the present; it replaces the last one.  A forecast that does not reach past the
-        present, or began more than FORECAST_MAX_AGE ago, or lies in the future, is not
-        used (``forecast_misses`` counts the plans made without one while a preview is
-        asked for).  ``recorded``: a recorded series standing for a forecast sent with
-        every sample (offline), never stale."""
+        the present; it replaces the last one from its own start on.  Before its start the
+        last one's points are kept, from the last at or before the present: a forecast sent
+        with a sample can arrive while an earlier sample is still being handled (a loaded
+        node works through a queue, one subscription and then the other), and its start
+        then lies ahead of this filter's present, where the last forecast still knows the
+        way.  A forecast that does not reach past the present, or began more than
+        FORECAST_MAX_AGE ago, or lies in the future, is not used (``forecast_misses``
+        counts the plans made without one while a preview is asked for).  ``recorded``: a
+        recorded series standing for a forecast sent with every sample (offline), never
+        stale."""
         t = np.asarray(t, float)
         u = np.asarray(u_in, float)[:, :3]
         if t.ndim != 1 or t.size < 2 or u.shape[0] != t.size or np.any(np.diff(t) <= 0) \
                 or not (np.all(np.isfinite(t)) and np.all(np.isfinite(u))):
             raise ValueError('a forecast needs ≥ 2 finite samples at increasing times')
+        if not recorded and self._forecast is not None and not self._recorded \
+                and t[0] > self._t:
+            t_old, u_old = self._forecast
+            if t_old[-1] < t[0]:         # no way joins them: the new one alone
+                t_old, u_old = t_old[:0], u_old[:0]
+            first = max(int(np.searchsorted(t_old, self._t, side='right')) - 1, 0)
+            keep = slice(first, int(np.searchsorted(t_old, t[0], side='left')))
+            t, u = np.concatenate([t_old[keep], t]), np.concatenate([u_old[keep], u])
         self._forecast = (t, u)
         self._unlimited = False
         self._recorded = recorded

@@ -272,6 +272,35 @@ def test_a_forecast_older_than_its_max_age_is_not_used():
     assert m.forecast_misses == stale_plans == 10
 
 
+def test_a_forecast_that_overtakes_the_samples_before_its_own_changes_nothing():
+    """Live, each sample comes with the vehicle's next 0.5 s (as ``play --forecast`` sends
+    it); a loaded node can handle the forecasts of samples k+1 and k+2 before sample k.
+    The plans must equal those made with the recorded series standing for the forecasts
+    (run_mpc), as when every forecast arrives just before its sample: the newer forecast
+    takes over from its own start, the older keeps the way up to it."""
+    t = np.arange(0, 301) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 0] = np.where(t > 0.6, -2.0 * np.sin(2.0 * (t - 0.6)) ** 2, 0.0)
+    u[:, 1] = 0.8 * np.sin(1.7 * t)
+    p = MpcParams.defaults().with_values({'prediction_preview': 0.4})
+    want = run_mpc(p, t, u, HX)
+    m = MpcCueing(p, HX)
+    ahead = 50                                  # the forecast: 0.5 s at the bag's samples
+
+    def forecast(k: int) -> None:               # on the filter's time base (start at 0)
+        m.use_forecast(t[k:k + ahead + 1], u[k:k + ahead + 1])
+
+    got, sent = [], -1
+    for k in range(t.size):
+        early = 3 if k % 7 == 3 else 1          # now and then two forecasts overtake
+        while sent < min(k + early - 1, t.size - 2):
+            sent += 1
+            forecast(sent)
+        got.append(m.step(0.0 if k == 0 else float(t[k] - t[k - 1]), u[k]).position)
+    np.testing.assert_allclose(np.array(got), want.position, atol=1e-9)
+    assert m.forecast_misses == 1       # the plan at the series' last sample: none ahead
+
+
 def test_a_preview_moves_the_platform_no_earlier_than_the_forecast_knows():
     """Causality: with a preview P the plan may move before the vehicle does (it makes
     room for the onset: a spurious cue, README), but not before the forecast shows the
