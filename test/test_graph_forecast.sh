@@ -3,7 +3,8 @@
 # `play --forecast` sends the bag's next 0.5 s before each sample, and the graph's pose
 # commands equal the offline MPC's on the same bag (whose forecast is the bag itself);
 # malformed forecasts sent meanwhile (NaN, times backwards, a point without an
-# acceleration, 1e6 m/s²) are refused one by one, and nothing non-finite leaves the node.
+# acceleration, 1e6 m/s²) are refused one by one (the node's /diagnostics count), and
+# nothing non-finite leaves the node.
 source "$(dirname "$0")/lib.sh"
 geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
 preset="$MC_ROOT/src/motion_cueing/config/mpc_preview.yaml"
@@ -24,9 +25,13 @@ wait "$l" || fail "listener"
 cat "$WORK/faults.log"
 python3 "$HELPERS/check_forecast_play.py" "$WORK/played.json" "$MC_ROOT/bags/braking" \
   "$preset" 1e-6 || fail "the graph's pose commands differ from the offline MPC with the forecast"
-refused=$(grep -c "forecast refused" "$WORK/pipeline.log" || true)
-log "$refused of 4 malformed forecasts refused (warned once each)"
-[ "$refused" -eq 4 ] || { cat "$WORK/pipeline.log"; fail "expected 4 refusals, got $refused"; }
+# The node's own count (its warnings are throttled to one a second, so two refusals that a
+# loaded machine handles within a second share a warning).
+refused=$(sed -n 's/^refused (\/diagnostics): //p' "$WORK/faults.log")
+warned=$(grep -c "forecast refused" "$WORK/pipeline.log" || true)
+log "$refused of 4 malformed forecasts refused ($warned warnings)"
+[ "$refused" = 4 ] || { cat "$WORK/pipeline.log"; fail "expected 4 refusals, got '$refused'"; }
+[ "$warned" -ge 1 ] || fail "no refusal was warned about"
 python3 - "$WORK/played.json" <<'PY' || fail "a non-finite pose command"
 import json, math, sys
 poses = json.load(open(sys.argv[1]))['poses']

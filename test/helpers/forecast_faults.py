@@ -2,12 +2,15 @@
 about refused forecasts at most once a second): a NaN, times going backwards, a point
 without an acceleration, an absurd 1e6 m/s²; from 1 s after the first /vehicle/accel
 sample (before it the node has no time base to put a forecast on, and ignores it).  Each
-is stamped now; prints what it sent."""
+is stamped now; prints what it sent, then the node's count of refused forecasts from
+/diagnostics (its warnings are throttled to one a second, so on a loaded machine two
+refusals can share one warning: the count is what says each was refused)."""
 import sys
 import time
 
 import numpy as np
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import AccelStamped
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from trajectory_msgs.msg import MultiDOFJointTrajectory
@@ -24,6 +27,15 @@ def main() -> int:
     seen = []
     node.create_subscription(AccelStamped, '/vehicle/accel', seen.append,
                              QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+    refused = []
+
+    def on_diagnostics(msg: DiagnosticArray) -> None:
+        for st in msg.status:
+            if st.name == 'mpc_cueing: solver':
+                refused.extend(int(kv.value) for kv in st.values
+                               if kv.key == 'forecasts_refused')
+
+    node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
     spin_until(node, lambda: pub.get_subscription_count() > 0, 30.0, 'mpc_cueing')
     spin_until(node, lambda: len(seen) > 0, 60.0, 'the first /vehicle/accel sample')
     times = np.linspace(0.0, 0.5, 6)
@@ -41,6 +53,10 @@ def main() -> int:
         pub.publish(msg)
         print(f'sent: {name}', flush=True)
         spin_for(node, 1.2)
+    n = len(faults)
+    spin_until(node, lambda: refused and refused[-1] >= n, 10.0,
+               f'/diagnostics to count {n} refused forecasts')
+    print(f'refused (/diagnostics): {refused[-1]}', flush=True)
     node.destroy_node()
     rclpy.shutdown()
     return 0
