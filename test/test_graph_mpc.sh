@@ -55,15 +55,6 @@ wait_log listen listening
 ros2 run washout_tuner play "$MC_ROOT/bags/lane_change" --ros-args -p wait_for_subscribers:=2 \
   > "$WORK/play.log" 2>&1 || fail "play"  # the pipeline and the listener
 wait "$l" || fail "listener"
-python3 - "$WORK/played.json" <<'PY' || fail "samples lost"
-import json, sys
-g = json.load(open(sys.argv[1]))
-sent, cmd, head = g['accel'], set(g['pose_cmd']), set(g['head_accel'])
-lost_cmd = sum(s not in cmd for s in sent)
-lost_head = sum(s not in head for s in sent)
-print(f'{len(sent)} samples at 100 Hz: {lost_cmd} without a pose command, {lost_head} '
-      'without a platform answer')
-assert len(sent) == 1501 and lost_cmd == 0 and lost_head == 0
-PY
+python3 "$HELPERS/check_samples.py" "$WORK/played.json" 1501 || fail "samples lost"
 for pid in "${pids[@]}" $p; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
 log "PASS"

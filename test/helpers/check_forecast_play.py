@@ -1,7 +1,8 @@
 """The pose commands the graph gave while ``play --forecast`` fed mpc_cueing (the probe's
 JSON) against the offline MPC with the same parameters on the same bag, whose forecast
 is the bag itself: equal where the forecasts arrived (they reach beyond the preview, so
-one overtaking its sample changes nothing).
+one overtaking its sample changes nothing), for every sample but a leading run the
+listener connected too late for (common.late_listener_prefix).
 
   check_forecast_play.py PLAYED.json BAG PARAMS.yaml TOLERANCE_M
 """
@@ -10,6 +11,7 @@ import sys
 
 import numpy as np
 
+from common import LATE_LISTENER_MAX, late_listener_prefix
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_cueing.mpc import run_mpc
@@ -27,6 +29,8 @@ def main() -> int:
     poses = g['poses']            # [stamp ns (int: exact), x, y, z, roll, pitch, yaw]
     sent = np.array(g['accel'], dtype=np.int64)
     assert sent.size == t.size, f'{sent.size} samples seen of {t.size}'
+    late = late_listener_prefix([int(s) for s in sent], {int(p[0]) for p in poses},
+                                {int(s) for s in g['head_accel']})
     index = {int(s): k for k, s in enumerate(sent)}
     rows = [(index[int(p[0])], p[1:]) for p in poses if int(p[0]) in index]
     k = np.array([r[0] for r in rows])
@@ -35,12 +39,15 @@ def main() -> int:
     diff = per_sample.max()
     moved = np.abs(pose_off[:, 0]).max()
     print(f'{len(rows)} pose commands against the offline MPC with a '
-          f'{params.preview:g} s preview: largest difference {diff:.2e} (x up to {moved:.3f} m)')
+          f'{params.preview:g} s preview: largest difference {diff:.2e} (x up to {moved:.3f} m)'
+          + (f'; the first {late} samples commanded before the listener was connected'
+             if late else ''))
     off = np.flatnonzero(per_sample > tol)
     if off.size:
         print(f'{off.size} differ by more than {tol:g}, the first at sample {k[off[0]]} '
               f'(t = {t[k[off[0]]] - t[0]:.2f} s)')
-    return 0 if diff <= tol and len(rows) == t.size else 1
+    return 0 if (diff <= tol and len(rows) == t.size - late
+                 and late <= LATE_LISTENER_MAX) else 1
 
 
 if __name__ == '__main__':

@@ -30,3 +30,19 @@ def stamp_ns(msg) -> int:
 
 def set_stamp(header, ns: int) -> None:
     header.stamp.sec, header.stamp.nanosec = divmod(int(ns), 1_000_000_000)
+
+
+LATE_LISTENER_MAX = 300   # samples (3 s at 100 Hz): longer, and it is no discovery delay
+
+
+def late_listener_prefix(sent: list[int], commanded: set[int], answered: set[int]) -> int:
+    """How many of the first samples (stamps ``sent``) the listener has no pose command
+    for only because its connection to the cueing node's writer came late: the leading run
+    of samples without one, every one of them answered by the platform (so the graph did
+    command it).  A subscription counts as matched when its own side has matched, the
+    writer's side can follow later on a loaded machine (seen: 1.46 s), and the commands
+    published before are not delivered to it."""
+    n = 0
+    while n < len(sent) and sent[n] not in commanded and sent[n] in answered:
+        n += 1
+    return n
