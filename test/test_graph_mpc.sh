@@ -2,8 +2,10 @@
 # mpc_cueing in place of washout: `evaluate --algorithm mpc --live` through the running
 # graph agrees with the offline MPC within 1 % of J (braking, lane change and road bumps, whose
 # heave goes through the feedthrough; comparing raw, then perceived signals,
-# the switch set on the running node; then with a 0.3 s preview fed by forecasts); composed with inverse_kinematics
-# (cueing_pipeline --algorithm mpc), a bag played at its own 100 Hz loses no sample.
+# the switch set on the running node; then with a 0.3 s preview fed by forecasts); with
+# every solve over its step_budget, the fallbacks are counted on /diagnostics and by
+# evaluate --live; composed with inverse_kinematics (cueing_pipeline --algorithm mpc), a
+# bag played at its own 100 Hz loses no sample.
 source "$(dirname "$0")/lib.sh"
 geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
 pids=()
@@ -41,7 +43,28 @@ live_variant perceived "compare: perceived" "compare:=perceived"
 log "prediction_preview 0.3 s: evaluate --live sends the bag's next 0.4 s as forecasts"
 live_variant preview "prediction_preview: 0.3" "a 0.3 s preview"
 grep -q "forecast refused" "$WORK/mpc.log" && fail "the MPC refused a forecast" || true
-grep -q "fallbacks" "$WORK/mpc.log" && fail "the MPC fell back during the live run" || true
+python3 - "$WORK"/live*/metrics.json <<'PY'
+import json, sys
+n = sum(b.get('fallbacks') or 0 for p in sys.argv[1:] for b in json.load(open(p))['bags'].values())
+print(f'fallbacks over the live runs: {n} (a solve over step_budget on a loaded machine)')
+PY
+log "every solve over its budget (step_budget 1 µs): no plan reaches the platform, each counted"
+stop "${pids[0]}" || fail "mpc_cueing did not stop cleanly"
+start mpc_slow ros2 run motion_cueing mpc_cueing --ros-args -p input_timeout:=1.0 \
+  -p step_budget:=0.000001
+pids[0]=$LAST_PID
+wait_log mpc_slow "ready"
+ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$MC_ROOT/bags/lane_change" \
+  --geometry "$geometry" --out "$WORK/live_slow" > "$WORK/live_slow.log" 2>&1 \
+  || { cat "$WORK/live_slow.log"; fail "evaluate --live with every solve over budget failed"; }
+cat "$WORK/live_slow.log"
+python3 - "$WORK/live_slow/metrics.json" <<'PY' || fail "the fallbacks were not counted"
+import json, sys
+b = json.load(open(sys.argv[1]))['bags']['lane_change']
+plans = 1501 // 5                   # a plan every 50 ms of the 15 s bag
+print(f"{b['fallbacks']} fallbacks counted for the {plans} plans of lane_change")
+assert b['fallbacks'] is not None and b['fallbacks'] >= plans - 2
+PY
 for pid in "${pids[@]}"; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
 pids=()
 

@@ -163,11 +163,7 @@ def _evaluate_live(args, params: WashoutParams, reference: WashoutParams | None,
         graph.destroy_node()
         rclpy.try_shutdown()
     for name, r in reports.items():
-        print(f'{name} (live): J = {r["J"]:.4g} (offline {args.platform} tier: '
-              f'{r["offline"]["J"]:.4g}, difference '
-              f'{100 * r["J_relative_difference_to_offline"]:.2f} %), '
-              f'{r["samples"]} samples at {r["samples_per_second"]:.0f}/s, pose command '
-              f'differs from offline by {r["pose_cmd_max_difference_to_offline"]:.1e}')
+        print(reporting.live_line(name, r, args.platform))
     return _wrote(out.written, args.out)
 
 

@@ -12,7 +12,10 @@ the user with ``ros2 run``).  For each candidate the evaluator
    scenario on /vehicle/accel_forecast (what a vehicle model that knows ahead would send;
    the margin makes a forecast that overtakes its sample harmless);
 4. collects /platform/pose_cmd and /platform/head_accel by stamp and scores J with the
-   offline chain's formulas.
+   offline chain's formulas;
+5. for mpc_cueing, reads how many of its solves over the run failed or overran its
+   ``step_budget`` from its next /diagnostics report (the previous plan went on for them,
+   so the pose commands then differ from offline by design: a loaded machine).
 
 The live head sensor differentiates causally (backward differences), so its value at
 sample k describes sample k − 1; the series is shifted back by one sample before scoring.
@@ -28,6 +31,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import AccelStamped, PoseStamped
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
@@ -68,6 +72,8 @@ class LiveGraph(Node):
         self.create_subscription(AccelStamped, '/platform/head_accel', self._on_head, QOS)
         self.create_subscription(PoseStamped, '/platform/pose_cmd', self._on_cmd, QOS)
         self.create_subscription(PoseStamped, '/platform/pose', self._on_pose, QOS)
+        self.fallbacks: tuple[int, int] | None = None   # (report's stamp ns, count)
+        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 10)
         self.params = self.create_client(SetParameters, f'/{cueing}/set_parameters')
         # one executor for the node's life (rclpy.spin_once(node) adds and removes the node
         # on every call, which costs a rebuild of the wait set each time)
@@ -98,6 +104,29 @@ class LiveGraph(Node):
             self.chain_ok = True
         self.platform_pose = pose_of(m)
 
+    def _on_diagnostics(self, m: DiagnosticArray) -> None:
+        for st in m.status:
+            if st.name == f'{self.cueing}: solver':
+                count = [int(kv.value) for kv in st.values if kv.key == 'fallbacks']
+                if count:
+                    self.fallbacks = (stamp_ns(m), count[0])
+
+    def fallbacks_since(self, before: int | None, since_ns: int,
+                        timeout: float = 3.0) -> int | None:
+        """Fallbacks of the cueing node (mpc_cueing's solver) counted since the report that
+        said ``before``, from its first report stamped after ``since_ns`` (it reports once
+        a second); None for a node without a solver or with no report in time."""
+        if before is None:
+            return None
+        try:
+            self.spin_until(lambda: self.fallbacks is not None
+                            and self.fallbacks[0] >= since_ns, timeout,
+                            f'/diagnostics from {self.cueing}')
+        except LiveError:
+            return None
+        after = self.fallbacks[1]
+        return after - before if after >= before else after     # the node restarted
+
     def spin_until(self, done, timeout: float, what: str) -> None:
         end = time.monotonic() + timeout
         while not done():
@@ -109,7 +138,9 @@ class LiveGraph(Node):
         self.spin_until(lambda: self.pub.get_subscription_count() > 0
                         and self.count_publishers('/platform/head_accel') > 0
                         and self.count_publishers('/platform/pose_cmd') > 0
-                        and self.params.service_is_ready() and self.chain_ok, timeout,
+                        and self.params.service_is_ready() and self.chain_ok
+                        and (self.cueing != 'mpc_cueing' or self.fallbacks is not None),
+                        timeout,
                         'the washout, inverse_kinematics and platform nodes, connected '
                         '(start them with ros2 run)')
         end = time.monotonic() + 1.0      # matched is not yet connected
@@ -197,6 +228,7 @@ class LiveRun:
     a: np.ndarray                    # (T, 3) desired
     a_out: np.ndarray                # (T, 3) reproduced, the sensor's lag removed
     j_driver: float = math.nan       # driver.py's fitness (with fitness='driver')
+    fallbacks: int | None = None     # mpc_cueing's solves failed or over budget in the run
 
     def fitness(self, weights: Weights) -> float:
         """What the GA minimises: J, or J_driver (as chain.BatchResult.fitness)."""
@@ -209,14 +241,19 @@ class LiveRun:
 
 def evaluate_live(graph: LiveGraph, params: WashoutParams | MpcParams, t: np.ndarray,
                   u: np.ndarray, hexapod: Hexapod, weights: Weights = Weights(),
-                  reference: WashoutParams | MpcParams | None = None) -> LiveRun:
-    """One candidate through the graph, scored by the offline chain's own formula."""
+                  reference: WashoutParams | MpcParams | None = None,
+                  count_fallbacks: bool = True) -> LiveRun:
+    """One candidate through the graph, scored by the offline chain's own formula;
+    ``count_fallbacks`` (mpc_cueing): wait up to a second after the run for the node's
+    report of its fallbacks (``tune --live`` does not: a second per candidate)."""
     graph.set_parameters(params)
     graph.wait_at_rest()
+    before = graph.fallbacks[1] if graph.fallbacks and count_fallbacks else None
     t0 = time.monotonic()
     preview = params.preview if isinstance(params, MpcParams) else 0.0
     head, cmd = graph.replay(t, u, forecast=preview + FORECAST_MARGIN if preview > 0 else 0.0)
     wall = time.monotonic() - t0
+    fallbacks = graph.fallbacks_since(before, time.time_ns())
     a_out = np.vstack([head[1:], head[-1:]])          # the sensor's one-sample lag
     dt = float(t[1] - t[0])
     a = tanh_scale(u[:, :3], (params if reference is None else reference).a_max)
@@ -227,7 +264,7 @@ def evaluate_live(graph: LiveGraph, params: WashoutParams | MpcParams, t: np.nda
     j_driver = float(driver_fitness(u, a_out, dt)) if weights.fitness == 'driver' else math.nan
     return LiveRun(scores, float(off.violation[0]),
                    float(np.abs(cmd - s['pose_cmd'][0]).max()), int(t.size), wall, a, a_out,
-                   j_driver)
+                   j_driver, fallbacks)
 
 
 class LiveScorer:
@@ -254,7 +291,8 @@ class LiveScorer:
             cand = candidate(params, i)
             for k, sc in enumerate(self.problem.scenarios):
                 run = evaluate_live(self.graph, cand, sc.t, sc.u, self.hexapod,
-                                    self.problem.weights, self.problem.base)
+                                    self.problem.weights, self.problem.base,
+                                    count_fallbacks=False)
                 violation[i] = max(violation[i], run.violation)
                 per[i, k] = run.fitness(self.problem.weights)
         return violation, per.sum(axis=1), per

@@ -203,9 +203,22 @@ def live_bag_report(run, offline: dict) -> dict:
             'J_ear': float(s.j_ear), 'axes': axes, 'samples': run.samples,
             'samples_per_second': run.samples_per_second,
             'pose_cmd_max_difference_to_offline': run.pose_cmd_max_difference_to_offline,
+            'fallbacks': run.fallbacks,
             'offline': {k: offline[k] for k in ('J', 'J_a', 'J_jerk', 'J_ear', 'axes')},
             'J_relative_difference_to_offline':
                 abs(float(s.j) - offline['J']) / max(offline['J'], 1e-12)}
+
+
+def live_line(name: str, r: dict, tier: str) -> str:
+    """One bag of ``evaluate --live`` (a live_bag_report) as the line it prints."""
+    line = (f'{name} (live): J = {r["J"]:.4g} (offline {tier} tier: {r["offline"]["J"]:.4g}, '
+            f'difference {100 * r["J_relative_difference_to_offline"]:.2f} %), '
+            f'{r["samples"]} samples at {r["samples_per_second"]:.0f}/s, pose command '
+            f'differs from offline by {r["pose_cmd_max_difference_to_offline"]:.1e}')
+    if r.get('fallbacks'):
+        line += (f'; {r["fallbacks"]} solves failed or over step_budget (the previous '
+                 'plan went on for them, so the pose commands differ from offline)')
+    return line
 
 
 def write_tuned(folder: str, tuned: WashoutParams, report: dict, logs,
