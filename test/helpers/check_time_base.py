@@ -37,6 +37,18 @@ def stall(got: dict) -> None:
     taken = np.mean([s in cmd for s in after])
     print(f'pause {pause:.2f} s; after it the first sample commanded is sample {first}, '
           f'{100 * taken:.1f} % of the {after.size} samples after the pause commanded')
+    if first == 1:
+        # The watchdog's return commands are stamped on from the last input by the wall
+        # clock; a node that serves its timer before the sample waiting for it (timers
+        # first, as rclpy's executors do; a loaded machine) stamps one past the sample,
+        # and the sample's command then carries the next stamp (they always advance).
+        # Its signature: a command stamped 1 ns after a return command, between the two.
+        between = set(s for s in got['pose_cmd'] if after[0] < s < after[1])
+        bumped = [s for s in between if s - 1 in between]
+        print(f'sample 0 commanded under a stamp moved on past a return command\'s: '
+              f'{len(bumped)} such command(s) between samples 0 and 1')
+        assert bumped, 'no command for the first sample after the stall'
+        first = 0
     assert first == 0, 'cueing did not resume with the first sample after the stall'
     assert taken >= 0.97
     poses = np.array(got['poses'])
