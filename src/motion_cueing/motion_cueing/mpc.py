@@ -68,6 +68,7 @@ from motion_common.vestibular import PARAMETER_SETS
 from .heave_feedthrough import HeaveFeedthrough, actuator_lead
 from .mpc_params import MpcParams
 from .mpc_perception import HorizonPerception
+from .neutral_return import NeutralReturn
 from .washout import WashoutOutput, tanh_scale
 
 N_INPUTS = 6          # a_x, a_y, a_z, r_x (θ_x rate), r_y (φ rate), yaw acceleration
@@ -424,6 +425,7 @@ class MpcCueing:
         self._since_plan = np.inf
         self._started = False
         self._plan = None
+        self._missed = 0                  # solves failed or late in a row
         self._forecast: tuple[np.ndarray, np.ndarray] | None = None
         self._unlimited = False     # the forecast is the series' whole future (offline)
         self._recorded = False      # the forecast is a recorded series (never stale)
@@ -634,19 +636,40 @@ class MpcCueing:
         self.solve_seconds.append(took)
         if x is None or not np.all(np.isfinite(x)) or (self.budget and took > self.budget):
             self.fallbacks += 1
+            self._missed += 1
             x = self._shifted_plan()
+        else:
+            self._missed = 0
         self._plan = x
         n = prob.n
-        s.held = x[::n][:N_INPUTS].copy() if x is not None else np.zeros(6)
+        s.held = x[::n][:N_INPUTS].copy() if x is not None else self._return_input()
         self._since_plan = 0.0
 
     def _shifted_plan(self) -> np.ndarray | None:
-        """The previous plan one interval on (its next inputs), or None: hold zero input."""
-        if self._plan is None:
-            return None
+        """The previous plan one interval on (its next inputs) while it lasts; None once
+        its intervals are used up (or there was none): then the neutral return's input.
+        (Repeating its last interval's input instead ran away when the solver kept
+        failing: 209 m and 936° of yaw after 50 s, measured.)"""
         n = self._problem.n
+        if self._plan is None or self._missed >= n:
+            return None
         blocks = self._plan[:N_INPUTS * n].reshape(N_INPUTS, n)
         return np.concatenate([blocks[:, 1:], blocks[:, -1:]], axis=1).ravel()
+
+    def _return_input(self) -> np.ndarray:
+        """(6,) the input that takes the platform back to neutral below the perception
+        thresholds from where it is, as the supervisor's return does (neutral_return.py:
+        its acceleration for translation and yaw, its rate for the tilt), for one control
+        period: what a plan that cannot be made leaves."""
+        s = self.state
+        velocity = np.array([*s.v, s.held[RY], -s.held[RX], s.yaw_rate])
+        ret = NeutralReturn(self._pose(), velocity)
+        ret.step(self.params.control_period)
+        held = np.zeros(N_INPUTS)
+        held[[AX, AY, AZ]] = ret.accel[:3]
+        held[YAW] = ret.accel[5]
+        held[RX], held[RY] = -ret.velocity[4], ret.velocity[3]
+        return held
 
     def _pose(self) -> np.ndarray:
         s = self.state

@@ -115,6 +115,35 @@ def test_a_failed_solve_never_reaches_the_platform():
     assert mpc.fallbacks - before == 10                        # every 50 ms, counted
 
 
+def test_a_solver_that_keeps_failing_leaves_the_platform_at_neutral_within_its_limits():
+    """After the previous plan's intervals are used up, the neutral return's law takes the
+    platform home from a moving, tilted state: every pose inside the exact workspace, the
+    tilt rate within the 3 °/s threshold, at neutral (1 mm, 1 mrad) within 15 s.  (The
+    last interval's input repeated instead ran away: 209 m after 50 s.)  The pose as
+    planned (lag_compensation 0): led past the actuators' lag, a step of the tilt rate is
+    commanded as a one-step impulse on top, by design (_output)."""
+    t = np.arange(0, 1001) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 0] = -2.0 * np.sin(0.6 * t)
+    u[:, 1] = 1.5 * np.sin(1.1 * t)
+    mpc = MpcCueing(MpcParams.defaults().with_values({'actuator.lag_compensation': 0.0}),
+                    HX)
+    for k in range(501):                                       # 5 s of cueing
+        out = mpc.step(0.0 if k == 0 else 0.01, u[k])
+    assert np.abs(out.position).max() > 0.05 and np.abs(out.rpy).max() > 0.02
+    mpc._solver.solve = lambda *a: None                        # fails from now on
+    poses = []
+    for k in range(1500):
+        out = mpc.step(0.01, u[k % t.size])
+        poses.append(np.r_[out.position, out.rpy])
+    poses = np.array(poses)
+    assert np.all(np.isfinite(poses)) and np.all(HX.feasible(poses))
+    tilt_rate = np.abs(np.diff(poses[:, 3:5], axis=0)).max() / 0.01
+    assert tilt_rate <= math.radians(3.0) + 1e-9
+    np.testing.assert_allclose(poses[-1, :3], 0.0, atol=1e-3)
+    np.testing.assert_allclose(poses[-1, 3:], 0.0, atol=1e-3)
+
+
 def test_resume_goes_on_from_the_pose_given():
     mpc = MpcCueing(workspace=HX)
     pose = np.array([0.1, -0.05, 0.0, 0.05, -0.03, 0.02])
