@@ -141,8 +141,8 @@ class LiveGraph(Node):
                         and self.params.service_is_ready() and self.chain_ok
                         and (self.cueing != 'mpc_cueing' or self.fallbacks is not None),
                         timeout,
-                        'the washout, inverse_kinematics and platform nodes, connected '
-                        '(start them with ros2 run)')
+                        f'the {self.cueing}, inverse_kinematics and platform nodes, '
+                        'connected (start them with ros2 run)')
         end = time.monotonic() + 1.0      # matched is not yet connected
         while time.monotonic() < end:
             self.spin_once(timeout_sec=0.01)
