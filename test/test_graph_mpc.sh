@@ -65,6 +65,10 @@ plans = 1501 // 5                   # a plan every 50 ms of the 15 s bag
 print(f"{b['fallbacks']} fallbacks counted for the {plans} plans of lane_change")
 assert b['fallbacks'] is not None and b['fallbacks'] >= plans - 2
 PY
+grep -q "solves failed or over step_budget" "$WORK/mpc_slow.log" \
+  || fail "mpc_cueing did not warn about its fallbacks"
+grep -q "solves failed or over step_budget" "$WORK/mpc.log" \
+  && log "note: the first mpc_cueing fell back (a loaded machine): $(grep -c "step_budget" "$WORK/mpc.log") warnings" || true
 for pid in "${pids[@]}"; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
 pids=()
 

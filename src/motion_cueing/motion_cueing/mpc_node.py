@@ -51,6 +51,7 @@ class MpcNode(CueingNode):
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
                                               DIAGNOSTICS_DEPTH)
         self.forecasts = self.forecasts_refused = 0
+        self._fallbacks_said = 0          # fallbacks already warned about
         self.create_subscription(MultiDOFJointTrajectory,
                                  self.get_parameter('forecast_topic').value,
                                  self._on_forecast, CHAIN_QOS)
@@ -118,6 +119,12 @@ class MpcNode(CueingNode):
         if not self.context.ok():
             return
         m = self.sup.filter
+        if m.fallbacks > self._fallbacks_said:    # once a second at most, as the report
+            self.get_logger().warn(
+                f'{m.fallbacks - self._fallbacks_said} solves failed or over step_budget '
+                f'in the last second ({m.fallbacks} of {m.solves} so far): the previous '
+                'plan went on, then the return to neutral')
+            self._fallbacks_said = m.fallbacks
         took = np.array(m.solve_seconds[-1000:]) * 1e3
         del m.solve_seconds[:-1000]
         st = DiagnosticStatus(name='mpc_cueing: solver', hardware_id='cueing')
