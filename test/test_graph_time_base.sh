@@ -13,7 +13,8 @@ for n in washout ik platform monitor; do wait_log "$n" "ready"; done
 
 # played NAME WHAT: listen while the bag plays once, then check that the graph followed
 played() {
-  start "listen_$1" python3 "$HELPERS/time_base_probe.py" listen "$WORK/$1.json" --seconds 8
+  start "listen_$1" python3 "$HELPERS/time_base_probe.py" listen "$WORK/$1.json" \
+    --seconds 30 --until-quiet 1.5
   local l=$LAST_PID
   wait_log "listen_$1" listening
   sleep 0.5

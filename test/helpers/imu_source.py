@@ -31,9 +31,10 @@ def main() -> int:
                              lambda m: poses.__setitem__(stamp_ns(m), m.pose.position.x), QOS)
     spin_until(node, lambda: pub.get_subscription_count() > 0, 30.0, 'vehicle_input')
     spin_until(node, lambda: node.count_publishers('/platform/pose_cmd') > 0, 30.0, 'washout')
-    spin_for(node, 1.0)
-    t0, sent = time.time_ns(), []
-    for k in range(200):
+    t0, k = time.time_ns(), 0
+
+    def send() -> int:
+        nonlocal k
         m = Imu()
         ns = t0 + k * 10_000_000
         set_stamp(m.header, ns)
@@ -42,8 +43,19 @@ def main() -> int:
         m.linear_acceleration.x, m.linear_acceleration.z = 1.0, G
         m.angular_velocity.z = 0.2
         pub.publish(m)
-        sent.append(ns)
+        k += 1
         spin_for(node, 0.01)
+        return ns
+
+    # The same stream until a pose command comes back for it: discovered is not yet
+    # connected, all the way through vehicle_input and the washout (a loaded machine took
+    # over a second); then the 200 samples that are counted.
+    warm = [send()]
+    while not any(s in poses for s in warm):
+        if len(warm) > 3000:
+            raise TimeoutError('no pose command came back within 30 s of Imu samples')
+        warm.append(send())
+    sent = [send() for _ in range(200)]
     spin_for(node, 1.0)
     got = np.array([accel[s] for s in sent if s in accel])
     err = np.abs(got[1:] - [1.0, -0.02, 0.0, 0.0]).max() if len(got) > 1 else math.inf

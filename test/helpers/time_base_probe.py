@@ -1,7 +1,11 @@
 """Watch (and optionally drive) the graph's stamps, for the time-base integration test.
 
-  listen OUT --seconds S        record the stamps of /vehicle/accel, /platform/pose_cmd and
-                                /platform/head_accel (and the pose commands) for S seconds
+  listen OUT --seconds S [--until-quiet Q]
+                                record the stamps of /vehicle/accel, /platform/pose_cmd and
+                                /platform/head_accel (and the pose commands) for S seconds;
+                                with Q, stop once input has come and then none for Q s (a
+                                fixed window cut a slow play's last samples off, their
+                                commands not yet back, on a loaded machine)
   live OUT --seconds S          publish a live stream (wall-clock stamps) and record
   stall OUT --before B --pause P --after A
                                 publish a 2 m/s² sway at 100 Hz for B s, nothing for P s,
@@ -24,11 +28,26 @@ from motion_common.ros.messages import pose_of
 QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 
 
+def listen_until_quiet(node, got: dict, seconds: float, quiet: float) -> None:
+    """Spin until ``seconds`` have passed, or input has come and then none for ``quiet``
+    s (the graph's answers to the last samples come within milliseconds of them; the
+    nodes' own heartbeat commands go on, so only the input can fall quiet)."""
+    end = time.monotonic() + seconds
+    seen, last = 0, time.monotonic()
+    while time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.01)
+        if len(got['accel']) != seen:
+            seen, last = len(got['accel']), time.monotonic()
+        elif seen and time.monotonic() - last > quiet:
+            return
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument('mode', choices=('listen', 'live', 'stall'))
     ap.add_argument('out')
     ap.add_argument('--seconds', type=float, default=5.0)
+    ap.add_argument('--until-quiet', type=float, default=0.0)
     ap.add_argument('--before', type=float, default=5.0)
     ap.add_argument('--pause', type=float, default=0.4)
     ap.add_argument('--after', type=float, default=3.0)
@@ -57,7 +76,10 @@ def main() -> int:
                    'the pose-command subscription to match')
     if args.mode == 'listen':
         print('listening', flush=True)
-        spin_for(node, args.seconds)
+        if args.until_quiet > 0.0:
+            listen_until_quiet(node, got, args.seconds, args.until_quiet)
+        else:
+            spin_for(node, args.seconds)
     else:
         spin_until(node, lambda: pub.get_subscription_count() > 1, 30.0, 'the washout')
         spin_for(node, 1.0)
