@@ -478,11 +478,9 @@ class MpcCueing:
         if t.ndim != 1 or t.size < 2 or u.shape[0] != t.size or np.any(np.diff(t) <= 0) \
                 or not (np.all(np.isfinite(t)) and np.all(np.isfinite(u))):
             raise ValueError('a forecast needs ≥ 2 finite samples at increasing times')
-        if not recorded and self._forecast is not None and not self._recorded \
-                and t[0] > self._t:
-            t_old, u_old = self._forecast
-            if t_old[-1] < t[0]:         # no way joins them: the new one alone
-                t_old, u_old = t_old[:0], u_old[:0]
+        old = None if recorded or self._recorded else self._forecast
+        if old is not None and self._t < t[0] <= old[0][-1]:     # the last one joins it
+            t_old, u_old = old
             first = max(int(np.searchsorted(t_old, self._t, side='right')) - 1, 0)
             keep = slice(first, int(np.searchsorted(t_old, t[0], side='left')))
             t, u = np.concatenate([t_old[keep], t]), np.concatenate([u_old[keep], u])
@@ -677,11 +675,11 @@ class MpcCueing:
 
     def _output(self) -> WashoutOutput:
         """The plan's pose now, commanded ahead of the actuators' lag (a share k of it,
-        actuator.lag_compensation reached within LEAD_RAMP: h_cmd = q + k(2ζ/ω q̇ + q̈/ω²))
-        in translation and yaw, with the heave feedthrough added to z.  Not the tilt: its
-        input is its rate, so the inverse would need the rate's steps as impulses, and
-        the rate term alone made the platform overshoot the 3 °/s limit (3.46 °/s on the
-        step against 3.14 °/s commanded plainly, measured)."""
+        actuator.lag_compensation reached within LEAD_RAMP: h_cmd = q + k(2ζ/ω q̇ + q̈/ω²)),
+        with the heave feedthrough added to z.  The tilt's input is its rate, which steps
+        at every replan: its q̈ is that step as one step's impulse (the platform's tilt
+        rate then peaks at 3.37 °/s on the step against 3.14 °/s commanded plainly,
+        README)."""
         p, s, hv = self.params, self.state, self._heave
         a = s.held
         tilt = np.array([s.tilt[1], -s.tilt[0], 0.0])

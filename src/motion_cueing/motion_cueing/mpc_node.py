@@ -123,7 +123,7 @@ class MpcNode(CueingNode):
             self.get_logger().warn(
                 f'{m.fallbacks - self._fallbacks_said} solves failed or over step_budget '
                 f'in the last second ({m.fallbacks} of {m.solves} so far): the previous '
-                'plan\'s next inputs were used, once used up the return to neutral\'s')
+                'plan went on, and once it ran out the return to neutral')
             self._fallbacks_said = m.fallbacks
         took = np.array(m.solve_seconds[-1000:]) * 1e3
         del m.solve_seconds[:-1000]

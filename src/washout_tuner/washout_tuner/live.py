@@ -17,8 +17,9 @@ the user with ``ros2 run``).  For each candidate the evaluator
    ``step_budget`` from its next /diagnostics report (the previous plan went on for them,
    so the pose commands then differ from offline by design: a loaded machine).
 
-The live head sensor differentiates causally (backward differences), so its value at
-sample k describes sample k − 1; the series is shifted back by one sample before scoring.
+The live head sensor differentiates causally (the three-point stencil over the last three
+samples), so its value at sample k describes sample k − 1; the series is shifted back by
+one sample before scoring.
 J_ear is a property of the washout's output (tilt rate, return acceleration), which is
 checked to equal the offline washout's (the largest pose-command difference is reported);
 it is taken from one offline run of the same parameters, which also gives the workspace
@@ -39,7 +40,8 @@ from rclpy.node import Node
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.messages import pose_of, set_accel, set_stamp, stamp_ns, xyz
+from motion_common.ros.messages import (diagnostic_value, pose_of, set_accel, set_stamp,
+                                        stamp_ns, xyz)
 from motion_common.ros.qos import TOOL_QOS as QOS
 from motion_common.ros.runner import make_executor
 from motion_cueing.mpc_params import MpcParams
@@ -72,7 +74,7 @@ class LiveGraph(Node):
         self.create_subscription(AccelStamped, '/platform/head_accel', self._on_head, QOS)
         self.create_subscription(PoseStamped, '/platform/pose_cmd', self._on_cmd, QOS)
         self.create_subscription(PoseStamped, '/platform/pose', self._on_pose, QOS)
-        self.fallbacks: tuple[int, int] | None = None   # (report's stamp ns, count)
+        self.fallback_report: tuple[int, int] | None = None   # (report's stamp ns, count)
         self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 10)
         self.params = self.create_client(SetParameters, f'/{cueing}/set_parameters')
         # one executor for the node's life (rclpy.spin_once(node) adds and removes the node
@@ -105,11 +107,9 @@ class LiveGraph(Node):
         self.platform_pose = pose_of(m)
 
     def _on_diagnostics(self, m: DiagnosticArray) -> None:
-        for st in m.status:
-            if st.name == f'{self.cueing}: solver':
-                count = [int(kv.value) for kv in st.values if kv.key == 'fallbacks']
-                if count:
-                    self.fallbacks = (stamp_ns(m), count[0])
+        count = diagnostic_value(m, f'{self.cueing}: solver', 'fallbacks')
+        if count is not None:
+            self.fallback_report = (stamp_ns(m), int(count))
 
     def fallbacks_since(self, before: int | None, since_ns: int,
                         timeout: float = 3.0) -> int | None:
@@ -119,12 +119,12 @@ class LiveGraph(Node):
         if before is None:
             return None
         try:
-            self.spin_until(lambda: self.fallbacks is not None
-                            and self.fallbacks[0] >= since_ns, timeout,
+            self.spin_until(lambda: self.fallback_report is not None
+                            and self.fallback_report[0] >= since_ns, timeout,
                             f'/diagnostics from {self.cueing}')
         except LiveError:
             return None
-        after = self.fallbacks[1]
+        after = self.fallback_report[1]
         return after - before if after >= before else after     # the node restarted
 
     def spin_until(self, done, timeout: float, what: str) -> None:
@@ -139,7 +139,8 @@ class LiveGraph(Node):
                         and self.count_publishers('/platform/head_accel') > 0
                         and self.count_publishers('/platform/pose_cmd') > 0
                         and self.params.service_is_ready() and self.chain_ok
-                        and (self.cueing != 'mpc_cueing' or self.fallbacks is not None),
+                        and (self.cueing != 'mpc_cueing'
+                             or self.fallback_report is not None),
                         timeout,
                         f'the {self.cueing}, inverse_kinematics and platform nodes, '
                         'connected (start them with ros2 run)')
@@ -244,11 +245,12 @@ def evaluate_live(graph: LiveGraph, params: WashoutParams | MpcParams, t: np.nda
                   reference: WashoutParams | MpcParams | None = None,
                   count_fallbacks: bool = True) -> LiveRun:
     """One candidate through the graph, scored by the offline chain's own formula;
-    ``count_fallbacks`` (mpc_cueing): wait up to a second after the run for the node's
-    report of its fallbacks (``tune --live`` does not: a second per candidate)."""
+    ``count_fallbacks`` (mpc_cueing): wait for the node's next report of its fallbacks
+    after the run (it reports once a second; at most 3 s), which ``tune --live`` does not
+    (up to a second per candidate)."""
     graph.set_parameters(params)
     graph.wait_at_rest()
-    before = graph.fallbacks[1] if graph.fallbacks and count_fallbacks else None
+    before = graph.fallback_report[1] if graph.fallback_report and count_fallbacks else None
     t0 = time.monotonic()
     preview = params.preview if isinstance(params, MpcParams) else 0.0
     head, cmd = graph.replay(t, u, forecast=preview + FORECAST_MARGIN if preview > 0 else 0.0)
