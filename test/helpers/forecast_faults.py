@@ -16,6 +16,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from common import spin_for, spin_until
+from motion_common.ros.messages import diagnostic_value
 from washout_tuner.forecast import forecast_message
 
 
@@ -30,10 +31,9 @@ def main() -> int:
     refused = []
 
     def on_diagnostics(msg: DiagnosticArray) -> None:
-        for st in msg.status:
-            if st.name == 'mpc_cueing: solver':
-                refused.extend(int(kv.value) for kv in st.values
-                               if kv.key == 'forecasts_refused')
+        n = diagnostic_value(msg, 'mpc_cueing: solver', 'forecasts_refused')
+        if n is not None:
+            refused.append(int(n))
 
     node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
     spin_until(node, lambda: pub.get_subscription_count() > 0, 30.0, 'mpc_cueing')

@@ -2,10 +2,11 @@
 from types import SimpleNamespace as NS
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from motion_common.refusal import Refusal, RefusalKind
 from motion_common.ros.cli import fail, own_args, split_ros_args
-from motion_common.ros.messages import pose_of, set_pose, set_stamp, stamp_ns
+from motion_common.ros.messages import diagnostic_value, pose_of, set_pose, set_stamp, stamp_ns
 
 
 def test_ros_arguments_are_split_off():
@@ -32,3 +33,14 @@ def test_pose_round_trip():
     msg = NS(pose=NS(position=NS(x=0, y=0, z=0), orientation=NS(x=0, y=0, z=0, w=1)))
     set_pose(msg, [0.1, -0.2, 0.05], [0.1, -0.05, 0.3])
     np.testing.assert_allclose(pose_of(msg), [0.1, -0.2, 0.05, 0.1, -0.05, 0.3], atol=1e-14)
+
+
+def test_diagnostic_value_finds_the_named_status_and_key_only():
+    arr = DiagnosticArray(status=[
+        DiagnosticStatus(name='other: solver', values=[KeyValue(key='fallbacks', value='9')]),
+        DiagnosticStatus(name='mpc_cueing: solver',
+                         values=[KeyValue(key='solves', value='7'),
+                                 KeyValue(key='fallbacks', value='2')])])
+    assert diagnostic_value(arr, 'mpc_cueing: solver', 'fallbacks') == '2'
+    assert diagnostic_value(arr, 'mpc_cueing: solver', 'forecasts') is None
+    assert diagnostic_value(arr, 'washout: solver', 'fallbacks') is None

@@ -93,3 +93,14 @@ def forecast_of(msg) -> tuple[int, np.ndarray, np.ndarray]:
         times.append(d.sec + d.nanosec * 1e-9)
         accel.append((a.x, a.y, a.z, w.x, w.y, w.z))
     return stamp_ns(msg), np.array(times, float), np.array(accel, float).reshape(-1, 6)
+
+
+def diagnostic_value(msg, status: str, key: str) -> str | None:
+    """The value under ``key`` of the status named ``status`` in a
+    diagnostic_msgs/DiagnosticArray, or None where it has none."""
+    for st in msg.status:
+        if st.name == status:
+            for kv in st.values:
+                if kv.key == key:
+                    return kv.value
+    return None
