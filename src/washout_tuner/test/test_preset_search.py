@@ -1,0 +1,63 @@
+"""preset_search: its margins against hand-worked numbers, and a whole small search whose
+best.yaml loads into mpc_cueing."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from motion_cueing.mpc_params import load_mpc_params_file
+from washout_tuner.bags import write_accel_bag
+from washout_tuner.preset_search import RANGES, draw, margins, score
+from washout_tuner.scenarios import unit_step
+
+
+def _axis(corr: float, delay: float, false: float, rms: float, peak: float = 1.0) -> dict:
+    return {'vehicle_correlation': corr, 'vehicle_delay': delay, 'false_cues': false,
+            'vehicle_rms_error': rms, 'vehicle_peak': peak}
+
+
+def test_each_margin_is_in_units_of_its_tolerance():
+    # corr 0.9: (0.9 − 0.8)/0.2; delay −0.05 s: (0.15 − 0.05)/0.15; 1 %: (2 − 1)/2;
+    # RMS 0.9 against 1.0: 10 × 0.1/1.0
+    assert margins(_axis(0.9, -0.05, 0.01, 0.9), 1.0) == pytest.approx(
+        [0.5, 2.0 / 3.0, 0.5, 1.0])
+    assert margins(_axis(0.9, math.nan, 0.0, 0.5), 1.0)[1] == -1.0    # no clear delay
+
+
+def test_the_score_counts_axes_meeting_all_four_and_caps_what_is_far_inside():
+    classical = {'a': {'axes': {'x': _axis(0, 0, 0, 1.0), 'y': _axis(0, 0, 0, 1.0),
+                                'z': _axis(0, 0, 0, 1.0)}}}
+    reports = {'a': {'axes': {'x': _axis(0.99, 0.0, 0.0, 0.1),      # far inside: 0.5
+                              'y': _axis(0.9, 0.0, 0.0, 1.05),       # RMS above: −0.5
+                              'z': _axis(0.1, 9.0, 1.0, 9.0, peak=0.4)}}}   # not counted
+    met, soft = score(reports, classical)
+    assert met == 1 and soft == pytest.approx(0.5 - 0.5)
+
+
+def test_draws_lie_in_their_ranges_and_some_have_persistence_off():
+    rng = np.random.default_rng(3)
+    draws = [draw(rng) for _ in range(200)]
+    for k, (lo, hi) in RANGES.items():
+        assert all(lo <= d[k] <= hi for d in draws if not (k == 'prediction_persistence'
+                                                              and d[k] == 0.0))
+    off = sum(d['prediction_persistence'] == 0.0 for d in draws)
+    assert 20 <= off <= 60          # a fifth of 200, give or take
+
+
+def test_a_small_search_writes_every_candidate_and_a_loadable_best(tmp_path, capsys):
+    from washout_tuner.preset_search import main
+    from motion_cueing.params import WashoutParams, write_params_file
+    t, u = unit_step()
+    write_accel_bag(tmp_path / 'step', t[:600], u[:600])
+    write_params_file(str(tmp_path / 'classical.yaml'), WashoutParams())
+    out = tmp_path / 'out'
+    assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'step'),
+                 '--samples', '2', '--jobs', '1', '--output', str(out)]) == 0
+    rows = [json.loads(line) for line in (out / 'candidates.jsonl').read_text().splitlines()]
+    assert len(rows) == 2 and all('step x' in r['axes'] for r in rows)
+    best = max(rows, key=lambda r: (r['met'], r['soft']))
+    p = load_mpc_params_file(str(out / 'best.yaml'))
+    assert p.persistence == pytest.approx(best['values']['prediction_persistence'])
+    assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'nope')]) == 2
+    assert capsys.readouterr().err.strip().splitlines()[-1].startswith('preset_search: error:')

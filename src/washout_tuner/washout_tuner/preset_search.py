@@ -1,0 +1,176 @@
+"""``ros2 run washout_tuner preset_search CLASSICAL.yaml [--bag DIR ...]``: a random search
+of the MPC's prediction and limits on the driver's criteria, for a preset.
+
+Why not the GA (``tune --algorithm mpc --fitness driver``): a preset is judged by how many
+axes meet the project's criteria (correlation ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %,
+an RMS error against the vehicle below the tuned classical filter's: driver.meets), a
+count, and its levers are ones the GA does not tune (how long a held level is expected to
+last, the tilt limit, the false-cue weight).  Each candidate is drawn uniformly from
+RANGES (persistence off for a fifth of them), run on every bag (linear platform tier, as
+the demo's tables), and scored by the number of axes that meet all four, ties broken by
+the sum of each axis's smallest margin (each criterion's margin in units of its own
+tolerance, capped at 0.5 so that one axis far inside cannot buy another outside).  The
+bags are where it chooses; ``variants`` afterwards says how it does where it did not.
+
+Writes ``candidates.jsonl`` (every candidate, its score and per-axis figures) and
+``best.yaml`` (a parameter file for mpc_cueing, the best candidate on top of the
+defaults) into ``--output``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from hexapod_kinematics.geometry import truck_cab_hexapod
+from hexapod_kinematics.kinematics import Hexapod
+from motion_common.ros.cli import fail
+from motion_cueing.mpc_params import MpcParams
+from motion_cueing.params import WashoutParams, load_params_file, write_params_file
+
+from .bags import read_scenario, uniform
+from .chain import Weights
+from .driver import PEAK
+from .errors import ToolError
+from .problem import Scenario
+from .reporting import scenario_report
+
+TIER = 'linear'
+# the bags a preset for sustained accelerations is chosen on: the shipped ones but
+# road_bumps (its heave goes through the feedthrough, which these parameters do not touch)
+BAGS = ('random_linear', 'braking', 'lane_change', 'slalom', 'step', 'double_lane_change',
+        'accelerate_and_corner')
+RANGES = {'prediction_persistence': (0.0, 2.0), 'prediction_hold_after': (0.2, 1.5),
+          'tilt.max_angle': (0.09, 0.13), 'prediction_decay': (0.6, 1.0),
+          'prediction_lead': (0.08, 0.2), 'prediction_trend': (0.3, 0.8),
+          'weight.specific_force.x': (0.7, 1.5), 'weight.specific_force.y': (0.5, 1.1),
+          'weight.false_cue': (1.0, 6.0)}
+PERSISTENCE_OFF = 0.2      # share of the candidates drawn with persistence off
+MARGIN_CAP = 0.5
+
+
+def margins(axis: dict, classical_rms: float) -> list[float]:
+    """Each criterion's margin in units of its tolerance (> 0: met): correlation, delay,
+    false cues, and the RMS error below the classical filter's (in tenths of it)."""
+    d = axis['vehicle_delay']
+    return [(axis['vehicle_correlation'] - 0.8) / 0.2
+            if math.isfinite(axis['vehicle_correlation']) else -1.0,
+            (0.15 - abs(d)) / 0.15 if math.isfinite(d) else -1.0,
+            (0.02 - axis['false_cues']) / 0.02,
+            10.0 * (classical_rms - axis['vehicle_rms_error']) / classical_rms]
+
+
+def score(reports: dict[str, dict], classical: dict[str, dict]) -> tuple[int, float]:
+    """(axes meeting every criterion, the sum of their smallest margins, capped)."""
+    met, soft = 0, 0.0
+    for bag, report in reports.items():
+        for ax, axis in report['axes'].items():
+            if axis['vehicle_peak'] <= PEAK:
+                continue
+            worst = min(margins(axis, classical[bag]['axes'][ax]['vehicle_rms_error']))
+            met += worst > 0.0
+            soft += min(worst, MARGIN_CAP)
+    return met, soft
+
+
+def draw(rng: np.random.Generator) -> dict[str, float]:
+    values = {k: float(rng.uniform(lo, hi)) for k, (lo, hi) in RANGES.items()}
+    if rng.random() < PERSISTENCE_OFF:
+        values['prediction_persistence'] = 0.0
+    return values
+
+
+class _Bags:
+    """The scenarios and the classical filter's reports on them (per worker process)."""
+
+    def __init__(self, paths: list[str], classical: WashoutParams) -> None:
+        self.hexapod = Hexapod(truck_cab_hexapod())
+        self.scenarios = {}
+        for path in paths:
+            t, u, _ = read_scenario(path)
+            t, u = uniform(t, u)
+            self.scenarios[Path(path).name] = Scenario(Path(path).name, t, u)
+        self.classical = self.reports(classical)
+
+    def reports(self, params: WashoutParams | MpcParams) -> dict[str, dict]:
+        return {name: scenario_report(params, sc, self.hexapod, TIER, Weights(),
+                                      reference=WashoutParams())[0]
+                for name, sc in self.scenarios.items()}
+
+
+_WORKER: _Bags | None = None
+
+
+def _start(paths: list[str], classical: WashoutParams) -> None:
+    global _WORKER
+    _WORKER = _Bags(paths, classical)
+
+
+def _evaluate(values: dict[str, float]) -> dict:
+    assert _WORKER is not None
+    reports = _WORKER.reports(MpcParams.defaults().with_values(values))
+    met, soft = score(reports, _WORKER.classical)
+    axes = {f'{bag} {ax}': {**{k: round(float(a[k]), 4) for k in
+                               ('vehicle_correlation', 'vehicle_delay', 'false_cues',
+                                'vehicle_rms_error')},
+                            'classical_rms': round(float(
+                                _WORKER.classical[bag]['axes'][ax]['vehicle_rms_error']), 4)}
+            for bag, r in reports.items() for ax, a in r['axes'].items()
+            if a['vehicle_peak'] > PEAK}
+    return {'met': met, 'soft': round(soft, 4), 'values': values, 'axes': axes}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog='preset_search', description=__doc__.split('\n\n')[0])
+    ap.add_argument('classical', help='the tuned classical washout (tuned.yaml of tune)')
+    ap.add_argument('--bag', action='append', help='a bag directory (repeatable; default '
+                    'bags/ of the shipped ones but road_bumps)')
+    ap.add_argument('--samples', type=int, default=300, help='candidates to draw')
+    ap.add_argument('--seed', type=int, default=1)
+    ap.add_argument('--jobs', type=int, default=2, help='worker processes')
+    ap.add_argument('--output', default='preset_search', help='directory for the results')
+    args = ap.parse_args(argv)
+    if args.samples < 1 or args.jobs < 1:
+        return fail('preset_search', ValueError('--samples and --jobs must be at least 1'))
+    paths = args.bag or [f'bags/{b}' for b in BAGS]
+    try:
+        classical = load_params_file(args.classical)
+        for p in paths:                               # a bad bag says so here, once
+            read_scenario(p)
+        out = Path(args.output)
+        out.mkdir(parents=True, exist_ok=True)
+    except (OSError, ValueError, KeyError, ToolError) as exc:
+        return fail('preset_search', exc)
+    rng = np.random.default_rng(args.seed)
+    candidates = [draw(rng) for _ in range(args.samples)]
+    best: dict | None = None
+    with ProcessPoolExecutor(args.jobs, initializer=_start, initargs=(paths, classical)) \
+            as pool, open(out / 'candidates.jsonl', 'w', encoding='utf-8') as log:
+        for i, result in enumerate(pool.map(_evaluate, candidates), 1):
+            log.write(json.dumps(result) + '\n')
+            if best is None or (result['met'], result['soft']) > (best['met'], best['soft']):
+                best = result
+                print(f'{i}/{args.samples}: {best["met"]} axes meet every criterion '
+                      f'(margins {best["soft"]:.2f})', flush=True)
+    assert best is not None
+    n_axes = len(best['axes'])
+    write_params_file(str(out / 'best.yaml'), MpcParams.defaults().with_values(best['values']),
+                      node_name='mpc_cueing',
+                      header=f'preset_search on {", ".join(Path(p).name for p in paths)}: '
+                             f'{best["met"]} of {n_axes} axes meet every criterion '
+                             f'(seed {args.seed}, {args.samples} candidates)')
+    print(f'best: {best["met"]} of {n_axes} axes, {json.dumps(best["values"])}')
+    for name, a in best['axes'].items():
+        print(f'  {name}: corr {a["vehicle_correlation"]:.2f}, delay '
+              f'{a["vehicle_delay"]:+.2f} s, false cues {100 * a["false_cues"]:.1f} %, '
+              f'RMS {a["vehicle_rms_error"]:.3f} (classical {a["classical_rms"]:.3f})')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
