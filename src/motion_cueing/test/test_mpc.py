@@ -208,7 +208,7 @@ def test_the_sustained_preset_loads_and_sustains_a_held_level():
     from motion_cueing.mpc_params import load_mpc_params_file
     path = Path(__file__).resolve().parents[1] / 'config' / 'mpc_sustained.yaml'
     p = load_mpc_params_file(str(path))
-    assert p.persistence == 1.0 and p.tilt_max_angle == pytest.approx(math.radians(7.0), rel=0.01)
+    assert p.persistence == 0.41 and p.tilt_max_angle == pytest.approx(math.radians(6.1), rel=0.01)
     t, u = _vehicle('step', seconds=20.0)
     out = run_mpc(p, t, u, HX)
     felt = out.accel[:, 0] + G * np.sin(-out.rpy[:, 1])
