@@ -59,5 +59,11 @@ def test_a_small_search_writes_every_candidate_and_a_loadable_best(tmp_path, cap
     best = max(rows, key=lambda r: (r['met'], r['soft']))
     p = load_mpc_params_file(str(out / 'best.yaml'))
     assert p.persistence == pytest.approx(best['values']['prediction_persistence'])
+    (tmp_path / 'base.yaml').write_text('mpc_cueing:\n  ros__parameters:\n'
+                                        '    prediction_preview: 0.2\n')
+    assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'step'),
+                 '--samples', '1', '--jobs', '1', '--output', str(out),
+                 '--base', str(tmp_path / 'base.yaml')]) == 0
+    assert load_mpc_params_file(str(out / 'best.yaml')).preview == 0.2   # kept from --base
     assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'nope')]) == 2
     assert capsys.readouterr().err.strip().splitlines()[-1].startswith('preset_search: error:')

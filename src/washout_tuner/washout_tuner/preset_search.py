@@ -14,7 +14,7 @@ bags are where it chooses; ``variants`` afterwards says how it does where it did
 
 Writes ``candidates.jsonl`` (every candidate, its score and per-axis figures) and
 ``best.yaml`` (a parameter file for mpc_cueing, the best candidate on top of the
-defaults) into ``--output``.
+defaults, or of ``--base``) into ``--output``.
 """
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ import numpy as np
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_common.ros.cli import fail
-from motion_cueing.mpc_params import MpcParams
+from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file, write_params_file
 
 from .bags import read_scenario, uniform
@@ -104,16 +104,17 @@ class _Bags:
 
 
 _WORKER: _Bags | None = None
+_BASE: MpcParams | None = None
 
 
-def _start(paths: list[str], classical: WashoutParams) -> None:
-    global _WORKER
-    _WORKER = _Bags(paths, classical)
+def _start(paths: list[str], classical: WashoutParams, base: MpcParams) -> None:
+    global _WORKER, _BASE
+    _WORKER, _BASE = _Bags(paths, classical), base
 
 
 def _evaluate(values: dict[str, float]) -> dict:
-    assert _WORKER is not None
-    reports = _WORKER.reports(MpcParams.defaults().with_values(values))
+    assert _WORKER is not None and _BASE is not None
+    reports = _WORKER.reports(_BASE.with_values(values))
     met, soft = score(reports, _WORKER.classical)
     axes = {f'{bag} {ax}': {**{k: round(float(a[k]), 4) for k in
                                ('vehicle_correlation', 'vehicle_delay', 'false_cues',
@@ -130,6 +131,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('classical', help='the tuned classical washout (tuned.yaml of tune)')
     ap.add_argument('--bag', action='append', help='a bag directory (repeatable; default '
                     'bags/ of the shipped ones but road_bumps)')
+    ap.add_argument('--base', help='an mpc_cueing parameter file the candidates are drawn '
+                    'on top of (default: the defaults), e.g. config/mpc_preview.yaml')
     ap.add_argument('--samples', type=int, default=300, help='candidates to draw')
     ap.add_argument('--seed', type=int, default=1)
     ap.add_argument('--jobs', type=int, default=2, help='worker processes')
@@ -140,6 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     paths = args.bag or [f'bags/{b}' for b in BAGS]
     try:
         classical = load_params_file(args.classical)
+        base = load_mpc_params_file(args.base) if args.base else MpcParams.defaults()
         for p in paths:                               # a bad bag says so here, once
             read_scenario(p)
         out = Path(args.output)
@@ -149,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
     rng = np.random.default_rng(args.seed)
     candidates = [draw(rng) for _ in range(args.samples)]
     best: dict | None = None
-    with ProcessPoolExecutor(args.jobs, initializer=_start, initargs=(paths, classical)) \
+    with ProcessPoolExecutor(args.jobs, initializer=_start, initargs=(paths, classical, base)) \
             as pool, open(out / 'candidates.jsonl', 'w', encoding='utf-8') as log:
         for i, result in enumerate(pool.map(_evaluate, candidates), 1):
             log.write(json.dumps(result) + '\n')
@@ -159,9 +163,10 @@ def main(argv: list[str] | None = None) -> int:
                       f'(margins {best["soft"]:.2f})', flush=True)
     assert best is not None
     n_axes = len(best['axes'])
-    write_params_file(str(out / 'best.yaml'), MpcParams.defaults().with_values(best['values']),
+    write_params_file(str(out / 'best.yaml'), base.with_values(best['values']),
                       node_name='mpc_cueing',
-                      header=f'preset_search on {", ".join(Path(p).name for p in paths)}: '
+                      header=f'preset_search on {", ".join(Path(p).name for p in paths)}'
+                             f'{" from " + args.base if args.base else ""}: '
                              f'{best["met"]} of {n_axes} axes meet every criterion '
                              f'(seed {args.seed}, {args.samples} candidates)')
     print(f'best: {best["met"]} of {n_axes} axes, {json.dumps(best["values"])}')
