@@ -2,15 +2,22 @@
 # own acceleration 0.4 s ahead (a truck's air brakes take about that from the pedal to
 # the brake force: FMVSS 121 allows 0.45 s of actuation time, README) sends it on
 # /vehicle/accel_forecast (trajectory_msgs/MultiDOFJointTrajectory, mpc_node.py); offline
-# (evaluate, tune) the bag's own next 0.4 s stands for it.  A cue felt opposite to the
-# predicted vehicle's, or with none predicted, costs more than its error (weight.false_cue,
-# as the defaults: soft rows in the QP), and the tilt is kept within 6.3 deg so that a held
-# level can be given back in about 2.1 s at the 3 deg/s threshold.  Measured on the shipped
-# bags (README, "A forecast of what comes"): every axis meets correlation >= 0.8,
-# |delay| <= 0.15 s, false cues <= 2 % with a lower RMS error than the tuned classical
-# (road_bumps' heave through the defaults' feedthrough: the forecast is not used for it).
-# Without a forecast on forecast_topic the node plans as with the defaults' prediction
-# and counts it on /diagnostics (forecast_misses).
+# (evaluate, tune) the bag's own next 0.4 s stands for it.  Beyond the forecast a level
+# held for more than 0.836 s is expected to last the longer the longer it has been held
+# (prediction_persistence); a cue felt opposite to the predicted vehicle's, or with none
+# predicted, costs more than its error (weight.false_cue: soft rows in the QP); the tilt
+# is kept within 6.0 deg so that a held level can be given back in about 2 s at the
+# 3 deg/s threshold.  The numbers after prediction_preview and lag_compensation were
+# chosen by `ros2 run washout_tuner preset_search results/demo-.../tune/tuned.yaml
+# --base` (this file as it was: the defaults with the preview, the false-cue weight 3.0
+# and the tilt within 0.11 rad; seed 1, 300 candidates on the shipped bags but
+# road_bumps; the best, rounded to 3 digits).  Measured (README, "A forecast of what
+# comes"): every shipped axis meets correlation >= 0.8, |delay| <= 0.15 s, false cues
+# <= 2 % with a lower RMS error than the tuned classical filter (road_bumps' heave
+# through the defaults' feedthrough: the forecast is not used for it); on the variants,
+# where nothing was chosen, 14 of 15 (the 2 m/s² step has no clear delay).
+# Without a forecast on forecast_topic the node plans as with the live prediction and
+# counts it on /diagnostics (forecast_misses).
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
 # The pose is commanded as planned (actuator.lag_compensation 0): with the forecast the
 # cue is already in time, and commanded ahead of the actuators' lag as well it came
@@ -19,5 +26,12 @@ mpc_cueing:
   ros__parameters:
     actuator.lag_compensation: 0.0
     prediction_preview: 0.4
-    weight.false_cue: 3.0
-    tilt.max_angle: 0.11
+    prediction_persistence: 0.355
+    prediction_hold_after: 0.836
+    prediction_decay: 0.71
+    prediction_lead: 0.109
+    prediction_trend: 0.783
+    weight.specific_force.x: 1.24
+    weight.specific_force.y: 0.779
+    weight.false_cue: 3.86
+    tilt.max_angle: 0.105
