@@ -2,14 +2,15 @@
 of the MPC's prediction and limits on the driver's criteria, for a preset.
 
 Why not the GA (``tune --algorithm mpc --fitness driver``): a preset is judged by how many
-axes meet the project's criteria (correlation ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %,
-an RMS error against the vehicle below the tuned classical filter's: driver.meets), a
-count, and its levers are ones the GA does not tune (how long a held level is expected to
+axes meet the project's criteria (correlation ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %:
+driver.meets; and an RMS error against the vehicle below the tuned classical filter's),
+a count, and its levers are ones the GA does not tune (how long a held level is expected to
 last, the tilt limit, the false-cue weight).  Each candidate is drawn uniformly from
 RANGES (persistence off for a fifth of them), run on every bag (linear platform tier, as
 the demo's tables), and scored by the number of axes that meet all four, ties broken by
-the sum of each axis's smallest margin (each criterion's margin in units of its own
-tolerance, capped at 0.5 so that one axis far inside cannot buy another outside).  The
+the sum of each axis's smallest margin (each criterion's distance from its bound as a
+share of the room there is, capped at 0.5 so that one axis far inside cannot buy
+another outside).  The
 bags are where it chooses; ``variants`` afterwards says how it does where it did not.
 
 Writes ``candidates.jsonl`` (every candidate, its score and per-axis figures) and
@@ -35,14 +36,14 @@ from motion_cueing.params import WashoutParams, load_params_file, write_params_f
 
 from .bags import read_scenario, uniform
 from .chain import Weights
-from .driver import PEAK
+from .driver import GOOD, PEAK
 from .errors import ToolError
 from .problem import Scenario
 from .reporting import scenario_report
 
 TIER = 'linear'
-# the bags a preset for sustained accelerations is chosen on: the shipped ones but
-# road_bumps (its heave goes through the feedthrough, which these parameters do not touch)
+# the bags the presets are chosen on: the shipped ones but road_bumps (its heave goes
+# through the feedthrough, which these parameters do not touch)
 BAGS = ('random_linear', 'braking', 'lane_change', 'slalom', 'step', 'double_lane_change',
         'accelerate_and_corner')
 RANGES = {'prediction_persistence': (0.0, 2.0), 'prediction_hold_after': (0.2, 1.5),
@@ -55,13 +56,15 @@ MARGIN_CAP = 0.5
 
 
 def margins(axis: dict, classical_rms: float) -> list[float]:
-    """Each criterion's margin in units of its tolerance (> 0: met): correlation, delay,
-    false cues, and the RMS error below the classical filter's (in tenths of it)."""
-    d = axis['vehicle_delay']
-    return [(axis['vehicle_correlation'] - 0.8) / 0.2
-            if math.isfinite(axis['vehicle_correlation']) else -1.0,
-            (0.15 - abs(d)) / 0.15 if math.isfinite(d) else -1.0,
-            (0.02 - axis['false_cues']) / 0.02,
+    """Each criterion's margin (> 0: met): correlation as a share of the way from its
+    bound to 1, delay and false cues as a share of their bound, the RMS error below the
+    classical filter's in tenths of it; a nan (no clear delay, a constant signal) is −1."""
+    c, d = axis['vehicle_correlation'], axis['vehicle_delay']
+    good_c, good_d, good_f = (GOOD[k] for k in ('vehicle_correlation', 'vehicle_delay',
+                                                  'false_cues'))
+    return [(c - good_c) / (1.0 - good_c) if math.isfinite(c) else -1.0,
+            (good_d - abs(d)) / good_d if math.isfinite(d) else -1.0,
+            (good_f - axis['false_cues']) / good_f,
             10.0 * (classical_rms - axis['vehicle_rms_error']) / classical_rms]
 
 
@@ -79,6 +82,8 @@ def score(reports: dict[str, dict], classical: dict[str, dict]) -> tuple[int, fl
 
 
 def draw(rng: np.random.Generator) -> dict[str, float]:
+    """One candidate: every parameter uniform within its range, persistence off for a
+    share PERSISTENCE_OFF (the defaults' live prediction is one of the choices)."""
     values = {k: float(rng.uniform(lo, hi)) for k, (lo, hi) in RANGES.items()}
     if rng.random() < PERSISTENCE_OFF:
         values['prediction_persistence'] = 0.0
@@ -94,7 +99,8 @@ class _Bags:
         for path in paths:
             t, u, _ = read_scenario(path)
             t, u = uniform(t, u)
-            self.scenarios[Path(path).name] = Scenario(Path(path).name, t, u)
+            name = Path(path).name if Path(path).name not in self.scenarios else str(path)
+            self.scenarios[name] = Scenario(name, t, u)
         self.classical = self.reports(classical)
 
     def reports(self, params: WashoutParams | MpcParams) -> dict[str, dict]:
