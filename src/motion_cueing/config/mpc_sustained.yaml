@@ -9,7 +9,7 @@
 # <= 2 %, 9 of 10 with a lower RMS error than the tuned classical filter (defaults: 7;
 # braking 1.256 against 1.240 is not); on the variants, where nothing was chosen, 13 of
 # 15 meet them, 12 with the lower RMS error (defaults 15 and 11).  The margins are thin:
-# random_linear y false cues 1.9 %, braking's delay +0.14 s.
+# random_linear y false cues 1.8 %, braking's delay +0.14 s.
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
 mpc_cueing:
   ros__parameters:
