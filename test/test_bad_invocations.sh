@@ -29,7 +29,8 @@ helps=(
   "hexapod_kinematics fk" "hexapod_kinematics workspace" "platform_sim platform"
   "platform_sim identify" "vestibular_monitor monitor" "washout_tuner make_bags"
   "washout_tuner evaluate" "washout_tuner tune" "washout_tuner play" "washout_tuner record"
-  "washout_tuner latency" "washout_tuner latency_relay" "washout_tuner variants")
+  "washout_tuner latency" "washout_tuner latency_relay" "washout_tuner variants"
+  "washout_tuner preset_search")
 for h in "${helps[@]}"; do
   rc=0; timeout 120 ros2 run $h --help > help.out 2>&1 || rc=$?
   { [ "$rc" = 0 ] && ! grep -q Traceback help.out && grep -qi "usage\|parameters of" help.out; } \
@@ -86,6 +87,10 @@ bad=(
   "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
   "variants|washout_tuner variants missing.yaml"
   "variants|washout_tuner variants typo.yaml"
+  "preset_search|washout_tuner preset_search typo.yaml --output ps"
+  "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --bag nope --output ps"
+  "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --base typo.yaml --output ps"
+  "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --samples 0 --output ps"
   "play|washout_tuner play $bag --forecast -1"
 )
 printf '%-18s %-4s %s\n' "executable" "exit" "what it said" > table.txt
@@ -100,4 +105,5 @@ for row in "${bad[@]}"; do
 done
 cat table.txt
 [ ! -e ev ] || [ -z "$(ls -A ev | grep -v '^\.partial' || true)" ] || fail "a failed evaluate left output"
+[ ! -e ps ] || fail "a failed preset_search left an output folder"
 log "PASS (${#bad[@]} bad invocations, each one error line and exit 2)"
