@@ -36,7 +36,7 @@ from motion_cueing.params import WashoutParams, load_params_file, write_params_f
 
 from .bags import read_scenario, uniform
 from .chain import Weights
-from .driver import GOOD, PEAK
+from .driver import GOOD, PEAK, meets
 from .errors import ToolError
 from .problem import Scenario
 from .reporting import scenario_report
@@ -69,15 +69,16 @@ def margins(axis: dict, classical_rms: float) -> list[float]:
 
 
 def score(reports: dict[str, dict], classical: dict[str, dict]) -> tuple[int, float]:
-    """(axes meeting every criterion, the sum of their smallest margins, capped)."""
+    """(axes meeting every criterion: driver.meets and the lower RMS error, as the demo's
+    and variants' tallies count them; the sum of each axis's smallest margin, capped)."""
     met, soft = 0, 0.0
     for bag, report in reports.items():
         for ax, axis in report['axes'].items():
             if axis['vehicle_peak'] <= PEAK:
                 continue
-            worst = min(margins(axis, classical[bag]['axes'][ax]['vehicle_rms_error']))
-            met += worst > 0.0
-            soft += min(worst, MARGIN_CAP)
+            rms = classical[bag]['axes'][ax]['vehicle_rms_error']
+            met += meets(axis) and axis['vehicle_rms_error'] < rms
+            soft += min(min(margins(axis, rms)), MARGIN_CAP)
     return met, soft
 
 
