@@ -92,7 +92,8 @@ def draw(rng: np.random.Generator) -> dict[str, float]:
 
 
 class _Bags:
-    """The scenarios and the classical filter's reports on them (per worker process)."""
+    """The scenarios and the classical filter's reports on them: made once, in the
+    parent, and handed to each worker."""
 
     def __init__(self, paths: list[str], classical: WashoutParams) -> None:
         self.hexapod = Hexapod(truck_cab_hexapod())
@@ -114,9 +115,9 @@ _WORKER: _Bags | None = None
 _BASE: MpcParams | None = None
 
 
-def _start(paths: list[str], classical: WashoutParams, base: MpcParams) -> None:
+def _start(bags: _Bags, base: MpcParams) -> None:
     global _WORKER, _BASE
-    _WORKER, _BASE = _Bags(paths, classical), base
+    _WORKER, _BASE = bags, base
 
 
 def _evaluate(values: dict[str, float]) -> dict:
@@ -151,8 +152,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         classical = load_params_file(args.classical)
         base = load_mpc_params_file(args.base) if args.base else MpcParams.defaults()
-        for p in paths:                               # a bad bag says so here, once
-            read_scenario(p)
+        bags = _Bags(paths, classical)               # a bad bag says so here, once
         out = Path(args.output)
         out.mkdir(parents=True, exist_ok=True)
     except (OSError, ValueError, KeyError, ToolError) as exc:
@@ -160,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
     rng = np.random.default_rng(args.seed)
     candidates = [draw(rng) for _ in range(args.samples)]
     best: dict | None = None
-    with ProcessPoolExecutor(args.jobs, initializer=_start, initargs=(paths, classical, base)) \
+    with ProcessPoolExecutor(args.jobs, initializer=_start, initargs=(bags, base)) \
             as pool, open(out / 'candidates.jsonl', 'w', encoding='utf-8') as log:
         for i, result in enumerate(pool.map(_evaluate, candidates), 1):
             log.write(json.dumps(result) + '\n')
