@@ -83,6 +83,8 @@ bad=(
   "vehicle_input|motion_cueing vehicle_input --ros-args -p source:=gps"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p solver:=cplex"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p horizon:=0.05"
+  "mpc_cueing|motion_cueing mpc_cueing --ros-args -p prediction_lead:=0.9"
+  "mpc_cueing|motion_cueing mpc_cueing --ros-args -p tilt.max_angle:=level"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --params-file typo.yaml"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
   "variants|washout_tuner variants missing.yaml"

@@ -29,9 +29,12 @@ mpc_cueing:
     prediction_persistence: 0.355
     prediction_hold_after: 0.836
     prediction_decay: 0.71
-    prediction_lead: 0.109
+    prediction_lead.x: 0.109        # searched as one lead for every axis
+    prediction_lead.y: 0.109
+    prediction_lead.z: 0.109
     prediction_trend: 0.783
     weight.specific_force.x: 1.24
     weight.specific_force.y: 0.779
     weight.false_cue: 3.86
-    tilt.max_angle: 0.105
+    tilt.x.max_angle: 0.105         # pitch; searched as one limit for both
+    tilt.y.max_angle: 0.105         # roll

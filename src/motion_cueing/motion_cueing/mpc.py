@@ -272,9 +272,10 @@ class _Problem:
         hi_ws = (ws.high - margin - ext).ravel()
         th = np.repeat(s.tilt, n)
         vv = np.repeat(s.v, n)
-        upper = np.concatenate([self.upper_bounds, p.tilt_max_angle - th,
+        tilt_max = np.repeat(p.tilt_max_angle, n)          # θ_x (pitch) rows, then φ (roll)
+        upper = np.concatenate([self.upper_bounds, tilt_max - th,
                                 p.velocity_limit - vv, hi_ws])
-        lower = np.concatenate([-self.upper_bounds, -p.tilt_max_angle - th,
+        lower = np.concatenate([-self.upper_bounds, -tilt_max - th,
                                 -p.velocity_limit - vv, lo_ws])
         a = np.vstack([self.fixed_rows, a_ws])
         if not self.ns:
@@ -537,37 +538,42 @@ class MpcCueing:
             self._felt = perception.advance(self._felt, dt, e0, self._errors(scaled))
 
     def _reference(self, reach: float | None = None) -> np.ndarray:
-        """(N, 6): sf x, y, z and ω for θ_x, φ, ψ at the intervals' midpoints; ``reach``:
-        how far the forecast is used (default: as _forecast_reach says now).  With the
-        heave feedthrough on, the forecast's heave is not used: the MPC plans only the
-        heave's low band, which the live prediction gives (a forecast of it would need
-        the split filter run ahead)."""
+        """(N, 6): sf x, y, z and ω for θ_x, φ, ψ at the intervals' midpoints, each axis
+        looked at its own ``prediction_lead`` later (θ_x with x, φ and ψ with y: the
+        longitudinal and the lateral manoeuvre); ``reach``: how far the forecast is used
+        (default: as _forecast_reach says now).  With the heave feedthrough on, the
+        forecast's heave is not used: the MPC plans only the heave's low band, which the
+        live prediction gives (a forecast of it would need the split filter run ahead)."""
         g = self._problem.grid
-        t_mid = g.t_mid + self.params.lead
+        lead = self.params.lead
+        t_mid = g.t_mid[:, None] + np.array([lead[0], lead[1], lead[2],
+                                             lead[0], lead[1], lead[1]])[None, :]
         w = self.state.omega      # θ_x = −pitch, φ = roll
         now = np.array([self._u[0], self._u[1], self._u[2], -w[1], w[0], w[2]])
         reach = self._forecast_reach() if reach is None else reach
         if reach <= 0.0:
             return self._live_reference(t_mid, now)
-        ref = np.concatenate([self._forecast_reference(t_mid, reach),
+        ref = np.concatenate([self._forecast_reference(t_mid[:, :3], reach),
                               np.broadcast_to(now[3:], (g.h.size, 3))], axis=1)
         if self.params.heave_split > 0.0:
             ref[:, 2] = self._live_reference(t_mid, now)[:, 2]
         return ref
 
     def _live_reference(self, t_mid: np.ndarray, now: np.ndarray) -> np.ndarray:
-        """The prediction from what is known now (reference:=trend, decay or hold)."""
+        """The prediction from what is known now (reference:=trend, decay or hold), at the
+        times ``t_mid`` (N, 6) ahead, per column."""
         if self.params.reference == 'hold':
-            return np.array(np.broadcast_to(now, (t_mid.size, 6)))
-        fade = np.exp(-t_mid / self.params.decay)[:, None]
+            return np.array(np.broadcast_to(now, t_mid.shape))
+        fade = np.exp(-t_mid / self.params.decay)
         ref = fade * now[None, :]
+        sf = t_mid[:, :3]
         if self.params.persistence > 0.0:     # a level held long is expected to last
             over = np.maximum(self.state.held_for - self.params.hold_after, 0.0)
             tau = self.params.decay + self.params.persistence * over
-            ref[:, :3] = np.exp(-t_mid[:, None] / tau[None, :]) * now[None, :3]
+            ref[:, :3] = np.exp(-sf / tau[None, :]) * now[None, :3]
         tt = self.params.trend
         if self.params.reference == 'trend' and tt > 0.0:
-            ref[:, :3] += fade * self._carried(t_mid)[:, None] * self.state.slope[None, :]
+            ref[:, :3] += fade[:, :3] * self._carried(sf) * self.state.slope[None, :]
             a_max = self.params.a_max
             ref[:, :3] = np.clip(ref[:, :3], -a_max, a_max)
         return ref
@@ -596,15 +602,16 @@ class MpcCueing:
         return max(reach, 0.0)
 
     def _forecast_reference(self, t_mid: np.ndarray, reach: float) -> np.ndarray:
-        """(N, 3) sf reference: the forecast up to ``reach`` ahead; beyond it the forecast's
-        end carried on along its rate of change and fading, as the trend prediction does
-        from the present (so a short preview joins the live prediction smoothly)."""
+        """(N, 3) sf reference at the times ``t_mid`` (N, 3) ahead, per axis: the forecast
+        up to ``reach`` ahead; beyond it the forecast's end carried on along its rate of
+        change and fading, as the trend prediction does from the present (so a short
+        preview joins the live prediction smoothly)."""
         t, u = self._forecast
         a_max = self.params.a_max
 
-        def forecast_at(times: np.ndarray) -> np.ndarray:
-            return tanh_scale(np.stack([np.interp(times, t, u[:, i]) for i in range(3)],
-                                       axis=-1), a_max)
+        def forecast_at(times: np.ndarray) -> np.ndarray:     # (M, 3) times, per axis
+            return tanh_scale(np.stack([np.interp(times[:, i], t, u[:, i])
+                                        for i in range(3)], axis=-1), a_max)
 
         ref = forecast_at(self._t + np.minimum(t_mid, reach))
         if np.isinf(reach):
@@ -612,10 +619,10 @@ class MpcCueing:
         beyond = np.maximum(t_mid - reach, 0.0)
         end = self._t + reach
         back = min(RATE_FILTER, reach)      # the forecast's slope over its last 0.1 s
-        ends = forecast_at(np.array([end - back, end]))
+        ends = forecast_at(np.repeat([[end - back], [end]], 3, axis=1))
         slope = (ends[1] - ends[0]) / back if back > 0.0 else np.zeros(3)
-        fade = np.exp(-beyond / self.params.decay)[:, None]
-        ref = fade * (ref + self._carried(beyond)[:, None] * slope[None, :])
+        fade = np.exp(-beyond / self.params.decay)
+        ref = fade * (ref + self._carried(beyond) * slope[None, :])
         return np.clip(ref, -a_max, a_max)
 
     def _replan(self) -> None:

@@ -44,8 +44,10 @@ from .washout_node import CueingNode
 
 class MpcNode(CueingNode):
     specs = mpc_params.SPECS
+    read_overrides: set[str]      # given names it reads without declaring them (ALIASES)
 
     def __init__(self, on_pose_cmd: Callable[[PoseStamped], None] | None = None) -> None:
+        self.read_overrides = set()
         super().__init__('mpc_cueing', on_pose_cmd)
         self._names.update(mpc_params.TEXT)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
@@ -56,6 +58,22 @@ class MpcNode(CueingNode):
                                  self.get_parameter('forecast_topic').value,
                                  self._on_forecast, CHAIN_QOS)
         self.create_timer(1.0, self._diagnose)
+
+    def start_default(self, spec) -> float:
+        """An earlier name given for several axes (mpc_params.ALIASES: a file of before the
+        per-axis split) starts each of them, unless the axis's own name is given too.  The
+        earlier names are not declared: ``ros2 param dump`` nests by the dots, and
+        ``prediction_lead`` could not hold both a value and ``prediction_lead.x``."""
+        given = getattr(self, '_parameter_overrides', {})   # rclpy: no public accessor
+        for old, new in mpc_params.ALIASES.items():
+            if spec.name in new and old in given:
+                self.read_overrides.add(old)
+                v = mpc_params.as_float(old, given[old].value)
+                if not spec.low <= v <= spec.high:
+                    raise ValueError(f'{old} = {v:g} {spec.unit} is outside [{spec.low:g}, '
+                                     f'{spec.high:g}] {spec.unit}')
+                return v
+        return spec.default
 
     def declare_extra(self) -> None:
         for name, (default, allowed, desc) in mpc_params.TEXT_SPECS.items():

@@ -30,6 +30,9 @@ from .params import is_ros_own, load_params_and_settings, unknown_message
 AXES = ('x', 'y', 'z')
 REFERENCES = ('trend', 'decay', 'hold')   # live predictions of the input over the horizon
 COMPARES = ('specific_force', 'perceived')   # what the cost compares
+LEAD_SERVES = {'x': 'the longitudinal specific force and the pitch rate',
+               'y': 'the lateral specific force, the roll and the yaw rate',
+               'z': 'the heave'}
 
 
 def _mpc_specs() -> list[ParamSpec]:
@@ -71,12 +74,6 @@ def _mpc_specs() -> list[ParamSpec]:
              'how often the plan is made again; the first input is held in between'),
             ('prediction_decay', 'decay', 0.8, 0.02, 5.0, 's',
              'time constant with which the predicted input fades over the horizon'),
-            ('prediction_lead', 'lead', 0.13, 0.0, 0.5, 's',
-             'lag planned ahead for: the reference over the horizon is the prediction this '
-             'much later (the actuators, 2ζ/ω ≈ 36 ms, and the held input, half a control '
-             'period; 0.13 s: the braking\'s delay 0.28 s at 0 → 0.14 s, measured before '
-             'the pose was commanded ahead of the actuators\' lag, which takes 0.02-0.04 s '
-             'more off)'),
             ('prediction_trend', 'trend', 0.5, 0.0, 5.0, 's',
              'how far the input\'s present rate of change is carried on '
              '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),
@@ -88,6 +85,14 @@ def _mpc_specs() -> list[ParamSpec]:
              'how long the input must stay within 0.05 m/s² + 5 % of a level before it '
              'counts as held'),):
         s.append(ParamSpec(name, attr, None, default, low, high, unit, desc))
+    for i, ax in enumerate(AXES):
+        s.append(ParamSpec(f'prediction_lead.{ax}', 'lead', i, 0.13, 0.0, 0.5, 's',
+                           f'lag planned ahead for on {LEAD_SERVES[ax]}: the reference over '
+                           'the horizon is the prediction this much later (the actuators, '
+                           '2ζ/ω ≈ 36 ms, and the held input, half a control period; '
+                           '0.13 s: the braking\'s delay 0.28 s at 0 → 0.14 s, measured '
+                           'before the pose was commanded ahead of the actuators\' lag, '
+                           'which takes 0.02-0.04 s more off)'))
     s.append(ParamSpec('weight.false_cue', 'w_false', None, 3.0, 0.0, 1e5, '1/(m^2 s^3)',
                        'weight of a specific force felt (beyond the 0.1 m/s^2 threshold, x '
                        'and y) opposite to the predicted vehicle\'s, or where it predicts '
@@ -133,9 +138,11 @@ def _limit_specs() -> list[ParamSpec]:
     return [ParamSpec('tilt.rate_limit', 'tilt_rate_limit', None, ANGULAR_VELOCITY_THRESHOLD,
                       1e-3, math.radians(30.0), 'rad/s', 'largest tilt rate (hard; 3 deg/s is '
                       'the angular velocity perception threshold, Table 1)', tunable=False),
-            ParamSpec('tilt.max_angle', 'tilt_max_angle', None, math.radians(20.0),
-                      math.radians(1.0), math.radians(30.0), 'rad', 'largest tilt angle (hard)',
-                      tunable=False),
+            *(ParamSpec(f'tilt.{ax}.max_angle', 'tilt_max_angle', i, math.radians(20.0),
+                        math.radians(1.0), math.radians(30.0), 'rad',
+                        f'largest {rot} angle, the tilt that gives the {ax} specific force '
+                        '(hard)', tunable=False)
+              for i, (ax, rot) in enumerate((('x', 'pitch'), ('y', 'roll')))),
             ParamSpec('limit.accel', 'accel_limit', None, 6.0, 0.1, 20.0, 'm/s^2', 'largest '
                       'translational acceleration of the platform (hard)', tunable=False),
             ParamSpec('limit.velocity', 'velocity_limit', None, 0.8, 0.01, 5.0, 'm/s', 'largest '
@@ -149,7 +156,13 @@ def _limit_specs() -> list[ParamSpec]:
 
 SPECS: tuple[ParamSpec, ...] = tuple(_mpc_specs())
 SPEC_BY_NAME: dict[str, ParamSpec] = {p.name: p for p in SPECS}
-VECTOR_FIELDS = ('a_max', 'w_force', 'w_position', 'w_velocity', 'w_jerk')
+VECTOR_FIELDS = {'a_max': 3, 'w_force': 3, 'w_position': 3, 'w_velocity': 3, 'w_jerk': 3,
+                 'lead': 3, 'tilt_max_angle': 2}
+# Names of earlier files standing for several of today's: a file written before the lead
+# and the tilt limit were split per axis sets them all (an axis's own name, given as
+# well, wins); tune's tuned.yaml and the presets of that time load unchanged.
+ALIASES = {'prediction_lead': ('prediction_lead.x', 'prediction_lead.y', 'prediction_lead.z'),
+           'tilt.max_angle': ('tilt.x.max_angle', 'tilt.y.max_angle')}
 # text parameters: default, allowed values, description
 TEXT_SPECS = {
     'reference': ('trend', REFERENCES, 'prediction of the input over the horizon'),
@@ -181,7 +194,7 @@ class MpcParams:
     steps: float
     control_period: float
     decay: float
-    lead: float
+    lead: np.ndarray
     trend: float
     persistence: float
     hold_after: float
@@ -192,7 +205,7 @@ class MpcParams:
     actuator_zeta: float
     lag_compensation: float
     tilt_rate_limit: float
-    tilt_max_angle: float
+    tilt_max_angle: np.ndarray
     accel_limit: float
     velocity_limit: float
     yaw_accel_limit: float
@@ -218,7 +231,7 @@ class MpcParams:
 
     def with_values(self, values: Mapping[str, Any]) -> 'MpcParams':
         """A copy with some parameters (by ROS name, or ``reference``) changed; validated."""
-        merged = {**self.as_dict(), **self.text_values(), **values}
+        merged = {**self.as_dict(), **self.text_values(), **expand_aliases(values)}
         return MpcParams(**_values_to_fields(merged))
 
     def feedthrough(self) -> FeedthroughParams:
@@ -234,10 +247,11 @@ class MpcParams:
 
 def _values_to_fields(values: Mapping[str, Any]) -> dict[str, Any]:
     """Validated fields from {ROS name: value}; defaults where not given."""
+    values = expand_aliases(values)
     unknown = [k for k in values if k not in SPEC_BY_NAME and k not in TEXT]
     if unknown:
         raise ValueError('unknown MPC parameter(s): ' + ', '.join(sorted(unknown)))
-    out: dict[str, Any] = {f: np.zeros(3) for f in VECTOR_FIELDS}
+    out: dict[str, Any] = {f: np.zeros(k) for f, k in VECTOR_FIELDS.items()}
     for p in SPECS:
         v = as_float(p.name, values.get(p.name, p.default))
         if not (math.isfinite(v) and p.low <= v <= p.high):
@@ -257,6 +271,17 @@ def _values_to_fields(values: Mapping[str, Any]) -> dict[str, Any]:
                          'plan keeps that room for it)')
     if out['control_period'] * 2 > out['horizon']:
         raise ValueError('horizon must be at least twice the control_period')
+    return out
+
+
+def expand_aliases(values: Mapping[str, Any]) -> dict[str, Any]:
+    """``values`` with every name of ALIASES replaced by the per-axis names it stands for
+    (where those are not given themselves)."""
+    out = {k: v for k, v in values.items() if k not in ALIASES}
+    for old, new in ALIASES.items():
+        if old in values:
+            for name in new:
+                out.setdefault(name, values[old])
     return out
 
 
@@ -280,8 +305,8 @@ def horizon_grid(horizon: float, steps: int, first: float) -> np.ndarray:
 NODE_TEXT = {'geometry_file': '', 'solver': 'daqp'}
 NODE_NUMBERS = {'step_budget': (0.02, 0.0, 1.0, 's', 'longest a solve may take; a slower '
                                 'one is not used (the previous plan goes on) and counted')}
-KNOWN = (tuple(SPEC_BY_NAME) + tuple(TEXT) + tuple(SETTING_BY_NAME) + tuple(TEXT_SETTINGS)
-         + tuple(NODE_TEXT) + tuple(NODE_NUMBERS))
+KNOWN = (tuple(SPEC_BY_NAME) + tuple(ALIASES) + tuple(TEXT) + tuple(SETTING_BY_NAME)
+         + tuple(TEXT_SETTINGS) + tuple(NODE_TEXT) + tuple(NODE_NUMBERS))
 
 
 def validate(values: Mapping[str, Any]) -> tuple[MpcParams, dict[str, float]]:
@@ -294,7 +319,8 @@ def validate(values: Mapping[str, Any]) -> tuple[MpcParams, dict[str, float]]:
     settings = {s.name: as_float(s.name, values.get(s.name, s.default))
                 for s in SETTING_BY_NAME.values()}
     check_settings(settings)
-    mine = {k: v for k, v in values.items() if k in SPEC_BY_NAME or k in TEXT}
+    mine = {k: v for k, v in values.items()
+            if k in SPEC_BY_NAME or k in TEXT or k in ALIASES}
     return MpcParams.defaults().with_values(mine), settings
 
 

@@ -63,8 +63,8 @@ class CueingNode(Node):
         self._on_pose_cmd = on_pose_cmd
         self._names = {p.name for p in self.specs}
         for p in self.specs:
-            self.declare_parameter(p.name, p.default, float_range(p.description, p.low,
-                                                                    p.high, p.unit))
+            self.declare_parameter(p.name, self.start_default(p), float_range(
+                p.description, p.low, p.high, p.unit))
         for st in SETTINGS:
             self.declare_parameter(st.name, st.default, float_range(
                 st.description, st.low, st.high, st.unit, read_only=st.read_only))
@@ -93,6 +93,10 @@ class CueingNode(Node):
         self.get_logger().info(f'{name} ready: /vehicle/accel → /platform/pose_cmd')
 
     # -- the algorithm ----------------------------------------------------------------------
+    def start_default(self, spec) -> float:
+        """The value a parameter of the table starts with when none is given."""
+        return spec.default
+
     def declare_extra(self) -> None:
         """Parameters of the algorithm besides its table (none for the washout)."""
 

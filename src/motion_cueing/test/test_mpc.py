@@ -208,11 +208,55 @@ def test_the_sustained_preset_loads_and_sustains_a_held_level():
     from motion_cueing.mpc_params import load_mpc_params_file
     path = Path(__file__).resolve().parents[1] / 'config' / 'mpc_sustained.yaml'
     p = load_mpc_params_file(str(path))
-    assert p.persistence == 0.41 and p.tilt_max_angle == pytest.approx(math.radians(6.1), rel=0.01)
+    assert p.persistence == 0.41 and p.lead[0] == 0.17
+    assert p.tilt_max_angle == pytest.approx(np.radians([6.4, 6.1]), rel=0.01)
     t, u = _vehicle('step', seconds=20.0)
     out = run_mpc(p, t, u, HX)
     felt = out.accel[:, 0] + G * np.sin(-out.rpy[:, 1])
     assert felt[-100:].mean() > 0.85 * 4.0 * np.tanh(0.25)       # most of the scaled 1 m/s²
+
+
+def test_each_axis_is_predicted_its_own_lead_later():
+    """reference:=decay of held inputs: sf_i(τ) = a_i·e^(−(τ + lead_i)/τ_d) at the
+    intervals' midpoints τ, θ_x's rate with x's lead, φ's and ψ's with y's."""
+    lead = {'x': 0.3, 'y': 0.05, 'z': 0.15}
+    p = MpcParams.defaults().with_values({'reference': 'decay', 'heave.split_frequency': 0.0,
+                                          **{f'prediction_lead.{a}': v
+                                             for a, v in lead.items()}})
+    m = MpcCueing(p, HX)
+    u = np.array([1.0, -0.8, 0.5, 0.02, -0.03, 0.04])    # m/s², rad/s²: roll, pitch, yaw
+    for k in range(300):               # 3 s: the angular velocity's filter has settled
+        m.step(0.01 if k else 0.0, u)
+    tau = m._problem.grid.t_mid[:, None]
+    scaled = p.a_max * np.tanh(u[:3] / p.a_max)
+    at = np.array([lead['x'], lead['y'], lead['z'], lead['x'], lead['y'], lead['y']])
+    w = m.state.omega                                     # the vehicle's, as integrated
+    now = np.r_[scaled, -w[1], w[0], w[2]]               # θ_x = −pitch, φ = roll
+    want = now * np.exp(-(tau + at) / p.decay)
+    np.testing.assert_allclose(m._reference(), want, rtol=1e-9, atol=1e-12)
+
+
+def test_the_tilt_limit_is_kept_per_axis():
+    """A held 2 m/s² forward and sideways wants asin(2/g) ≈ 11.8° of pitch and roll; with
+    pitch within 4° and roll within 8° each tilt ends at its own limit."""
+    p = MpcParams.defaults().with_values({
+        'tilt.x.max_angle': math.radians(4.0), 'tilt.y.max_angle': math.radians(8.0),
+        'prediction_persistence': 2.0})
+    t = np.arange(0.0, 15.0, 0.01)
+    u = np.zeros((t.size, 6))
+    u[:, :2] = 2.0 * (t[:, None] > 0.5)
+    out = run_mpc(p, t, u, HX)
+    roll, pitch = np.abs(out.tilt[:, 0]), np.abs(out.tilt[:, 1])     # the plan's
+    assert pitch.max() <= math.radians(4.0) + 1e-6 and roll.max() <= math.radians(8.0) + 1e-6
+    assert pitch[-200:].min() > math.radians(3.9) and roll[-200:].min() > math.radians(7.9)
+
+
+def test_a_file_of_before_the_per_axis_split_loads_as_every_axis():
+    p = MpcParams.defaults().with_values({'prediction_lead': 0.2, 'tilt.max_angle': 0.1,
+                                          'prediction_lead.y': 0.05})
+    np.testing.assert_array_equal(p.lead, [0.2, 0.05, 0.2])     # an axis's own name wins
+    np.testing.assert_array_equal(p.tilt_max_angle, [0.1, 0.1])
+    assert p.with_values({'prediction_lead': 0.1}).get('prediction_lead.y') == 0.1
 
 
 # -- a forecast of the vehicle's acceleration (prediction_preview) -------------------------
@@ -228,13 +272,14 @@ def test_the_reference_is_the_forecast_as_far_as_the_preview_then_its_trend_fadi
     """The horizon's sf-x reference against the closed form of the documented prediction:
     the forecast f(now + min(τ, P)); beyond P,
     (f(now + P) + ḟ·τ_t(1 − e^(−(τ−P)/τ_t)))·e^(−(τ−P)/τ_d), each value tanh-scaled (eq. 3) where it is read from the forecast."""
-    p = MpcParams.defaults().with_values({'prediction_preview': 0.3})
+    p = MpcParams.defaults().with_values({'prediction_preview': 0.3,
+                                          'prediction_lead.x': 0.2})
     m = MpcCueing(p, HX)
     _ramp_forecast(m)
     for k in range(51):                       # the first step sets the start: now = 0.5 s
         m.step(0.01 if k else 0.0, np.zeros(6))
     assert m.now == pytest.approx(0.5)
-    tau = m._problem.grid.t_mid + p.lead
+    tau = m._problem.grid.t_mid + 0.2         # x's own lead
     a_max = p.a_max[0]
     scaled = lambda a: a_max * np.tanh(a / a_max)      # noqa: E731
     beyond = np.maximum(tau - 0.3, 0.0)

@@ -47,7 +47,9 @@ def declare_float(node: Node, name: str, default: float, description: str, low: 
 def unknown_overrides(nodes: list[Node]) -> list[str]:
     """Parameters given to the process (``-p``, ``--params-file``) that none of its nodes
     declares: a typo rclpy would silently ignore.  (rclpy keeps a node's overrides in
-    ``_parameter_overrides`` and offers no public accessor.)"""
-    declared = set().union(*(set(n._parameters) for n in nodes))
+    ``_parameter_overrides`` and offers no public accessor.)  A node's ``read_overrides``
+    (names it reads at start without declaring them) count as declared."""
+    declared = set().union(*(set(n._parameters) | set(getattr(n, 'read_overrides', ()))
+                             for n in nodes))
     given = set().union(*(set(getattr(n, '_parameter_overrides', {})) for n in nodes))
     return sorted(given - declared)
