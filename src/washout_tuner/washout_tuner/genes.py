@@ -63,10 +63,12 @@ def mpc_genes() -> tuple[Gene, ...]:
              for p in MPC_SPECS if p.name.startswith('weight.') and p.tunable]
     genes += [Gene('horizon', 1.0, 4.0, False), Gene('prediction_decay', 0.2, 3.0, True),
               Gene('prediction_trend', 0.0, 1.5, False),
-              Gene('prediction_lead', 0.0, 0.2, False),
+              Gene('prediction_lead.x', 0.0, 0.2, False),
+              Gene('prediction_lead.y', 0.0, 0.2, False),
               Gene('prediction_persistence', 0.0, 2.0, False),
               Gene('prediction_hold_after', 0.0, 3.0, False),
-              Gene('tilt.max_angle', math.radians(5.0), math.radians(20.0), False)]
+              Gene('tilt.x.max_angle', math.radians(5.0), math.radians(20.0), False),
+              Gene('tilt.y.max_angle', math.radians(5.0), math.radians(20.0), False)]
     return tuple(genes)
 
 

@@ -47,8 +47,9 @@ TIER = 'linear'
 BAGS = ('random_linear', 'braking', 'lane_change', 'slalom', 'step', 'double_lane_change',
         'accelerate_and_corner')
 RANGES = {'prediction_persistence': (0.0, 2.0), 'prediction_hold_after': (0.2, 1.5),
-          'tilt.max_angle': (0.09, 0.13), 'prediction_decay': (0.6, 1.0),
-          'prediction_lead': (0.08, 0.2), 'prediction_trend': (0.3, 0.8),
+          'tilt.x.max_angle': (0.09, 0.13), 'tilt.y.max_angle': (0.09, 0.13),
+          'prediction_decay': (0.6, 1.0), 'prediction_lead.x': (0.08, 0.22),
+          'prediction_lead.y': (0.08, 0.2), 'prediction_trend': (0.3, 0.8),
           'weight.specific_force.x': (0.7, 1.5), 'weight.specific_force.y': (0.5, 1.1),
           'weight.false_cue': (1.0, 6.0)}
 PERSISTENCE_OFF = 0.2      # share of the candidates drawn with persistence off
