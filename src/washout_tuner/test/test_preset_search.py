@@ -8,7 +8,7 @@ import pytest
 
 from motion_cueing.mpc_params import load_mpc_params_file
 from washout_tuner.bags import write_accel_bag
-from washout_tuner.preset_search import RANGES, draw, margins, score
+from washout_tuner.preset_search import RANGES, draw, draw_around, margins, score
 from washout_tuner.scenarios import unit_step
 
 
@@ -45,6 +45,23 @@ def test_draws_lie_in_their_ranges_and_some_have_persistence_off():
     assert 20 <= off <= 60          # a fifth of 200, give or take
 
 
+def test_draws_around_a_set_scatter_log_normally_about_it():
+    """log(v / centre) ~ N(0, spread²): its mean near 0 and its spread near the asked one
+    over 2 000 draws (standard errors 0.002 and 0.0016 at 0.1); a persistence of 0 stays
+    off; nothing leaves the parameter's valid range."""
+    from motion_cueing.mpc_params import SPEC_BY_NAME, MpcParams
+    centre = MpcParams.defaults().with_values({'prediction_persistence': 0.4})
+    rng = np.random.default_rng(5)
+    draws = [draw_around(rng, centre, 0.1) for _ in range(2000)]
+    for k in RANGES:
+        r = np.log([d[k] / centre.get(k) for d in draws])
+        assert abs(r.mean()) < 0.01 and abs(r.std() - 0.1) < 0.01, k
+        spec = SPEC_BY_NAME[k]
+        assert all(spec.low <= d[k] <= spec.high for d in draws)
+    off = MpcParams.defaults()                       # persistence 0: off
+    assert draw_around(rng, off, 0.5)['prediction_persistence'] == 0.0
+
+
 def test_a_small_search_writes_every_candidate_and_a_loadable_best(tmp_path, capsys):
     from washout_tuner.preset_search import main
     from motion_cueing.params import WashoutParams, write_params_file
@@ -65,5 +82,10 @@ def test_a_small_search_writes_every_candidate_and_a_loadable_best(tmp_path, cap
                  '--samples', '1', '--jobs', '1', '--output', str(out),
                  '--base', str(tmp_path / 'base.yaml')]) == 0
     assert load_mpc_params_file(str(out / 'best.yaml')).preview == 0.2   # kept from --base
+    assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'step'),
+                 '--samples', '1', '--jobs', '1', '--output', str(out), '--spread', '0.2',
+                 '--base', str(tmp_path / 'base.yaml')]) == 0
+    first = json.loads((out / 'candidates.jsonl').read_text().splitlines()[0])
+    assert first['values']['prediction_decay'] == 0.8       # the base itself comes first
     assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'nope')]) == 2
     assert capsys.readouterr().err.strip().splitlines()[-1].startswith('preset_search: error:')

@@ -10,7 +10,9 @@ RANGES (persistence off for a fifth of them), run on every bag (linear platform 
 the demo's tables), and scored by the number of axes that meet all four, ties broken by
 the sum of each axis's smallest margin (each criterion's distance from its bound as a
 share of the room there is, capped at 0.5 so that one axis far inside cannot buy
-another outside).  The
+another outside).  With ``--spread S`` the candidates are drawn around ``--base``
+instead (each number times e^(S·N(0, 1)), the base itself first): a uniform draw over
+many numbers rarely lands in a narrow good region, a refinement starts in one.  The
 bags are where it chooses; ``variants`` afterwards says how it does where it did not.
 
 Writes ``candidates.jsonl`` (every candidate, its score and per-axis figures) and
@@ -31,6 +33,7 @@ import numpy as np
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_common.ros.cli import fail
+from motion_cueing.mpc_params import SPEC_BY_NAME as MPC_SPECS
 from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file, write_params_file
 
@@ -92,6 +95,19 @@ def draw(rng: np.random.Generator) -> dict[str, float]:
     return values
 
 
+def draw_around(rng: np.random.Generator, centre: MpcParams, spread: float
+                ) -> dict[str, float]:
+    """One candidate near ``centre``: every parameter of RANGES its value there times
+    e^(spread·N(0, 1)) (a factor, as for the weights), kept within the parameter's valid
+    range; a persistence of 0 stays off."""
+    values = {}
+    for k in RANGES:
+        spec = MPC_SPECS[k]
+        v = centre.get(k) * math.exp(spread * rng.standard_normal())
+        values[k] = float(min(max(v, spec.low), spec.high))
+    return values
+
+
 class _Bags:
     """The scenarios and the classical filter's reports on them: made once, in the
     parent, and handed to each worker."""
@@ -143,12 +159,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--base', help='an mpc_cueing parameter file the candidates are drawn '
                     'on top of (default: the defaults), e.g. config/mpc_preview.yaml')
     ap.add_argument('--samples', type=int, default=300, help='candidates to draw')
+    ap.add_argument('--spread', type=float, default=0.0, help='> 0: draw around --base '
+                    '(or the defaults) instead, each number times e^(spread·N(0,1)), the '
+                    'base itself the first candidate: a refinement of a good set')
     ap.add_argument('--seed', type=int, default=1)
     ap.add_argument('--jobs', type=int, default=2, help='worker processes')
     ap.add_argument('--output', default='preset_search', help='directory for the results')
     args = ap.parse_args(argv)
     if args.samples < 1 or args.jobs < 1:
         return fail('preset_search', ValueError('--samples and --jobs must be at least 1'))
+    if not (math.isfinite(args.spread) and 0.0 <= args.spread <= 2.0):
+        return fail('preset_search', ValueError('--spread must be within [0, 2]'))
     paths = args.bag or [f'bags/{b}' for b in BAGS]
     try:
         classical = load_params_file(args.classical)
@@ -159,7 +180,11 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, ValueError, KeyError, ToolError) as exc:
         return fail('preset_search', exc)
     rng = np.random.default_rng(args.seed)
-    candidates = [draw(rng) for _ in range(args.samples)]
+    if args.spread > 0.0:
+        candidates = [{k: base.get(k) for k in RANGES}] + [
+            draw_around(rng, base, args.spread) for _ in range(args.samples - 1)]
+    else:
+        candidates = [draw(rng) for _ in range(args.samples)]
     best: dict | None = None
     with ProcessPoolExecutor(args.jobs, initializer=_start, initargs=(bags, base)) \
             as pool, open(out / 'candidates.jsonl', 'w', encoding='utf-8') as log:
@@ -176,7 +201,8 @@ def main(argv: list[str] | None = None) -> int:
                       header=f'preset_search on {", ".join(Path(p).name for p in paths)}'
                              f'{" from " + args.base if args.base else ""}: '
                              f'{best["met"]} of {n_axes} axes meet every criterion '
-                             f'(seed {args.seed}, {args.samples} candidates)')
+                             f'(seed {args.seed}, {args.samples} candidates'
+                             f'{f", spread {args.spread:g}" if args.spread else ""})')
     print(f'best: {best["met"]} of {n_axes} axes, {json.dumps(best["values"])}')
     for name, a in best['axes'].items():
         print(f'  {name}: corr {a["vehicle_correlation"]:.2f}, delay '
