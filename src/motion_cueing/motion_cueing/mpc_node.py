@@ -68,11 +68,7 @@ class MpcNode(CueingNode):
         for old, new in mpc_params.ALIASES.items():
             if spec.name in new and old in given:
                 self.read_overrides.add(old)
-                v = mpc_params.as_float(old, given[old].value)
-                if not spec.low <= v <= spec.high:
-                    raise ValueError(f'{old} = {v:g} {spec.unit} is outside [{spec.low:g}, '
-                                     f'{spec.high:g}] {spec.unit}')
-                return v
+                return mpc_params.alias_value(old, given[old].value)
         return spec.default
 
     def declare_extra(self) -> None:

@@ -87,8 +87,8 @@ def _mpc_specs() -> list[ParamSpec]:
         s.append(ParamSpec(name, attr, None, default, low, high, unit, desc))
     for i, ax in enumerate(AXES):
         s.append(ParamSpec(f'prediction_lead.{ax}', 'lead', i, 0.13, 0.0, 0.5, 's',
-                           f'lag planned ahead for on {LEAD_SERVES[ax]}: the reference over '
-                           'the horizon is the prediction this much later (the actuators, '
+                           f'lag planned ahead for, on {LEAD_SERVES[ax]}: the reference '
+                           'over the horizon is the prediction this much later (the actuators, '
                            '2ζ/ω ≈ 36 ms, and the held input, half a control period; '
                            '0.13 s: the braking\'s delay 0.28 s at 0 → 0.14 s, measured '
                            'before the pose was commanded ahead of the actuators\' lag, '
@@ -274,14 +274,26 @@ def _values_to_fields(values: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
+def alias_value(old: str, value: Any) -> float:
+    """The value of an earlier name (ALIASES), checked as the per-axis ones it stands for
+    and refused under the name the user wrote."""
+    spec = SPEC_BY_NAME[ALIASES[old][0]]
+    v = as_float(old, value)
+    if not (math.isfinite(v) and spec.low <= v <= spec.high):
+        raise ValueError(f'{old} = {v:g} {spec.unit} is outside [{spec.low:g}, '
+                         f'{spec.high:g}] {spec.unit}')
+    return v
+
+
 def expand_aliases(values: Mapping[str, Any]) -> dict[str, Any]:
     """``values`` with every name of ALIASES replaced by the per-axis names it stands for
     (where those are not given themselves)."""
     out = {k: v for k, v in values.items() if k not in ALIASES}
     for old, new in ALIASES.items():
         if old in values:
+            v = alias_value(old, values[old])
             for name in new:
-                out.setdefault(name, values[old])
+                out.setdefault(name, v)
     return out
 
 

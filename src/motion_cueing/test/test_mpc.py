@@ -251,12 +251,21 @@ def test_the_tilt_limit_is_kept_per_axis():
     assert pitch[-200:].min() > math.radians(3.9) and roll[-200:].min() > math.radians(7.9)
 
 
-def test_a_file_of_before_the_per_axis_split_loads_as_every_axis():
+def test_a_file_of_before_the_per_axis_split_loads_as_every_axis(tmp_path):
+    from motion_cueing.mpc_params import load_mpc_params_file
     p = MpcParams.defaults().with_values({'prediction_lead': 0.2, 'tilt.max_angle': 0.1,
                                           'prediction_lead.y': 0.05})
     np.testing.assert_array_equal(p.lead, [0.2, 0.05, 0.2])     # an axis's own name wins
     np.testing.assert_array_equal(p.tilt_max_angle, [0.1, 0.1])
     assert p.with_values({'prediction_lead': 0.1}).get('prediction_lead.y') == 0.1
+    old = tmp_path / 'tuned.yaml'             # as tune --algorithm mpc wrote it before
+    old.write_text('mpc_cueing:\n  ros__parameters:\n    prediction_lead: 0.11\n'
+                   '    tilt:\n      max_angle: 0.12\n')
+    q = load_mpc_params_file(str(old))
+    np.testing.assert_array_equal(q.lead, [0.11, 0.11, 0.11])
+    np.testing.assert_array_equal(q.tilt_max_angle, [0.12, 0.12])
+    with pytest.raises(ValueError, match='prediction_lead = 0.9'):   # the name written
+        MpcParams.defaults().with_values({'prediction_lead': 0.9})
 
 
 # -- a forecast of the vehicle's acceleration (prediction_preview) -------------------------
