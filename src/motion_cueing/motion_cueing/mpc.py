@@ -277,10 +277,29 @@ class _Problem:
                                 p.velocity_limit - vv, hi_ws])
         lower = np.concatenate([-self.upper_bounds, -tilt_max - th,
                                 -p.velocity_limit - vv, lo_ws])
+        if p.tilt_return_rate_limit > p.tilt_rate_limit:
+            self._faster_back(s, upper, lower)
         a = np.vstack([self.fixed_rows, a_ws])
         if not self.ns:
             return a, upper, lower
         return self._with_false_cue_rows(s, a, upper, lower, ref)
+
+    def _faster_back(self, s: MpcState, upper: np.ndarray, lower: np.ndarray) -> None:
+        """On each tilt axis away from level, the rate bound towards it raised to
+        tilt.return_rate_limit (in place).  Which way is back is the present tilt's sign,
+        for the whole horizon: only the first interval is applied before the next plan, and
+        the raise waits until the tilt is farther from level than that interval can go at
+        the faster rate, so no plan is let through level faster than tilt.rate_limit."""
+        p, n = self.params, self.n
+        rate = p.tilt_return_rate_limit
+        for j in range(2):
+            if abs(s.tilt[j]) <= rate * p.control_period:
+                continue
+            rows = slice((RX + j) * n, (RX + j + 1) * n)     # the tilt rates' bounds
+            if s.tilt[j] > 0.0:
+                lower[rows] = -rate
+            else:
+                upper[rows] = rate
 
     def _with_false_cue_rows(self, s: MpcState, a: np.ndarray, upper: np.ndarray,
                              lower: np.ndarray, ref: np.ndarray

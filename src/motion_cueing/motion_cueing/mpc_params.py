@@ -138,6 +138,12 @@ def _limit_specs() -> list[ParamSpec]:
     return [ParamSpec('tilt.rate_limit', 'tilt_rate_limit', None, ANGULAR_VELOCITY_THRESHOLD,
                       1e-3, math.radians(30.0), 'rad/s', 'largest tilt rate (hard; 3 deg/s is '
                       'the angular velocity perception threshold, Table 1)', tunable=False),
+            ParamSpec('tilt.return_rate_limit', 'tilt_return_rate_limit', None,
+                      ANGULAR_VELOCITY_THRESHOLD, 1e-3, math.radians(30.0), 'rad/s',
+                      'largest tilt rate back towards level (hard; never below '
+                      'tilt.rate_limit, which it equals by default): above it a tilt that '
+                      'sustained a level goes sooner when the level ends, at the price of a '
+                      'rotation above the 3 deg/s threshold while it goes', tunable=False),
             *(ParamSpec(f'tilt.{ax}.max_angle', 'tilt_max_angle', i, math.radians(20.0),
                         math.radians(1.0), math.radians(30.0), 'rad',
                         f'largest {rot} angle, the tilt that gives the {ax} specific force '
@@ -205,6 +211,7 @@ class MpcParams:
     actuator_zeta: float
     lag_compensation: float
     tilt_rate_limit: float
+    tilt_return_rate_limit: float
     tilt_max_angle: np.ndarray
     accel_limit: float
     velocity_limit: float

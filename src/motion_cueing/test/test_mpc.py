@@ -251,6 +251,30 @@ def test_the_tilt_limit_is_kept_per_axis():
     assert pitch[-200:].min() > math.radians(3.9) and roll[-200:].min() > math.radians(7.9)
 
 
+def test_a_faster_return_rate_lets_a_sustained_tilt_go_sooner_and_builds_it_as_before():
+    """A 2 m/s² level held 8 s, then gone: the pitch builds within tilt.rate_limit (3°/s)
+    either way; with tilt.return_rate_limit 6°/s it comes back at up to 6°/s (and no faster),
+    so it is back within 0.5° of level sooner than at 3°/s."""
+    t = np.arange(0.0, 16.0, 0.01)
+    u = np.zeros((t.size, 6))
+    u[(t > 0.5) & (t < 8.5), 0] = 2.0
+    slow = MpcParams.defaults().with_values({'prediction_persistence': 1.0,
+                                             'tilt.x.max_angle': 0.1})
+    fast = slow.with_values({'tilt.return_rate_limit': math.radians(6.0)})
+    back = {}
+    for name, p in (('slow', slow), ('fast', fast)):
+        pitch = run_mpc(p, t, u, HX).tilt[:, 1]
+        rate = np.abs(np.diff(pitch)) / 0.01
+        before, after = t[1:] < 8.5, t[1:] >= 8.5
+        assert rate[before].max() <= math.radians(3.0) + 1e-6
+        assert rate[after].max() <= math.radians(6.0 if name == 'fast' else 3.0) + 1e-6
+        assert np.abs(pitch[t < 8.5]).max() > math.radians(5.0)         # it did tilt
+        back[name] = t[(t > 8.5) & (np.abs(pitch) > math.radians(0.5))].max()
+        if name == 'fast':
+            assert rate[after].max() > math.radians(4.5)
+    assert back['fast'] < back['slow'] - 0.3
+
+
 def test_a_file_of_before_the_per_axis_split_loads_as_every_axis(tmp_path):
     from motion_cueing.mpc_params import load_mpc_params_file
     p = MpcParams.defaults().with_values({'prediction_lead': 0.2, 'tilt.max_angle': 0.1,
