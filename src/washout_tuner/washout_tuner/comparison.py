@@ -24,7 +24,7 @@ import numpy as np
 
 from motion_common.ros.cli import fail
 
-from .driver import PEAK, meets
+from .driver import PEAK, counted, meets
 
 
 BASELINE = 'classical_tuned'   # the run whose RMS error every other run is measured against
@@ -52,9 +52,7 @@ def table(runs: dict[str, dict]) -> str:
         for label, m in runs.items():
             r = m['bags'][bag]
             cells = []
-            for ax, a in r['axes'].items():
-                if a['vehicle_peak'] <= PEAK:
-                    continue
+            for ax, a in counted(r['axes']).items():
                 lower = base is not None and label != BASELINE and \
                     a['vehicle_rms_error'] < base['bags'][bag]['axes'][ax]['vehicle_rms_error']
                 ok = meets(a)
@@ -96,8 +94,8 @@ def plotted_axes(a_in: np.ndarray) -> list[int]:
     not use shows there too), or, where the heave is one the criteria count (its vehicle
     acceleration above PEAK), the counted axes (road_bumps: its heave, not its empty x and
     y)."""
-    counted = [i for i in range(3) if np.abs(a_in[:, i]).max() > PEAK]
-    return counted if 2 in counted else [0, 1]
+    over = [i for i in range(3) if np.abs(a_in[:, i]).max() > PEAK]
+    return over if 2 in over else [0, 1]
 
 
 def plot(out: Path, series: dict[str, dict[str, dict[str, np.ndarray]]]) -> list[Path]:

@@ -47,6 +47,12 @@ def driver_view(vehicle: np.ndarray, cue: np.ndarray, dt: float) -> dict[str, fl
             'vehicle_peak': float(np.abs(vehicle).max())}
 
 
+def counted(axes: dict[str, dict]) -> dict[str, dict]:
+    """The axes of a report the criteria count: those whose vehicle acceleration exceeds
+    PEAK (the one definition for the demo's, variants' and preset_search's tallies)."""
+    return {ax: a for ax, a in axes.items() if a['vehicle_peak'] > PEAK}
+
+
 def meets(axis: dict) -> bool:
     """Correlation ≥ 0.8, |delay| ≤ 0.15 s (a nan delay: no clear one, fails), false cues
     ≤ 2 %."""

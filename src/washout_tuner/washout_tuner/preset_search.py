@@ -39,7 +39,7 @@ from motion_cueing.params import WashoutParams, load_params_file, write_params_f
 
 from .bags import read_scenario, uniform
 from .chain import Weights
-from .driver import GOOD, PEAK, meets
+from .driver import GOOD, counted, meets
 from .errors import ToolError
 from .problem import Scenario
 from .reporting import scenario_report
@@ -77,9 +77,7 @@ def score(reports: dict[str, dict], classical: dict[str, dict]) -> tuple[int, fl
     and variants' tallies count them; the sum of each axis's smallest margin, capped)."""
     met, soft = 0, 0.0
     for bag, report in reports.items():
-        for ax, axis in report['axes'].items():
-            if axis['vehicle_peak'] <= PEAK:
-                continue
+        for ax, axis in counted(report['axes']).items():
             rms = classical[bag]['axes'][ax]['vehicle_rms_error']
             met += meets(axis) and axis['vehicle_rms_error'] < rms
             soft += min(min(margins(axis, rms)), MARGIN_CAP)
@@ -146,8 +144,7 @@ def _evaluate(values: dict[str, float]) -> dict:
                                 'vehicle_rms_error')},
                             'classical_rms': round(float(
                                 _WORKER.classical[bag]['axes'][ax]['vehicle_rms_error']), 4)}
-            for bag, r in reports.items() for ax, a in r['axes'].items()
-            if a['vehicle_peak'] > PEAK}
+            for bag, r in reports.items() for ax, a in counted(r['axes']).items()}
     return {'met': met, 'soft': round(soft, 4), 'values': values, 'axes': axes}
 
 

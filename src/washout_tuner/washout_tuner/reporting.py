@@ -18,7 +18,7 @@ from vestibular_monitor.metrics import fidelity
 from vestibular_monitor.perception import perceive_series
 
 from .chain import Weights, candidates, evaluate_batch
-from .driver import MAX_DELAY, PEAK, axis_fitness, driver_view
+from .driver import MAX_DELAY, axis_fitness, counted, driver_view
 from .ga import GaSettings
 from .problem import Scenario
 
@@ -77,8 +77,7 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
                     **driver_view(s['a_in'][:, i], s['a_out'][:, i], dt)}
     pose = s['pose']
     report = {'J': float(r.j[0]), 'J_a': float(r.j_a[0]), 'J_jerk': float(r.j_jerk[0]),
-              'J_driver': sum(axis_fitness(a) for a in axes.values()
-                              if a['vehicle_peak'] > PEAK),
+              'J_driver': sum(axis_fitness(a) for a in counted(axes).values()),
               'J_ear': float(r.j_ear[0]), 'feasible': bool(r.violation[0] == 0.0),
               'violation': float(r.violation[0]),
               'largest_extension': float(r.max_extension[0]),

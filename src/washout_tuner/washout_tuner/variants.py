@@ -25,7 +25,7 @@ from motion_cueing.params import WashoutParams, load_params_file
 
 from . import scenarios as sc
 from .chain import Weights
-from .driver import PEAK, meets
+from .driver import counted, meets
 from .problem import Scenario
 from .reporting import scenario_report
 
@@ -68,9 +68,7 @@ def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexap
         cells = []
         for label, params in mpcs.items():
             r, _ = scenario_report(params, scen, hexapod, TIER, weights, reference=reference)
-            for ax, a in r['axes'].items():
-                if a['vehicle_peak'] <= PEAK:
-                    continue
+            for ax, a in counted(r['axes']).items():
                 ok = meets(a)
                 c = base['axes'][ax]['vehicle_rms_error']
                 lower = a['vehicle_rms_error'] < c
