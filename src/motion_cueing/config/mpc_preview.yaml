@@ -14,8 +14,12 @@
 # road_bumps; the best, rounded to 3 digits).  Measured (README, "A forecast of what
 # comes"): every shipped axis meets correlation >= 0.8, |delay| <= 0.15 s, false cues
 # <= 2 % with a lower RMS error than the tuned classical filter (road_bumps' heave
-# through the defaults' feedthrough: the forecast is not used for it); on the variants,
-# where nothing was chosen, 14 of 15 (the 2 m/s² step has no clear delay).
+# through the defaults' feedthrough: the forecast is not used for it).  On the variants
+# it met 14 of 15 (the 2 m/s² step had no clear delay: the cue's sag while the tilt
+# builds up made the correlation peak at the search's edge); weight.velocity.x 1.4
+# (defaults 0.85) was then chosen on them (1.2-2.0 all give 15 of 15, the shipped bags
+# unchanged at 10 of 10), so the variants are no longer unseen for this file: the
+# held-out set (`variants --set holdout`) is (README).
 # Without a forecast on forecast_topic the node plans as with the live prediction and
 # counts it on /diagnostics (forecast_misses).
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
@@ -36,5 +40,6 @@ mpc_cueing:
     weight.specific_force.x: 1.24
     weight.specific_force.y: 0.779
     weight.false_cue: 3.86
+    weight.velocity.x: 1.4          # chosen on the variants (above)
     tilt.x.max_angle: 0.105         # pitch; searched as one limit for both
     tilt.y.max_angle: 0.105         # roll
