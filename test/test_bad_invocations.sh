@@ -89,6 +89,7 @@ bad=(
   "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
   "variants|washout_tuner variants missing.yaml"
   "variants|washout_tuner variants typo.yaml"
+  "variants|washout_tuner variants typo.yaml --set unseen"
   "preset_search|washout_tuner preset_search typo.yaml --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --bag nope --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --base typo.yaml --output ps"

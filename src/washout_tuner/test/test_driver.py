@@ -150,6 +150,27 @@ def test_the_variants_are_the_shipped_manoeuvres_with_other_numbers(capsys):
     assert len(err) == 1 and err[0].startswith('variants: error:')
 
 
+def test_the_holdout_set_shares_no_manoeuvre_with_the_variants_or_the_shipped():
+    """Peaks as named (2.5 and 3.5 m/s² braking, 1.5 and −1 m/s² steps, random_linear
+    seed 6 within 3 m/s²); no series equal to one of variants() or of the shipped
+    generators' defaults; an unknown set is refused by argparse (exit 2)."""
+    from washout_tuner.scenarios import SCENARIOS
+    from washout_tuner.variants import holdout, main, variants
+    h = holdout()
+    peak = {name: float(np.abs(u[:, :2]).max()) for name, (_, u) in h.items()}
+    assert peak['braking at 2.5 m/s²'] == pytest.approx(2.5)
+    assert peak['braking at 3.5 m/s²'] == pytest.approx(3.5)
+    assert peak['step of 1.5 m/s²'] == pytest.approx(1.5)
+    assert h['step of -1 m/s²'][1][:, 0].min() == pytest.approx(-1.0)
+    assert peak['random_linear seed 6 within 3 m/s²'] <= 3.0 + 1e-9
+    others = [u for _, u in variants().values()] + [f()[1] for f in SCENARIOS.values()]
+    for name, (_, u) in h.items():
+        assert not any(o.shape == u.shape and np.allclose(o, u) for o in others), name
+    with pytest.raises(SystemExit) as exc:
+        main(['tuned.yaml', '--set', 'unseen'])
+    assert exc.value.code == 2
+
+
 def test_the_mpc_gives_the_road_bumps_heave_through_the_actuators():
     """The quarter-car's jolts (wheel hop near 9 Hz) through the linear tier: with the
     heave feedthrough the felt heave follows the vehicle's (correlation ≥ 0.9, no delay);

@@ -1,12 +1,20 @@
-"""``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...``: the
-MPC against a tuned classical filter on manoeuvres neither was tuned or chosen on.
+"""``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
+[--set variants|holdout]``: the MPC against a tuned classical filter on manoeuvres it was
+not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags and never used for a choice.  Per
-axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation ≥
-0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
+from the scenario generators, never written as bags.  Two sets:
+
+- ``variants`` (the default): looked at over several sessions, and one number was chosen
+  on them (mpc_preview.yaml's weight.velocity.x, 2026-12-14): a check, no longer unseen;
+- ``holdout``: other numbers again, defined in a commit of its own before any cueing was
+  run on it, and never to be used for a choice.  Once a choice is made on it, it is a
+  check too and a new held-out set is due (say so in the README).
+
+Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
+≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
 the vehicle is below the classical filter's; the linear platform tier; a tally per MPC.
 An MPC with a prediction_preview gets each series as its forecast, as ``evaluate`` does.
 """
@@ -55,14 +63,42 @@ def variants() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return out
 
 
-def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod
+def holdout() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): the shipped kinds with numbers neither the shipped bags nor
+    variants() use, and accelerate_and_corner, which variants() lacks."""
+    out = {f'random_linear seed {s}': sc.random_linear(seed=s) for s in (4, 5)}
+    out.update({
+        'random_linear seed 6 within 3 m/s²': sc.random_linear(seed=6, limit=3.0),
+        'braking at 2.5 m/s²': _scaled(sc.braking(), 2.5 / 3.0),
+        'braking at 3.5 m/s²': _scaled(sc.braking(), 3.5 / 3.0),
+        'lane_change at 18 m/s': sc.lane_change(speed=18.0),
+        'lane_change 1.2 times at 25 m/s': _scaled(sc.lane_change(speed=25.0), 1.2),
+        'slalom at 20 m/s': sc.slalom(speed=20.0),
+        'slalom at 0.85 of the sway': _scaled(sc.slalom(), 0.85),
+        'step of 1.5 m/s²': _scaled(sc.unit_step(), 1.5),
+        'step of -1 m/s²': _scaled(sc.unit_step(), -1.0),
+        'double_lane_change 0.8 times at 16 m/s': _scaled(sc.double_lane_change(speed=16.0),
+                                                          0.8),
+        'accelerate_and_corner 0.8 times': _scaled(sc.accelerate_and_corner(), 0.8),
+        'accelerate_and_corner 1.25 times': _scaled(sc.accelerate_and_corner(), 1.25),
+        'road_bumps at 12 m/s': sc.road_bumps(speed=12.0),
+        'road_bumps 6 cm high at 18 m/s': sc.road_bumps(speed=18.0, height=0.06),
+    })
+    return out
+
+
+SETS = {'variants': variants, 'holdout': holdout}
+
+
+def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
+            which: str = 'variants'
             ) -> tuple[list[str], dict[str, tuple[int, int, int]]]:
-    """(a line per variant, per MPC (axes, meeting the criteria, meeting them with the
-    lower RMS error))."""
+    """(a line per manoeuvre of the set ``which``, per MPC (axes, meeting the criteria,
+    meeting them with the lower RMS error))."""
     reference, weights = WashoutParams(), Weights()
     tally = {label: [0, 0, 0] for label in mpcs}
     lines = []
-    for name, (t, u) in variants().items():
+    for name, (t, u) in SETS[which]().items():
         scen = Scenario(name, t, u)
         base, _ = scenario_report(classical, scen, hexapod, TIER, weights, reference=reference)
         cells = []
@@ -96,13 +132,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('classical', help='the tuned classical washout (tuned.yaml of tune)')
     ap.add_argument('mpc', nargs='*', help='LABEL=PARAMS.yaml of an MPC, or "default" '
                     '(default: the MPC defaults)')
+    ap.add_argument('--set', dest='which', choices=tuple(SETS), default='variants',
+                    help='variants: the check set (one number was chosen on it); holdout: '
+                    'never used for a choice (default: variants)')
     args = ap.parse_args(argv)
     try:
         classical = load_params_file(args.classical)
         mpcs = _mpcs(args.mpc)
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
-    lines, tally = compare(classical, mpcs, Hexapod(truck_cab_hexapod()))
+    lines, tally = compare(classical, mpcs, Hexapod(truck_cab_hexapod()), args.which)
     print('\n'.join(lines))
     for label, (n, ok, both) in tally.items():
         print(f'{label}: {ok} of {n} axes meet the criteria, {both} of them with an RMS '
