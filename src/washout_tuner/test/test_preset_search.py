@@ -62,6 +62,20 @@ def test_draws_around_a_set_scatter_log_normally_about_it():
     assert draw_around(rng, off, 0.5)['prediction_persistence'] == 0.0
 
 
+def test_the_check_set_is_the_variants_but_their_road_bumps_scored_beside_the_bags(tmp_path):
+    from washout_tuner.preset_search import _Bags, check_set
+    from washout_tuner.variants import variants
+    from motion_cueing.params import WashoutParams
+    extra = check_set()
+    assert set(extra) == {k for k in variants() if 'road_bumps' not in k} and len(extra) == 9
+    t, u = unit_step()
+    write_accel_bag(tmp_path / 'step', t[:600], u[:600])
+    one = {'step of 2 m/s²': extra['step of 2 m/s²']}
+    bags = _Bags([str(tmp_path / 'step')], WashoutParams(), one)
+    assert set(bags.scenarios) == {'step', 'step of 2 m/s²'}
+    assert set(bags.classical) == {'step', 'step of 2 m/s²'}
+
+
 def test_a_small_search_writes_every_candidate_and_a_loadable_best(tmp_path, capsys):
     from washout_tuner.preset_search import main
     from motion_cueing.params import WashoutParams, write_params_file

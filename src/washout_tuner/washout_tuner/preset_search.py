@@ -12,8 +12,10 @@ the sum of each axis's smallest margin (each criterion's distance from its bound
 share of the room there is, capped at 0.5 so that one axis far inside cannot buy
 another outside).  With ``--spread S`` the candidates are drawn around ``--base``
 instead (each number times e^(S·N(0, 1)), the base itself first): a uniform draw over
-many numbers rarely lands in a narrow good region, a refinement starts in one.  The
-bags are where it chooses; ``variants`` afterwards says how it does where it did not.
+many numbers rarely lands in a narrow good region, a refinement starts in one.  With
+``--with-variants`` the check set of variants.py (but its road bumps) is scored as well:
+a choice then made on it.  The bags (and those variants) are where it chooses;
+``variants --set holdout`` afterwards says how it does where it did not.
 
 Writes ``candidates.jsonl`` (every candidate, its score and per-axis figures) and
 ``best.yaml`` (a parameter file for mpc_cueing, the best candidate on top of the
@@ -43,6 +45,7 @@ from .driver import GOOD, counted, meets
 from .errors import ToolError
 from .problem import Scenario
 from .reporting import scenario_report
+from .variants import variants
 
 TIER = 'linear'
 # the bags the presets are chosen on: the shipped ones but road_bumps (its heave goes
@@ -54,7 +57,9 @@ RANGES = {'prediction_persistence': (0.0, 2.0), 'prediction_hold_after': (0.2, 1
           'prediction_decay': (0.6, 1.0), 'prediction_lead.x': (0.08, 0.22),
           'prediction_lead.y': (0.08, 0.2), 'prediction_trend': (0.3, 0.8),
           'weight.specific_force.x': (0.7, 1.5), 'weight.specific_force.y': (0.5, 1.1),
-          'weight.false_cue': (1.0, 6.0)}
+          'weight.false_cue': (1.0, 6.0),
+          # since 2026-12-14 (a search with the same seed before drew from the first 11)
+          'weight.velocity.x': (0.4, 2.5), 'weight.velocity.y': (0.2, 1.2)}
 PERSISTENCE_OFF = 0.2      # share of the candidates drawn with persistence off
 MARGIN_CAP = 0.5
 
@@ -106,17 +111,27 @@ def draw_around(rng: np.random.Generator, centre: MpcParams, spread: float
     return values
 
 
+def check_set() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The variants scored with --with-variants: all but the road bumps (their heave goes
+    through the feedthrough, as road_bumps' is left out of BAGS)."""
+    return {k: v for k, v in variants().items() if not k.startswith('road_bumps')}
+
+
 class _Bags:
     """The scenarios and the classical filter's reports on them: made once, in the
     parent, and handed to each worker."""
 
-    def __init__(self, paths: list[str], classical: WashoutParams) -> None:
+    def __init__(self, paths: list[str], classical: WashoutParams,
+                 extra: dict[str, tuple[np.ndarray, np.ndarray]] | None = None) -> None:
         self.hexapod = Hexapod(truck_cab_hexapod())
         self.scenarios = {}
         for path in paths:
             t, u, _ = read_scenario(path)
             t, u = uniform(t, u)
             name = Path(path).name if Path(path).name not in self.scenarios else str(path)
+            self.scenarios[name] = Scenario(name, t, u)
+        for name, (t, u) in (extra or {}).items():     # generated series, not bags
+            t, u = uniform(t, u)
             self.scenarios[name] = Scenario(name, t, u)
         self.classical = self.reports(classical)
 
@@ -159,6 +174,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--spread', type=float, default=0.0, help='> 0: draw around --base '
                     '(or the defaults) instead, each number times e^(spread·N(0,1)), the '
                     'base itself the first candidate: a refinement of a good set')
+    ap.add_argument('--with-variants', action='store_true', help='score the check set '
+                    'of `variants` as well (but its road bumps)')
     ap.add_argument('--seed', type=int, default=1)
     ap.add_argument('--jobs', type=int, default=2, help='worker processes')
     ap.add_argument('--output', default='preset_search', help='directory for the results')
@@ -171,7 +188,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         classical = load_params_file(args.classical)
         base = load_mpc_params_file(args.base) if args.base else MpcParams.defaults()
-        bags = _Bags(paths, classical)               # a bad bag says so here, once
+        extra = check_set() if args.with_variants else {}
+        bags = _Bags(paths, classical, extra)        # a bad bag says so here, once
         out = Path(args.output)
         out.mkdir(parents=True, exist_ok=True)
     except (OSError, ValueError, KeyError, ToolError) as exc:
@@ -196,6 +214,7 @@ def main(argv: list[str] | None = None) -> int:
     write_params_file(str(out / 'best.yaml'), base.with_values(best['values']),
                       node_name='mpc_cueing',
                       header=f'preset_search on {", ".join(Path(p).name for p in paths)}'
+                             f'{" and the variants" if extra else ""}'
                              f'{" from " + args.base if args.base else ""}: '
                              f'{best["met"]} of {n_axes} axes meet every criterion '
                              f'(seed {args.seed}, {args.samples} candidates'
