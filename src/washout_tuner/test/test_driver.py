@@ -84,6 +84,37 @@ def test_tune_can_minimise_the_driver_fitness():
     assert 0.0 < scores['driver'] < 2.0 ** 2 / 2      # below the RMS² of cueing nothing
 
 
+def test_a_rotation_is_felt_as_long_as_the_canal_model_says():
+    """A yaw rate stepping to 6 °/s from rest is felt above 3 °/s for as long as the
+    canal's closed-form step response W(e^(−t/τL)/τL − e^(−t/τa)/τa)/(1/τL − 1/τa)
+    stays above it (Reid & Nahon's yaw τL = 10.2 s, τa = 30 s; its 0.1 s τS shifts it
+    by about that); a roll rate of 2.9 °/s is never felt, but reversed after 4 s it is
+    (the canal's aftereffect adds what it had adapted); a rotation the vehicle makes as
+    well is no false one."""
+    from scipy.optimize import brentq
+    from washout_tuner.driver import rotation_felt
+    t = np.arange(3001) * 0.01                       # 30 s
+    w_step, thr = math.radians(6.0), math.radians(3.0)
+    tau_l, tau_a = 10.2, 30.0
+
+    def closed(x):
+        return w_step * (math.exp(-x / tau_l) / tau_l - math.exp(-x / tau_a) / tau_a) \
+            / (1.0 / tau_l - 1.0 / tau_a)
+    above_for = brentq(lambda x: closed(x) - thr, 0.0, 30.0)
+    omega = np.zeros((t.size, 3))
+    omega[t >= 1.0, 2] = w_step
+    felt = rotation_felt(t, np.zeros((t.size, 3)), omega)
+    assert felt['yaw'] * t[-1] == pytest.approx(above_for, abs=0.15)
+    assert felt['roll'] == felt['pitch'] == 0.0
+    slow = np.zeros((t.size, 3))
+    slow[(t >= 1.0) & (t < 5.0), 0] = math.radians(2.9)
+    assert rotation_felt(t, np.zeros((t.size, 3)), slow)['roll'] == 0.0
+    slow[(t >= 5.0) & (t < 9.0), 0] = -math.radians(2.9)
+    assert rotation_felt(t, np.zeros((t.size, 3)), slow)['roll'] > 0.01
+    alpha = np.gradient(slow, t, axis=0)             # the vehicle rolls the same way
+    assert rotation_felt(t, alpha, slow)['roll'] == 0.0
+
+
 def test_the_comparison_counts_axes_that_meet_the_criteria_with_a_lower_rms():
     from washout_tuner.comparison import table
     good = {'vehicle_rms_error': 0.3, 'vehicle_correlation': 0.95, 'vehicle_delay': 0.02,

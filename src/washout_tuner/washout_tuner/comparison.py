@@ -5,7 +5,9 @@ Writes OUT/comparison.md (a table per bag: J, and per axis whose vehicle acceler
 exceeds 0.5 m/s² the RMS error, correlation and delay against the vehicle's acceleration,
 the share of false cues (felt opposite to the vehicle above 0.1 m/s²) and of spurious
 ones (felt while the vehicle's is below it), the largest
-excursions, feasibility) and OUT/compare_<bag>.png (the vehicle's acceleration and every
+excursions, the share of the time a rotation is felt that the vehicle's is not (roll,
+pitch, yaw through the canals: driver.rotation_felt; reported, not a criterion),
+feasibility) and OUT/compare_<bag>.png (the vehicle's acceleration and every
 run's reproduced one, x and y).  The criteria of a cue a driver takes for the vehicle's
 (correlation ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %) are marked ✓ or ✗, an RMS error
 below the tuned classical filter's (the run labelled classical_tuned) with ↓, and a last
@@ -37,14 +39,22 @@ def spurious(axis: dict) -> str:
     return '' if v is None else f' / {100 * v:.1f} %'
 
 
+def rotation(report: dict) -> str:
+    """'1.2/0.0/3.4': the shares (%) of roll, pitch and yaw felt that the vehicle's is not
+    (evaluations older than the measure have none: '-')."""
+    r = report.get('rotation_felt')
+    return '-' if r is None else '/'.join(f'{100 * r[k]:.1f}' for k in ('roll', 'pitch', 'yaw'))
+
+
 def table(runs: dict[str, dict]) -> str:
     """Markdown: a row per bag and run (↓: RMS error below the baseline run's on that axis),
     then per run how many axes meet the criteria, and meet them with a lower RMS error
     than the baseline (the issue's must-show)."""
     head = ('| bag | cueing | J | axis: RMS error (m/s²), corr, delay (s), false cues '
             '(/ felt while the vehicle\'s is not) | '
-            'largest x, y (m), roll, pitch (°) | feasible |')
-    rows = [head, '|---|---|---|---|---|---|']
+            'largest x, y (m), roll, pitch (°) | rotation felt, roll/pitch/yaw (%) | '
+            'feasible |')
+    rows = [head, '|---|---|---|---|---|---|---|']
     bags = next(iter(runs.values()))['bags']
     base = runs.get(BASELINE)
     tally = {label: [0, 0, 0] for label in runs}     # axes, meeting, meeting and lower RMS
@@ -64,7 +74,7 @@ def table(runs: dict[str, dict]) -> str:
             e = r['largest_excursion']
             rows.append(f"| {bag} | {label} | {r['J']:.3g} | {'; '.join(cells) or '-'} | "
                         f"{e['x']:.2f}, {e['y']:.2f}, {math.degrees(e['roll']):.1f}, "
-                        f"{math.degrees(e['pitch']):.1f} | {r['feasible']} |")
+                        f"{math.degrees(e['pitch']):.1f} | {rotation(r)} | {r['feasible']} |")
     rows += ['', f'| cueing | axes | meet the criteria (✓) | ✓ and RMS below {BASELINE} |',
              '|---|---|---|---|']
     rows += [f'| {label} | {n} | {ok} | {"-" if label == BASELINE or base is None else both} |'

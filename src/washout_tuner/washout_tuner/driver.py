@@ -21,8 +21,12 @@ import math
 
 import numpy as np
 
-from motion_common.constants import TRANSLATIONAL_ACCELERATION_THRESHOLD
+from motion_common.constants import (ANGULAR_VELOCITY_THRESHOLD,
+                                     TRANSLATIONAL_ACCELERATION_THRESHOLD)
+from motion_common.vestibular import REID_NAHON
 from vestibular_monitor.metrics import fidelity
+from vestibular_monitor.perception import perceive_series
+from vestibular_monitor.thresholds import false_cues
 
 PEAK = 0.5              # m/s²: an axis counts where the vehicle exceeds this
 MAX_DELAY = 2.0         # s, the delay search range of the fidelity metrics
@@ -45,6 +49,29 @@ def driver_view(vehicle: np.ndarray, cue: np.ndarray, dt: float) -> dict[str, fl
             'vehicle_delay': f.delay, 'false_cues': float(np.mean(opposite)),
             'spurious_cues': float(np.mean(spurious)),
             'vehicle_peak': float(np.abs(vehicle).max())}
+
+
+def rotation_felt(t: np.ndarray, vehicle_alpha: np.ndarray, platform_omega: np.ndarray
+                  ) -> dict[str, float]:
+    """Per roll, pitch, yaw: the share of the time a rotation is felt that the vehicle's
+    is not — the platform's angular velocity at the head (T, 3, rad/s) through the canal
+    model (Reid & Nahon) above the 3 °/s threshold of Table 1 while the vehicle's
+    perceived one (from its angular acceleration (T, 3), rad/s²) is not, or with the
+    other sign.  Reported, not a criterion.  Why through the canals: tilt coordination
+    hides the tilt only while it is not felt; a tilt rate held at 3 °/s is not (the
+    perceived rate decays with the cupula's time constant), but a quick reversal can be:
+    the canal, adapted to one direction, adds what it adapted to the reversed rate."""
+    t = np.asarray(t, float)
+    omega = np.asarray(platform_omega, float)
+    zero = np.zeros((t.size, 3))
+    _, felt_platform = perceive_series(t, zero, np.gradient(omega, t, axis=0), REID_NAHON)
+    _, felt_vehicle = perceive_series(t, zero, np.asarray(vehicle_alpha, float), REID_NAHON)
+    out = {}
+    for i, name in enumerate(('roll', 'pitch', 'yaw')):
+        kinds = false_cues(felt_vehicle[:, i], felt_platform[:, i],
+                           ANGULAR_VELOCITY_THRESHOLD)
+        out[name] = float(np.mean(kinds['spurious'] | kinds['reversed']))
+    return out
 
 
 def counted(axes: dict[str, dict]) -> dict[str, dict]:

@@ -18,7 +18,7 @@ from vestibular_monitor.metrics import fidelity
 from vestibular_monitor.perception import perceive_series
 
 from .chain import Weights, candidates, evaluate_batch
-from .driver import MAX_DELAY, axis_fitness, counted, driver_view
+from .driver import MAX_DELAY, axis_fitness, counted, driver_view, rotation_felt
 from .ga import GaSettings
 from .problem import Scenario
 
@@ -85,6 +85,7 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
               'stroke': float(hx.geometry.stroke.min()),
               'largest_excursion': {name: float(np.abs(pose[:, i]).max())
                                     for i, name in enumerate(POSE_AXES)},
+              'rotation_felt': rotation_felt(sc.t, s['a_in'][:, 3:6], s['omega_head']),
               'axes': axes, 'duration': float(sc.t[-1]), 'dt': dt}
     return report, s
 
