@@ -241,7 +241,8 @@ class _Problem:
             np.full(n, p.yaw_accel_limit)])
         tilt = [self._rows({r: g.sv}) for r in (RX, RY)]
         vel = [self._rows({c: g.sv}) for c in range(3)]
-        self.fixed_rows = np.vstack(tilt + vel)              # θ_end (2N), v_end (3N)
+        yaw_rate = [self._rows({YAW: g.sv})]
+        self.fixed_rows = np.vstack(tilt + vel + yaw_rate)   # θ_end (2N), v_end (3N), ψ̇_end
         # pose at each interval end: (x, y, z, roll = φ, pitch = −θ_x, yaw)
         q = np.zeros((n, 6, self.nv))
         for c in range(3):
@@ -273,16 +274,31 @@ class _Problem:
         th = np.repeat(s.tilt, n)
         vv = np.repeat(s.v, n)
         tilt_max = np.repeat(p.tilt_max_angle, n)          # θ_x (pitch) rows, then φ (roll)
+        yaw_lo, yaw_hi = self._yaw_rate_bounds(s, ref)
         upper = np.concatenate([self.upper_bounds, tilt_max - th,
-                                p.velocity_limit - vv, hi_ws])
+                                p.velocity_limit - vv, yaw_hi, hi_ws])
         lower = np.concatenate([-self.upper_bounds, -tilt_max - th,
-                                -p.velocity_limit - vv, lo_ws])
+                                -p.velocity_limit - vv, yaw_lo, lo_ws])
         if p.tilt_return_rate_limit > p.tilt_rate_limit:
             self._faster_back(s, upper, lower)
         a = np.vstack([self.fixed_rows, a_ws])
         if not self.ns:
             return a, upper, lower
         return self._with_false_cue_rows(s, a, upper, lower, ref)
+
+    def _yaw_rate_bounds(self, s: MpcState, ref: np.ndarray | None
+                         ) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) of the yaw-rate rows (the change from the present yaw rate at
+        each interval's end): within limit.yaw_rate_error of the vehicle's predicted yaw
+        rate (ref[:, 5]; 0 without a reference), each widened to what the yaw
+        acceleration limit can reach from the present rate, so that the bound never
+        makes the plan infeasible by itself."""
+        p, g = self.params, self.grid
+        target = np.zeros(self.n) if ref is None else ref[:, 5]
+        reach = p.yaw_accel_limit * g.t_end
+        hi = np.maximum(target + p.yaw_rate_error_limit, s.yaw_rate - reach)
+        lo = np.minimum(target - p.yaw_rate_error_limit, s.yaw_rate + reach)
+        return lo - s.yaw_rate, hi - s.yaw_rate
 
     def _faster_back(self, s: MpcState, upper: np.ndarray, lower: np.ndarray) -> None:
         """On each tilt axis away from level, the rate bound towards it raised to

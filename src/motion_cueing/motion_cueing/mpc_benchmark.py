@@ -77,7 +77,7 @@ def main() -> None:
     n = params.intervals.size
     slack = 2 * n if params.w_false > 0.0 else 0
     print(f'QP: {6 * n + slack} unknowns ({slack} false-cue slacks), {6 * n + slack} bounds, '
-          f'{11 * n + 2 * slack} rows (tilt, velocity, {6 * n} workspace, {2 * slack} '
+          f'{12 * n + 2 * slack} rows (tilt, velocity, yaw rate, {6 * n} workspace, {2 * slack} '
           f'false-cue); a solve every {params.control_period * 1e3:.0f} ms')
     result = {}
     for name in SOLVERS:

@@ -155,6 +155,13 @@ def _limit_specs() -> list[ParamSpec]:
                       'translational velocity of the platform (hard)', tunable=False),
             ParamSpec('limit.yaw_accel', 'yaw_accel_limit', None, 2.0, 0.01, 50.0, 'rad/s^2',
                       'largest yaw acceleration (hard)', tunable=False),
+            ParamSpec('limit.yaw_rate_error', 'yaw_rate_error_limit', None,
+                      ANGULAR_VELOCITY_THRESHOLD, 1e-3, math.radians(30.0), 'rad/s',
+                      'largest difference between the platform\'s yaw rate and the '
+                      'vehicle\'s predicted one (hard, where the yaw acceleration limit can '
+                      'reach it; 3 deg/s, the angular velocity threshold of Table 1: without '
+                      'it the plan yawed up to 9.7 deg/s on random_linear, which has no yaw, '
+                      'to make room in the workspace)', tunable=False),
             ParamSpec('limit.stroke_margin', 'stroke_margin', None, 0.02, 0.0, 0.2, 'm', 'extra '
                       'margin on every actuator\'s stroke for the linearised workspace',
                       tunable=False)]
@@ -216,6 +223,7 @@ class MpcParams:
     accel_limit: float
     velocity_limit: float
     yaw_accel_limit: float
+    yaw_rate_error_limit: float
     stroke_margin: float
     reference: str = 'trend'
     compare: str = 'specific_force'

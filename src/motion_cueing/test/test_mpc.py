@@ -77,6 +77,25 @@ def test_every_commanded_pose_is_within_the_workspace_under_aggressive_input():
     assert np.abs(out.velocity).max() <= 0.8 + 1e-6
 
 
+def test_the_plan_yaws_no_faster_than_the_threshold_where_the_vehicle_does_not_yaw():
+    """The aggressive surge and sway has no yaw: the plan's yaw rate stays within
+    limit.yaw_rate_error (3 °/s) of the vehicle's 0, with no fallback; with the bound at
+    30 °/s the plan yaws faster than 3 °/s to make room (4.8 °/s measured)."""
+    t, u = _vehicle('aggressive')
+    peaks = {}
+    for limit in (3.0, 30.0):
+        mpc = MpcCueing(MpcParams.defaults().with_values(
+            {'limit.yaw_rate_error': math.radians(limit)}), HX)
+        rates = []
+        for k in range(t.size):
+            mpc.step(0.0 if k == 0 else 0.01, u[k])
+            rates.append(mpc.state.yaw_rate)
+        peaks[limit] = float(np.abs(rates).max())
+        assert mpc.fallbacks == 0
+    assert peaks[3.0] <= math.radians(3.0) + 1e-9
+    assert peaks[30.0] > math.radians(3.5)
+
+
 def test_daqp_and_osqp_find_the_same_plan():
     """The same QP (an aggressive moment: constraints active) solved by the dense active-set
     solver and by the operator-splitting one: the same optimum."""
