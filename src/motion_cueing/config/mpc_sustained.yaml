@@ -11,8 +11,8 @@
 # the shipped bags every axis meets correlation >= 0.8, |delay| <= 0.15 s, false cues
 # <= 2 % with a lower RMS error than the tuned classical filter (defaults: 7 of 10); on
 # the variants (nothing was chosen on them for this file) 13 of 15 meet them, 12 with the
-# lower RMS error (defaults 15 and 11); on the held-out set (variants --set holdout) 17 of
-# 21, 16 (defaults 18 and 14).  Its margins are thin: braking 1.234 against 1.240 at
+# lower RMS error (defaults 15 and 11); on the held-out set (variants --set holdout) 16 of
+# 21, 15 (defaults 18 and 13).  Its margins are thin: braking 1.234 against 1.240 at
 # +0.13 s.
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
 mpc_cueing:
