@@ -160,7 +160,7 @@ def _limit_specs() -> list[ParamSpec]:
                       'largest difference between the platform\'s yaw rate and the '
                       'vehicle\'s predicted one (hard, where the yaw acceleration limit can '
                       'reach it; 3 deg/s, the angular velocity threshold of Table 1: without '
-                      'it the plan yawed up to 9.7 deg/s on random_linear, which has no yaw, '
+                      'it the plan yawed up to 9.8 deg/s on random_linear, which has no yaw, '
                       'to make room in the workspace)', tunable=False),
             ParamSpec('limit.stroke_margin', 'stroke_margin', None, 0.02, 0.0, 0.2, 'm', 'extra '
                       'margin on every actuator\'s stroke for the linearised workspace',
