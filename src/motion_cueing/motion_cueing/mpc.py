@@ -67,7 +67,7 @@ from motion_common.vestibular import PARAMETER_SETS
 
 from .heave_feedthrough import HeaveFeedthrough, actuator_lead
 from .mpc_params import MpcParams
-from .mpc_perception import HorizonPerception
+from .mpc_perception import HorizonFilter, HorizonPerception
 from .neutral_return import NeutralReturn
 from .washout import WashoutOutput, tanh_scale
 
@@ -242,7 +242,16 @@ class _Problem:
         tilt = [self._rows({r: g.sv}) for r in (RX, RY)]
         vel = [self._rows({c: g.sv}) for c in range(3)]
         yaw_rate = [self._rows({YAW: g.sv})]
-        self.fixed_rows = np.vstack(tilt + vel + yaw_rate)   # θ_end (2N), v_end (3N), ψ̇_end
+        # the tilt rates as the canals perceive them (θ_x: pitch, φ: roll), if bounded
+        self.tilt_canals: tuple[HorizonFilter, HorizonFilter] | None = None
+        felt = []
+        if p.tilt_felt_rate_limit > 0.0:
+            canal = PARAMETER_SETS[p.vestibular_model].canal
+            self.tilt_canals = (HorizonFilter(*canal[1].tf_velocity(), g.h),
+                                HorizonFilter(*canal[0].tf_velocity(), g.h))
+            felt = [self._rows({r: flt.l}) for r, flt in zip((RX, RY), self.tilt_canals)]
+        self.fixed_rows = np.vstack(tilt + vel + yaw_rate + felt)   # θ_end, v_end, ψ̇_end,
+        #                                                  (θ_x, φ rates felt at mid-interval)
         # pose at each interval end: (x, y, z, roll = φ, pitch = −θ_x, yaw)
         q = np.zeros((n, 6, self.nv))
         for c in range(3):
@@ -253,11 +262,13 @@ class _Problem:
         self.pose_rows = q
 
     def constraints(self, s: MpcState, ws: Workspace, pose: np.ndarray,
-                    ref: np.ndarray | None = None
+                    ref: np.ndarray | None = None,
+                    canal_states: list[np.ndarray] | None = None
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(A, upper, lower) of the general rows, the simple bounds first in upper/lower;
         with false-cue slacks, ``ref`` (N, ≥2) gives the sign each interval's sf x, y
-        should have."""
+        should have; with tilt.felt_rate_limit, ``canal_states`` the two tilt canals'
+        states now (zero if not given)."""
         p, g, n = self.params, self.grid, self.n
         jac = ws.jacobian(pose)                                # (6, 6) ∂h/∂q at the pose
         h0 = ws.extensions(pose)
@@ -275,10 +286,11 @@ class _Problem:
         vv = np.repeat(s.v, n)
         tilt_max = np.repeat(p.tilt_max_angle, n)          # θ_x (pitch) rows, then φ (roll)
         yaw_lo, yaw_hi = self._yaw_rate_bounds(s, ref)
+        felt_lo, felt_hi = self._felt_tilt_rate_bounds(canal_states)
         upper = np.concatenate([self.upper_bounds, tilt_max - th,
-                                p.velocity_limit - vv, yaw_hi, hi_ws])
+                                p.velocity_limit - vv, yaw_hi, felt_hi, hi_ws])
         lower = np.concatenate([-self.upper_bounds, -tilt_max - th,
-                                -p.velocity_limit - vv, yaw_lo, lo_ws])
+                                -p.velocity_limit - vv, yaw_lo, felt_lo, lo_ws])
         if p.tilt_return_rate_limit > p.tilt_rate_limit:
             self._faster_back(s, upper, lower)
         a = np.vstack([self.fixed_rows, a_ws])
@@ -299,6 +311,24 @@ class _Problem:
         hi = np.maximum(target + p.yaw_rate_error_limit, s.yaw_rate - reach)
         lo = np.minimum(target - p.yaw_rate_error_limit, s.yaw_rate + reach)
         return lo - s.yaw_rate, hi - s.yaw_rate
+
+    def _felt_tilt_rate_bounds(self, states: list[np.ndarray] | None
+                               ) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) of the felt tilt-rate rows (L U within them, the canal's free
+        response F x0 taken off): ±tilt.felt_rate_limit, each widened to what the tilt
+        rate limit can reach, so that the bound never makes the plan infeasible by
+        itself.  Empty when the bound is off."""
+        if self.tilt_canals is None:
+            return np.zeros(0), np.zeros(0)
+        p = self.params
+        rate = max(p.tilt_rate_limit, p.tilt_return_rate_limit)
+        his, los = [], []
+        for i, flt in enumerate(self.tilt_canals):
+            free = flt.f @ (np.zeros(flt.order) if states is None else states[i])
+            reach = np.abs(flt.l).sum(axis=1) * rate
+            his.append(np.maximum(p.tilt_felt_rate_limit, free - reach) - free)
+            los.append(np.minimum(-p.tilt_felt_rate_limit, free + reach) - free)
+        return np.concatenate(los), np.concatenate(his)
 
     def _faster_back(self, s: MpcState, upper: np.ndarray, lower: np.ndarray) -> None:
         """On each tilt axis away from level, the rate bound towards it raised to
@@ -440,6 +470,13 @@ class MpcCueing:
         if old is None or old.perception is None or self._problem.perception is None \
                 or params.vestibular_model != old.params.vestibular_model:
             self._felt = self._neutral_felt()
+        if old is None or old.tilt_canals is None or self._problem.tilt_canals is None \
+                or params.vestibular_model != old.params.vestibular_model:
+            self._tilt_felt = self._neutral_tilt_felt()
+
+    def _neutral_tilt_felt(self) -> list[np.ndarray] | None:
+        canals = self._problem.tilt_canals
+        return None if canals is None else [np.zeros(c.order) for c in canals]
 
     def _neutral_felt(self) -> list[np.ndarray] | None:
         perception = self._problem.perception
@@ -467,6 +504,7 @@ class MpcCueing:
         self._recorded = False      # the forecast is a recorded series (never stale)
         self._t = 0.0
         self._felt = self._neutral_felt()
+        self._tilt_felt = self._neutral_tilt_felt()
 
     def resume_from(self, pose: np.ndarray, velocity: np.ndarray, u_in: np.ndarray
                     ) -> WashoutOutput:
@@ -557,6 +595,9 @@ class MpcCueing:
         s, a = self.state, self.state.held
         s.p = s.p + s.v * dt + 0.5 * a[:3] * dt * dt
         s.v = s.v + a[:3] * dt
+        if self._tilt_felt is not None:     # the canals fed the tilt rates held
+            self._tilt_felt = [c.advance(x, dt, r, r) for c, x, r in
+                               zip(self._problem.tilt_canals, self._tilt_felt, a[3:5])]
         s.tilt = s.tilt + a[3:5] * dt
         s.yaw += s.yaw_rate * dt + 0.5 * a[5] * dt * dt
         s.yaw_rate += a[5] * dt
@@ -668,7 +709,7 @@ class MpcCueing:
             self.forecast_misses += 1          # a plan without the forecast asked for
         ref = self._reference(reach)
         f = prob.gain @ prob.offsets(s, ref, self._felt) + prob.linear
-        a, upper, lower = prob.constraints(s, self.workspace, pose, ref)
+        a, upper, lower = prob.constraints(s, self.workspace, pose, ref, self._tilt_felt)
         t0 = time.perf_counter()
         x = self._solver.solve(f, a, upper, lower)
         took = time.perf_counter() - t0

@@ -144,6 +144,12 @@ def _limit_specs() -> list[ParamSpec]:
                       'tilt.rate_limit, which it equals by default): above it a tilt that '
                       'sustained a level goes sooner when the level ends, at the price of a '
                       'rotation above the 3 deg/s threshold while it goes', tunable=False),
+            ParamSpec('tilt.felt_rate_limit', 'tilt_felt_rate_limit', None, 0.0, 0.0,
+                      math.radians(30.0), 'rad/s',
+                      'largest tilt rate as the canals perceive it (hard, where the tilt '
+                      'rate limit can reach it; the canal model of vestibular_model over the '
+                      'horizon): a tilt that reverses after a long one is felt above the '
+                      'rate itself (the canal\'s aftereffect); 0: off', tunable=False),
             *(ParamSpec(f'tilt.{ax}.max_angle', 'tilt_max_angle', i, math.radians(20.0),
                         math.radians(1.0), math.radians(30.0), 'rad',
                         f'largest {rot} angle, the tilt that gives the {ax} specific force '
@@ -219,6 +225,7 @@ class MpcParams:
     lag_compensation: float
     tilt_rate_limit: float
     tilt_return_rate_limit: float
+    tilt_felt_rate_limit: float
     tilt_max_angle: np.ndarray
     accel_limit: float
     velocity_limit: float

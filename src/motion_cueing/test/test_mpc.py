@@ -77,6 +77,17 @@ def test_every_commanded_pose_is_within_the_workspace_under_aggressive_input():
     assert np.abs(out.velocity).max() <= 0.8 + 1e-6
 
 
+def _planned(values: dict, t: np.ndarray, u: np.ndarray, of) -> tuple[np.ndarray, MpcCueing]:
+    """``of(state)`` after each sample of a run with the defaults changed by ``values``,
+    and the cueing (for its counters)."""
+    mpc = MpcCueing(MpcParams.defaults().with_values(values), HX)
+    out = []
+    for k in range(t.size):
+        mpc.step(0.0 if k == 0 else float(t[k] - t[k - 1]), u[k])
+        out.append(of(mpc.state))
+    return np.array(out), mpc
+
+
 def test_the_plan_yaws_no_faster_than_the_threshold_where_the_vehicle_does_not_yaw():
     """The aggressive surge and sway has no yaw: the plan's yaw rate stays within
     limit.yaw_rate_error (3 °/s) of the vehicle's 0, with no fallback; with the bound at
@@ -84,16 +95,32 @@ def test_the_plan_yaws_no_faster_than_the_threshold_where_the_vehicle_does_not_y
     t, u = _vehicle('aggressive')
     peaks = {}
     for limit in (3.0, 30.0):
-        mpc = MpcCueing(MpcParams.defaults().with_values(
-            {'limit.yaw_rate_error': math.radians(limit)}), HX)
-        rates = []
-        for k in range(t.size):
-            mpc.step(0.0 if k == 0 else 0.01, u[k])
-            rates.append(mpc.state.yaw_rate)
+        rates, mpc = _planned({'limit.yaw_rate_error': math.radians(limit)}, t, u,
+                              lambda s: s.yaw_rate)
         peaks[limit] = float(np.abs(rates).max())
         assert mpc.fallbacks == 0
     assert peaks[3.0] <= math.radians(3.0) + 1e-9
     assert peaks[30.0] > math.radians(3.5)
+
+
+def test_a_felt_tilt_rate_bound_keeps_the_canals_below_it_at_reversals():
+    """A 0.4 Hz sway of 2.5 m/s²: the plan's roll rate reverses at its 3 °/s limit, and the
+    roll canal (Reid & Nahon, run apart by vestibular_monitor's lsim on the plan's rates)
+    perceives up to 3.24 °/s, the aftereffect; with tilt.felt_rate_limit 3 °/s it stays
+    within 3.05 °/s (the bound holds at the intervals' midpoints), no fallback."""
+    from vestibular_monitor.perception import perceive_series
+    t = np.arange(2001) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 1] = 2.5 * np.sin(2 * np.pi * 0.4 * t) * (t > 1.0)
+    felt = {}
+    for limit in (0.0, 3.0):
+        rates, mpc = _planned({'tilt.felt_rate_limit': math.radians(limit)}, t, u,
+                              lambda s: s.held[4])           # φ's rate, the roll
+        alpha = np.gradient(rates, t)
+        _, w = perceive_series(t, np.zeros((t.size, 3)), np.column_stack([alpha] * 3))
+        felt[limit] = math.degrees(np.abs(w[:, 0]).max())
+        assert mpc.fallbacks == 0 and np.abs(rates).max() <= math.radians(3.0) + 1e-9
+    assert felt[0.0] > 3.15 and felt[3.0] <= 3.05
 
 
 def test_daqp_and_osqp_find_the_same_plan():
