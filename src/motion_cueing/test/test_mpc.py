@@ -123,6 +123,33 @@ def test_a_felt_tilt_rate_bound_keeps_the_canals_below_it_at_reversals():
     assert felt[0.0] > 3.15 and felt[3.0] <= 3.05
 
 
+def test_switching_the_felt_and_yaw_rate_bounds_live_moves_the_pose_without_a_jump():
+    """On a 0.4 Hz sway with the vehicle's yaw, tilt.felt_rate_limit switched on (3 °/s) and
+    limit.yaw_rate_error widened (30 °/s) on the running filter, then back: the state is
+    kept, so no pose step is larger than the motion's own before the switch plus 1 mm
+    (0.001 rad)."""
+    t = np.arange(0.0, 16.0, 0.01)
+    u = np.zeros((t.size, 6))
+    u[:, 1] = 2.5 * np.sin(2 * np.pi * 0.4 * t) * (t > 1.0)
+    u[:, 5] = np.gradient(u[:, 1] / 15.0, t)          # ψ̈ of ψ̇ = a_y / v at 15 m/s
+    m = MpcCueing(MpcParams.defaults(), HX)
+    switches = {600: {'tilt.felt_rate_limit': math.radians(3.0),
+                      'limit.yaw_rate_error': math.radians(30.0)},
+                1100: {'tilt.felt_rate_limit': 0.0,
+                       'limit.yaw_rate_error': math.radians(3.0)}}
+    poses = []
+    for k in range(t.size):
+        if k in switches:
+            m.set_params(m.params.with_values(switches[k]))
+        out = m.step(0.01 if k else 0.0, u[k])
+        poses.append(np.r_[out.position, out.rpy])
+    steps = np.abs(np.diff(np.array(poses), axis=0)).max(axis=1)
+    before = steps[300:598].max()
+    for k in switches:
+        assert steps[k - 2:k + 60].max() < before + 1e-3
+    assert m.fallbacks == 0
+
+
 def test_daqp_and_osqp_find_the_same_plan():
     """The same QP (an aggressive moment: constraints active) solved by the dense active-set
     solver and by the operator-splitting one: the same optimum."""
