@@ -26,14 +26,17 @@ def _systems(params: VestibularParams):
 
 def perceive_series(t: np.ndarray, accel: np.ndarray, angular_accel: np.ndarray,
                     params: VestibularParams = REID_NAHON) -> tuple[np.ndarray, np.ndarray]:
-    """Perceived (a (T, 3), ω (T, 3)) for series sampled at times t (T,), from rest."""
+    """Perceived (a (T, 3), ω (T, 3)) for series sampled at times t (T,), from rest.
+    An input that is zero throughout is perceived as zero without solving (from rest a
+    linear system stays there): most series have no rotation, or no translation."""
     t = np.asarray(t, dtype=float)
     u = np.concatenate([np.asarray(accel, float), np.asarray(angular_accel, float)], axis=1)
     out = np.zeros_like(u)
     t0 = t - t[0]
     for i, (a, b, c, d) in enumerate(_systems(params)):
-        _, y, _ = lsim((a, b, c, d), u[:, i], t0, interp=True)
-        out[:, i] = y
+        if np.any(u[:, i]):
+            _, y, _ = lsim((a, b, c, d), u[:, i], t0, interp=True)
+            out[:, i] = y
     return out[:, :3], out[:, 3:]
 
 
