@@ -242,6 +242,7 @@ class _Problem:
         tilt = [self._rows({r: g.sv}) for r in (RX, RY)]
         vel = [self._rows({c: g.sv}) for c in range(3)]
         yaw_rate = [self._rows({YAW: g.sv})]
+        self.yaw_reach = p.yaw_accel_limit * g.t_end       # how far ψ̇ can go by each end
         # the tilt rates as the canals perceive them (θ_x: pitch, φ: roll), if bounded
         self.tilt_canals: tuple[HorizonFilter, HorizonFilter] | None = None
         felt = []
@@ -250,6 +251,9 @@ class _Problem:
             self.tilt_canals = (HorizonFilter(*canal[1].tf_velocity(), g.h),
                                 HorizonFilter(*canal[0].tf_velocity(), g.h))
             felt = [self._rows({r: flt.l}) for r, flt in zip((RX, RY), self.tilt_canals)]
+            rate = max(p.tilt_rate_limit, p.tilt_return_rate_limit)
+            # how far the tilt rates can move each felt rate from the canal's free response
+            self.felt_reach = [np.abs(flt.l).sum(axis=1) * rate for flt in self.tilt_canals]
         self.fixed_rows = np.vstack(tilt + vel + yaw_rate + felt)   # θ_end, v_end, ψ̇_end,
         #                                                  (θ_x, φ rates felt at mid-interval)
         # pose at each interval end: (x, y, z, roll = φ, pitch = −θ_x, yaw)
@@ -305,9 +309,8 @@ class _Problem:
         rate (ref[:, 5]; 0 without a reference), each widened to what the yaw
         acceleration limit can reach from the present rate, so that the bound never
         makes the plan infeasible by itself."""
-        p, g = self.params, self.grid
+        p, reach = self.params, self.yaw_reach
         target = np.zeros(self.n) if ref is None else ref[:, 5]
-        reach = p.yaw_accel_limit * g.t_end
         hi = np.maximum(target + p.yaw_rate_error_limit, s.yaw_rate - reach)
         lo = np.minimum(target - p.yaw_rate_error_limit, s.yaw_rate + reach)
         return lo - s.yaw_rate, hi - s.yaw_rate
@@ -321,11 +324,9 @@ class _Problem:
         if self.tilt_canals is None:
             return np.zeros(0), np.zeros(0)
         p = self.params
-        rate = max(p.tilt_rate_limit, p.tilt_return_rate_limit)
         his, los = [], []
-        for i, flt in enumerate(self.tilt_canals):
+        for i, (flt, reach) in enumerate(zip(self.tilt_canals, self.felt_reach)):
             free = flt.f @ (np.zeros(flt.order) if states is None else states[i])
-            reach = np.abs(flt.l).sum(axis=1) * rate
             his.append(np.maximum(p.tilt_felt_rate_limit, free - reach) - free)
             los.append(np.minimum(-p.tilt_felt_rate_limit, free + reach) - free)
         return np.concatenate(los), np.concatenate(his)
