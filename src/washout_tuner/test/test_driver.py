@@ -202,6 +202,25 @@ def test_the_holdout_set_shares_no_manoeuvre_with_the_variants_or_the_shipped():
     assert exc.value.code == 2
 
 
+def test_the_second_holdout_set_shares_no_manoeuvre_with_any_before_it():
+    """Peaks as named (1.5 and 3.2 m/s² braking, 0.8 and −2 m/s² steps, random_linear
+    seed 9 within 2.5 m/s²); no series equal to one of variants(), holdout() or the
+    shipped generators' defaults."""
+    from washout_tuner.scenarios import SCENARIOS
+    from washout_tuner.variants import holdout, holdout2, variants
+    h = holdout2()
+    peak = {name: float(np.abs(u[:, :2]).max()) for name, (_, u) in h.items()}
+    assert peak['braking at 1.5 m/s²'] == pytest.approx(1.5)
+    assert peak['braking at 3.2 m/s²'] == pytest.approx(3.2)
+    assert peak['step of 0.8 m/s²'] == pytest.approx(0.8)
+    assert h['step of -2 m/s²'][1][:, 0].min() == pytest.approx(-2.0)
+    assert peak['random_linear seed 9 within 2.5 m/s²'] <= 2.5 + 1e-9
+    others = [u for _, u in [*variants().values(), *holdout().values()]] + \
+        [f()[1] for f in SCENARIOS.values()]
+    for name, (_, u) in h.items():
+        assert not any(o.shape == u.shape and np.allclose(o, u) for o in others), name
+
+
 def test_the_mpc_gives_the_road_bumps_heave_through_the_actuators():
     """The quarter-car's jolts (wheel hop near 9 Hz) through the linear tier: with the
     heave feedthrough the felt heave follows the vehicle's (correlation ≥ 0.9, no delay);

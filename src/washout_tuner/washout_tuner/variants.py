@@ -5,13 +5,16 @@ not chosen on.
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags.  Two sets:
+from the scenario generators, never written as bags.  Three sets:
 
 - ``variants`` (the default): looked at over several sessions, and one number was chosen
   on them (mpc_preview.yaml's weight.velocity.x, 2026-12-14): a check, no longer unseen;
 - ``holdout``: other numbers again, defined in a commit of its own before any cueing was
   run on it, and never to be used for a choice.  Once a choice is made on it, it is a
-  check too and a new held-out set is due (say so in the README).
+  check too and a new held-out set is due (say so in the README);
+- ``holdout2``: that new set, defined in a commit of its own (2026-12-14) before any
+  cueing ran on it, when a change was to be made for what ``holdout`` had shown (its
+  random_linear seed 4 missed by every cueing); never to be used for a choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -87,7 +90,32 @@ def holdout() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return out
 
 
-SETS = {'variants': variants, 'holdout': holdout}
+def holdout2() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a second held-out set, defined (2026-12-14) before any cueing ran on
+    it, when a change was to be made on what holdout() had shown: numbers neither the
+    shipped bags, variants() nor holdout() use."""
+    out = {f'random_linear seed {s}': sc.random_linear(seed=s) for s in (7, 8)}
+    out.update({
+        'random_linear seed 9 within 2.5 m/s²': sc.random_linear(seed=9, limit=2.5),
+        'braking at 1.5 m/s²': _scaled(sc.braking(), 1.5 / 3.0),
+        'braking at 3.2 m/s²': _scaled(sc.braking(), 3.2 / 3.0),
+        'lane_change at 15 m/s': sc.lane_change(speed=15.0),
+        'lane_change 0.8 times at 28 m/s': _scaled(sc.lane_change(speed=28.0), 0.8),
+        'slalom at 12 m/s': sc.slalom(speed=12.0),
+        'slalom 1.1 times at 17 m/s': _scaled(sc.slalom(speed=17.0), 1.1),
+        'step of 0.8 m/s²': _scaled(sc.unit_step(), 0.8),
+        'step of -2 m/s²': _scaled(sc.unit_step(), -2.0),
+        'double_lane_change at 22 m/s': sc.double_lane_change(speed=22.0),
+        'double_lane_change 1.15 times': _scaled(sc.double_lane_change(), 1.15),
+        'accelerate_and_corner 0.6 times': _scaled(sc.accelerate_and_corner(), 0.6),
+        'accelerate_and_corner 1.1 times': _scaled(sc.accelerate_and_corner(), 1.1),
+        'road_bumps 4 cm high at 16 m/s': sc.road_bumps(speed=16.0, height=0.04),
+        'road_bumps at 25 m/s': sc.road_bumps(speed=25.0),
+    })
+    return out
+
+
+SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -133,8 +161,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('mpc', nargs='*', help='LABEL=PARAMS.yaml of an MPC, or "default" '
                     '(default: the MPC defaults)')
     ap.add_argument('--set', dest='which', choices=tuple(SETS), default='variants',
-                    help='variants: the check set (one number was chosen on it); holdout: '
-                    'never used for a choice (default: variants)')
+                    help='variants: a check set (one number was chosen on it); holdout: '
+                    'the first held-out set; holdout2: defined before a change made for '
+                    'what holdout showed, never used for a choice (default: variants)')
     args = ap.parse_args(argv)
     try:
         classical = load_params_file(args.classical)
