@@ -20,7 +20,8 @@
 # (defaults 0.85) was then chosen on them (1.2-2.0 all give 15 of 15, the shipped bags
 # unchanged at 10 of 10), so the variants are no longer unseen for this file: the
 # held-out set (`variants --set holdout`) is: 20 of 21 axes, all 20 with the lower RMS
-# error (random_linear seed 4 x +0.20 s, where the whole future gives +0.27 s; README).
+# error (random_linear seed 4 x +0.20 s: with this file's weights it takes a forecast of
+# 1.5 s to come within 0.15 s, the whole future gives +0.13 s; README).
 # Without a forecast on forecast_topic the node plans as with the live prediction and
 # counts it on /diagnostics (forecast_misses).
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
