@@ -14,7 +14,9 @@ one), sf = a for z.  Cost, integrated over the horizon: the error of sf against 
 vehicle's (tanh-scaled as the washout's, eq. 3), the tilt rate against the vehicle's roll
 and pitch rate, the yaw rate against the vehicle's, position and velocity towards neutral,
 the tilt towards level, input effort and the change of acceleration (jerk); with
-``weight.false_cue`` also a specific force felt beyond the 0.1 m/s² threshold opposite to
+``weight.specific_force_rate`` the change of the sf error between intervals, where a
+forecast gives the reference (so that a cue held below a level out of reach still falls
+when the vehicle's does); with ``weight.false_cue`` also a specific force felt beyond the 0.1 m/s² threshold opposite to
 the reference's sign, or where the reference has none (x and y, soft rows with slack
 variables, an exact penalty: the quadratic error alone does not mind the sign, a driver
 minds it most).  Hard
@@ -169,6 +171,15 @@ class _Problem:
         g, n, eye = self.grid, self.n, np.eye(self.n)
         h = g.h
         rows, weights = [], []
+        # the sf error's change e_k − e_{k−1} between mid-interval times, weighted 1/Δt
+        # (∫ ė² dt), where the forecast gives the reference (t_mid ≤ prediction_preview):
+        # the shape of a prediction is a guess, its fading most of all (tracked over the
+        # whole horizon the term made the defaults cue early: README); none at k = 0
+        self.mid_diff = eye - np.eye(n, k=-1)
+        self.mid_diff[0, 0] = 0.0
+        gaps = np.diff(g.t_mid, prepend=0.0)
+        known = (np.arange(n) > 0) & (g.t_mid <= p.preview + 1e-9)
+        self.mid_weight = np.where(known, 1.0 / gaps, 0.0)
 
         def term(parts: dict[int, np.ndarray], w: np.ndarray) -> None:
             rows.append(self._rows(parts))
@@ -190,6 +201,10 @@ class _Problem:
         term({YAW: g.sp}, p.w_yaw * h)
         for r in (RX, RY, YAW):
             term({r: eye}, 1e-6 * h)                         # strictly convex
+        if p.w_force_rate > 0.0 and self.mid_weight.any():    # x and y
+            for c, r in ((0, RX), (1, RY)):
+                term({c: self.mid_diff, r: G * self.mid_diff @ g.svm},
+                     p.w_force_rate * self.mid_weight)
         self.m = np.vstack(rows)
         self.w = np.concatenate(weights)
         self.perception = None
@@ -232,6 +247,8 @@ class _Problem:
             parts += [s.p[c] + s.v[c] * g.t_end, np.full(self.n, s.v[c]), zero, first]
         parts += [np.full(self.n, s.tilt[0]), np.full(self.n, s.tilt[1]),
                   s.yaw + s.yaw_rate * g.t_end, zero, zero, zero]
+        if self.params.w_force_rate > 0.0 and self.mid_weight.any():   # g·θ0 cancels
+            parts += [-self.mid_diff @ ref[:, 0], -self.mid_diff @ ref[:, 1]]
         return np.concatenate(parts)
 
     def _build_constraints(self, p: MpcParams) -> None:

@@ -98,6 +98,14 @@ def _mpc_specs() -> list[ParamSpec]:
                        'and y) opposite to the predicted vehicle\'s, or where it predicts '
                        'none, on top of its error; 0: off (no slack variables in the QP)',
                        tunable=False))
+    s.append(ParamSpec('weight.specific_force_rate', 'w_force_rate', None, 0.0, 0.0, 1e4,
+                       '1/(m^2 s)',
+                       'weight of the specific force\'s (x, y) rate-of-change error against '
+                       'the vehicle\'s, between the horizon\'s intervals within '
+                       'prediction_preview (where a forecast gives the reference): a cue held '
+                       'below a level out of reach falls when the vehicle\'s does, not only '
+                       'once it is below the cue (the paper\'s J weighs the error\'s jerk, '
+                       'q2); 0: off, and no effect without a preview', tunable=False))
     # what the vehicle model knows ahead: a property of the simulator, not tuned
     s.append(ParamSpec('prediction_preview', 'preview', None, 0.0, 0.0, 5.0, 's', 'how far '
                        'ahead a forecast of the vehicle\'s acceleration (forecast_topic live; '
@@ -209,6 +217,7 @@ class MpcParams:
     w_yaw: float
     w_effort: float
     w_false: float
+    w_force_rate: float
     horizon: float
     steps: float
     control_period: float

@@ -150,6 +150,71 @@ def test_switching_the_felt_and_yaw_rate_bounds_live_moves_the_pose_without_a_ju
     assert m.fallbacks == 0
 
 
+def test_the_specific_force_rate_term_is_the_error_s_change_where_the_forecast_knows():
+    """The rows of weight.specific_force_rate, for random inputs, tilt and reference,
+    against the sf error integrated by hand per interval (a + g·θ at mid-interval − ref):
+    each row the error's change from the interval before, weighted w/Δt over the
+    mid-interval gap, for the intervals whose midpoint lies within prediction_preview
+    (0.4 s) and none beyond or at the first; with no preview the term is not built."""
+    from motion_cueing.mpc import RX, RY, MpcState
+    w = 2.0
+    p = MpcParams.defaults().with_values({'prediction_preview': 0.4,
+                                          'weight.specific_force_rate': w})
+    prob = _Problem(p)
+    n, h = prob.n, prob.grid.h
+    rng = np.random.default_rng(3)
+    x = 0.3 * rng.normal(size=prob.nv)
+    s = MpcState.neutral()
+    s.tilt = np.array([0.02, -0.01])
+    ref = rng.normal(size=(n, 6))
+    rows = (prob.m @ x + prob.offsets(s, ref))[-2 * n:]
+    weights = prob.w[-2 * n:]
+    t_mid = np.cumsum(h) - h / 2
+    for i, (c, r) in enumerate(((0, RX), (1, RY))):
+        a, rate = x[c * n:(c + 1) * n], x[r * n:(r + 1) * n]
+        theta, err = s.tilt[c], []
+        for k in range(n):
+            err.append(a[k] + G * (theta + rate[k] * h[k] / 2) - ref[k, c])
+            theta += rate[k] * h[k]
+        known = [k for k in range(1, n) if t_mid[k] <= 0.4]
+        assert known == [1, 2, 3, 4]                   # the 0.4 s preview on this grid
+        for k in range(n):
+            got_w = weights[i * n + k]
+            if k in known:
+                assert got_w == pytest.approx(w / (t_mid[k] - t_mid[k - 1]))
+                assert rows[i * n + k] == pytest.approx(err[k] - err[k - 1], abs=1e-12)
+            else:
+                assert got_w == 0.0
+    plain = _Problem(p.with_values({'prediction_preview': 0.0}))
+    assert plain.m.shape[0] == _Problem(MpcParams.defaults()).m.shape[0]
+
+
+def test_with_the_specific_force_rate_term_a_cue_out_of_reach_falls_with_the_vehicle():
+    """The vehicle's surge ramps to 3.5 m/s² in 4 s and back to −1 in 4 s; the preview
+    preset (a 0.4 s forecast, the tilt within 6°) holds about 1 m/s².  Without the term
+    the cue stays at that level until the vehicle's comes down near it (falling 0.1 m/s²
+    below its top more than 1.5 s after the vehicle's peak at 5 s); with the term (0.3)
+    within 0.5 s of the peak."""
+    from pathlib import Path
+
+    from motion_cueing.mpc import run_mpc
+    from motion_cueing.mpc_params import load_mpc_params_file
+    t = np.arange(1301) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 0] = np.interp(t, [0.0, 1.0, 5.0, 9.0, 13.0], [0.0, 0.0, 3.5, -1.0, -1.0])
+    preset = Path(__file__).resolve().parents[1] / 'config' / 'mpc_preview.yaml'
+    base = load_mpc_params_file(str(preset))
+    peak = int(np.argmax(t >= 5.0))
+    falls = {}
+    for w in (0.0, 0.3):
+        out = run_mpc(base.with_values({'weight.specific_force_rate': w}), t, u, HX)
+        sf = out.accel[:, 0] + G * np.sin(-out.rpy[:, 1])      # small yaw: sf_x
+        top = sf[peak - 50:peak + 1].max()
+        assert 0.9 < top < 1.2                                  # what the tilt holds
+        falls[w] = float(t[peak + int(np.argmax(sf[peak:] < top - 0.1))]) - 5.0
+    assert falls[0.0] > 1.5 and falls[0.3] <= 0.5
+
+
 def test_daqp_and_osqp_find_the_same_plan():
     """The same QP (an aggressive moment: constraints active) solved by the dense active-set
     solver and by the operator-splitting one: the same optimum."""
