@@ -22,6 +22,12 @@
 # held-out set (`variants --set holdout`) is: 20 of 21 axes, all 20 with the lower RMS
 # error (random_linear seed 4 x +0.20 s: with this file's weights it takes a forecast of
 # 1.5 s to come within 0.15 s, the whole future gives +0.13 s; README).
+# weight.specific_force_rate 0.02 (off in the defaults): over the forecast's 0.4 s the
+# cue's rate of change is held to the vehicle's, so a cue out of reach falls when the
+# vehicle's does (random_linear seed 4 of the held-out set, +0.20 s, was the motive, which
+# makes that set a check set: holdout2 is the held-out one now).  Chosen on the shipped
+# bags, the variants and that set (0.01, 0.02, 0.04, 0.1 tried; 0.02 the one keeping every
+# axis of all three; README); measured on holdout2 after.
 # Without a forecast on forecast_topic the node plans as with the live prediction and
 # counts it on /diagnostics (forecast_misses).
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
@@ -43,5 +49,6 @@ mpc_cueing:
     weight.specific_force.y: 0.779
     weight.false_cue: 3.86
     weight.velocity.x: 1.4          # chosen on the variants (above)
+    weight.specific_force_rate: 0.02  # chosen on the shipped bags, variants, holdout
     tilt.x.max_angle: 0.105         # pitch; searched as one limit for both
     tilt.y.max_angle: 0.105         # roll
