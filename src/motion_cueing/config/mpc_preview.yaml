@@ -28,8 +28,8 @@
 # makes that set a check set: holdout2 is the held-out one now).  Chosen on the shipped
 # bags, the variants and that set (0.01, 0.02, 0.04, 0.1 tried; 0.02 the one keeping every
 # axis of all three; README); measured on holdout2 after.
-# Without a forecast on forecast_topic the node plans as with the live prediction and
-# counts it on /diagnostics (forecast_misses).
+# Without a forecast on forecast_topic the node plans as with the live prediction (and
+# without the rate weight) and counts it on /diagnostics (forecast_misses).
 # Use: ros2 run motion_cueing mpc_cueing --ros-args --params-file THIS_FILE
 # The pose is commanded as planned (actuator.lag_compensation 0): with the forecast the
 # cue is already in time, and commanded ahead of the actuators' lag as well it came

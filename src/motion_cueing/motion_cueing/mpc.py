@@ -201,7 +201,8 @@ class _Problem:
         term({YAW: g.sp}, p.w_yaw * h)
         for r in (RX, RY, YAW):
             term({r: eye}, 1e-6 * h)                         # strictly convex
-        if p.w_force_rate > 0.0 and self.mid_weight.any():    # x and y
+        self.tracks_rate = p.w_force_rate > 0.0 and bool(self.mid_weight.any())
+        if self.tracks_rate:    # x and y
             for c, r in ((0, RX), (1, RY)):
                 term({c: self.mid_diff, r: G * self.mid_diff @ g.svm},
                      p.w_force_rate * self.mid_weight)
@@ -247,7 +248,7 @@ class _Problem:
             parts += [s.p[c] + s.v[c] * g.t_end, np.full(self.n, s.v[c]), zero, first]
         parts += [np.full(self.n, s.tilt[0]), np.full(self.n, s.tilt[1]),
                   s.yaw + s.yaw_rate * g.t_end, zero, zero, zero]
-        if self.params.w_force_rate > 0.0 and self.mid_weight.any():   # g·θ0 cancels
+        if self.tracks_rate:      # g·θ0 cancels
             parts += [-self.mid_diff @ ref[:, 0], -self.mid_diff @ ref[:, 1]]
         return np.concatenate(parts)
 
@@ -478,7 +479,12 @@ class MpcCueing:
         """New parameters; the platform state is kept, so the pose stays continuous."""
         old = getattr(self, '_problem', None)
         self._problem = _Problem(params)
-        self._solver = SOLVERS[self._solver_name](self._problem)
+        # without the forecast the rate term would track the live prediction's guessed
+        # shape (it cost the preview preset 3 of the shipped axes' lower RMS, README):
+        # those plans are made by the same problem without it
+        self._live_problem = self._problem if not self._problem.tracks_rate else \
+            _Problem(params.with_values({'weight.specific_force_rate': 0.0}))
+        self._new_solvers()
         if old is None:
             self._heave = HeaveFeedthrough(params.feedthrough())
         else:
@@ -491,6 +497,12 @@ class MpcCueing:
         if old is None or old.tilt_canals is None or self._problem.tilt_canals is None \
                 or params.vestibular_model != old.params.vestibular_model:
             self._tilt_felt = self._neutral_tilt_felt()
+
+    def _new_solvers(self) -> None:
+        """Cold solvers for the problem and (when they differ) the one without a forecast."""
+        self._solver = SOLVERS[self._solver_name](self._problem)
+        self._live_solver = self._solver if self._live_problem is self._problem else \
+            SOLVERS[self._solver_name](self._live_problem)
 
     def _neutral_tilt_felt(self) -> list[np.ndarray] | None:
         canals = self._problem.tilt_canals
@@ -505,7 +517,7 @@ class MpcCueing:
         run of the same series does (a warm start from another stream's working set can
         end on another near-optimal vertex where the false-cue slacks make the optimum
         flat: 4 µm apart, measured).  A cold first solve costs about 1 ms."""
-        self._solver = SOLVERS[self._solver_name](self._problem)
+        self._new_solvers()
         self.state = MpcState.neutral()
         self._heave.reset()
         self._lead_share = 0.0
@@ -720,16 +732,18 @@ class MpcCueing:
         return np.clip(ref, -a_max, a_max)
 
     def _replan(self) -> None:
-        prob, s = self._problem, self.state
+        s = self.state
         pose = self._pose()
         reach = self._forecast_reach()
+        prob, solver = self._problem, self._solver
         if reach <= 0.0 and self.params.preview > 0.0:
             self.forecast_misses += 1          # a plan without the forecast asked for
+            prob, solver = self._live_problem, self._live_solver
         ref = self._reference(reach)
         f = prob.gain @ prob.offsets(s, ref, self._felt) + prob.linear
         a, upper, lower = prob.constraints(s, self.workspace, pose, ref, self._tilt_felt)
         t0 = time.perf_counter()
-        x = self._solver.solve(f, a, upper, lower)
+        x = solver.solve(f, a, upper, lower)
         took = time.perf_counter() - t0
         self.solves += 1
         self.solve_seconds.append(took)

@@ -215,6 +215,34 @@ def test_with_the_specific_force_rate_term_a_cue_out_of_reach_falls_with_the_veh
     assert falls[0.0] > 1.5 and falls[0.3] <= 0.5
 
 
+def test_without_its_forecast_the_rate_term_is_left_out_of_the_plan():
+    """The preview preset (rate weight 0.02) fed no forecast plans exactly as the same
+    preset without the weight (the term would track the live prediction's guessed shape),
+    and counts the misses; fed the series as its forecast, its plan differs."""
+    from pathlib import Path
+
+    from motion_cueing.mpc_params import load_mpc_params_file
+    preset = Path(__file__).resolve().parents[1] / 'config' / 'mpc_preview.yaml'
+    with_rate = load_mpc_params_file(str(preset))
+    assert with_rate.w_force_rate > 0.0
+    without = with_rate.with_values({'weight.specific_force_rate': 0.0})
+    t = np.arange(801) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 0] = np.interp(t, [0.0, 1.0, 4.0, 7.0], [0.0, 0.0, 3.0, -1.0])
+
+    def poses(params, forecast):
+        m = MpcCueing(params, HX)
+        if forecast:
+            m.use_forecast(t, u, recorded=True)
+        out = [m.step(0.0 if k == 0 else 0.01, u[k]) for k in range(t.size)]
+        return np.array([np.r_[o.position, o.rpy] for o in out]), m.forecast_misses
+    blind, misses = poses(with_rate, False)
+    np.testing.assert_allclose(blind, poses(without, False)[0], atol=1e-12)
+    assert misses > 100
+    fed, none = poses(with_rate, True)
+    assert none == 0 and np.abs(fed - poses(without, True)[0]).max() > 1e-3
+
+
 def test_daqp_and_osqp_find_the_same_plan():
     """The same QP (an aggressive moment: constraints active) solved by the dense active-set
     solver and by the operator-splitting one: the same optimum."""
