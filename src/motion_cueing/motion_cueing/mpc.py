@@ -16,11 +16,10 @@ and pitch rate, the yaw rate against the vehicle's, position and velocity toward
 the tilt towards level, input effort and the change of acceleration (jerk); with
 ``weight.specific_force_rate`` the change of the sf error between intervals, where a
 forecast gives the reference (so that a cue held below a level out of reach still falls
-when the vehicle's does); with ``weight.false_cue`` also a specific force felt beyond the 0.1 m/s² threshold opposite to
-the reference's sign, or where the reference has none (x and y, soft rows with slack
-variables, an exact penalty: the quadratic error alone does not mind the sign, a driver
-minds it most).  Hard
-constraints: input bounds, tilt angle, velocities, and the workspace: every actuator's
+when the vehicle's does); with ``weight.false_cue`` also a specific force felt beyond the
+0.1 m/s² threshold opposite to the reference's sign, or where the reference has none (x
+and y, soft rows with slack variables, an exact penalty: the quadratic error alone does
+not mind the sign, a driver minds it most).  Hard constraints: input bounds, tilt angle, velocities, and the workspace: every actuator's
 extension within its stroke (less a margin), linearised through the IK Jacobian at the
 current pose (the limiter downstream still checks the exact pose).
 
