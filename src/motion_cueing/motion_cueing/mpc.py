@@ -19,9 +19,10 @@ forecast gives the reference (so that a cue held below a level out of reach stil
 when the vehicle's does); with ``weight.false_cue`` also a specific force felt beyond the
 0.1 m/s² threshold opposite to the reference's sign, or where the reference has none (x
 and y, soft rows with slack variables, an exact penalty: the quadratic error alone does
-not mind the sign, a driver minds it most).  Hard constraints: input bounds, tilt angle, velocities, and the workspace: every actuator's
-extension within its stroke (less a margin), linearised through the IK Jacobian at the
-current pose (the limiter downstream still checks the exact pose).
+not mind the sign, a driver minds it most).  Hard constraints: input bounds, tilt angle,
+velocities, and the workspace: every actuator's extension within its stroke (less a
+margin), linearised through the IK Jacobian at the current pose (the limiter downstream
+still checks the exact pose).
 
 The reference over the horizon matters most.  Live, only the present is known, and the
 prediction is: the input carries on along its present rate of change for about
