@@ -181,22 +181,33 @@ def test_the_variants_are_the_shipped_manoeuvres_with_other_numbers(capsys):
     assert len(err) == 1 and err[0].startswith('variants: error:')
 
 
+def _check_held_out(h: dict, earlier: list[dict], brakings: tuple[float, float],
+                    steps: tuple[float, float], random_limit: tuple[str, float]) -> None:
+    """A held-out set's peaks as named (two brakings, a step up and one down, a
+    random_linear within a limit) and no series equal to one of the ``earlier`` sets' or
+    the shipped generators' defaults."""
+    from washout_tuner.scenarios import SCENARIOS
+    peak = {name: float(np.abs(u[:, :2]).max()) for name, (_, u) in h.items()}
+    for level in brakings:
+        assert peak[f'braking at {level:g} m/s²'] == pytest.approx(level)
+    up, down = steps
+    assert peak[f'step of {up:g} m/s²'] == pytest.approx(up)
+    assert h[f'step of {down:g} m/s²'][1][:, 0].min() == pytest.approx(down)
+    name, limit = random_limit
+    assert peak[name] <= limit + 1e-9
+    others = [u for series in earlier for _, u in series.values()] + \
+        [f()[1] for f in SCENARIOS.values()]
+    for name, (_, u) in h.items():
+        assert not any(o.shape == u.shape and np.allclose(o, u) for o in others), name
+
+
 def test_the_holdout_set_shares_no_manoeuvre_with_the_variants_or_the_shipped():
     """Peaks as named (2.5 and 3.5 m/s² braking, 1.5 and −1 m/s² steps, random_linear
     seed 6 within 3 m/s²); no series equal to one of variants() or of the shipped
     generators' defaults; an unknown set is refused by argparse (exit 2)."""
-    from washout_tuner.scenarios import SCENARIOS
     from washout_tuner.variants import holdout, main, variants
-    h = holdout()
-    peak = {name: float(np.abs(u[:, :2]).max()) for name, (_, u) in h.items()}
-    assert peak['braking at 2.5 m/s²'] == pytest.approx(2.5)
-    assert peak['braking at 3.5 m/s²'] == pytest.approx(3.5)
-    assert peak['step of 1.5 m/s²'] == pytest.approx(1.5)
-    assert h['step of -1 m/s²'][1][:, 0].min() == pytest.approx(-1.0)
-    assert peak['random_linear seed 6 within 3 m/s²'] <= 3.0 + 1e-9
-    others = [u for _, u in variants().values()] + [f()[1] for f in SCENARIOS.values()]
-    for name, (_, u) in h.items():
-        assert not any(o.shape == u.shape and np.allclose(o, u) for o in others), name
+    _check_held_out(holdout(), [variants()], (2.5, 3.5), (1.5, -1.0),
+                    ('random_linear seed 6 within 3 m/s²', 3.0))
     with pytest.raises(SystemExit) as exc:
         main(['tuned.yaml', '--set', 'unseen'])
     assert exc.value.code == 2
@@ -206,19 +217,9 @@ def test_the_second_holdout_set_shares_no_manoeuvre_with_any_before_it():
     """Peaks as named (1.5 and 3.2 m/s² braking, 0.8 and −2 m/s² steps, random_linear
     seed 9 within 2.5 m/s²); no series equal to one of variants(), holdout() or the
     shipped generators' defaults."""
-    from washout_tuner.scenarios import SCENARIOS
     from washout_tuner.variants import holdout, holdout2, variants
-    h = holdout2()
-    peak = {name: float(np.abs(u[:, :2]).max()) for name, (_, u) in h.items()}
-    assert peak['braking at 1.5 m/s²'] == pytest.approx(1.5)
-    assert peak['braking at 3.2 m/s²'] == pytest.approx(3.2)
-    assert peak['step of 0.8 m/s²'] == pytest.approx(0.8)
-    assert h['step of -2 m/s²'][1][:, 0].min() == pytest.approx(-2.0)
-    assert peak['random_linear seed 9 within 2.5 m/s²'] <= 2.5 + 1e-9
-    others = [u for _, u in [*variants().values(), *holdout().values()]] + \
-        [f()[1] for f in SCENARIOS.values()]
-    for name, (_, u) in h.items():
-        assert not any(o.shape == u.shape and np.allclose(o, u) for o in others), name
+    _check_held_out(holdout2(), [variants(), holdout()], (1.5, 3.2), (0.8, -2.0),
+                    ('random_linear seed 9 within 2.5 m/s²', 2.5))
 
 
 def test_the_mpc_gives_the_road_bumps_heave_through_the_actuators():
