@@ -60,7 +60,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Callable, Protocol
 
 import numpy as np
 
@@ -814,24 +814,35 @@ class MpcCueing:
                              rpy_rate=rpy_rate, tilt=tilt)
 
 
+Forecasts = Callable[[int], tuple[np.ndarray, np.ndarray]]
+
+
 def run_mpc(params: MpcParams, t: np.ndarray, u_in: np.ndarray, workspace: Workspace,
-            future: bool = False) -> WashoutOutput:
+            future: bool = False, forecasts: Forecasts | None = None) -> WashoutOutput:
     """One parameter set over a series (T,), sample by sample as the node runs it; with
-    ``future`` the plan sees the series' future (the offline bound).  Arrays (T, ...)."""
+    ``future`` the plan sees the series' future (the offline bound).  With a preview, the
+    series itself stands for the vehicle model's forecast, or ``forecasts``: k → (times s
+    after the series' start, u (M, ≥3)), the forecast sent before sample k, as the node
+    gets them (an imperfect vehicle model's, say).  Arrays (T, ...)."""
     mpc = MpcCueing(params, workspace)
     if future:
         mpc.use_future(t - t[0], u_in)
-    elif params.preview > 0.0:     # the bag is the vehicle model's record: it knows ahead
+    elif params.preview > 0.0 and forecasts is None:  # the bag: the vehicle model's record
         mpc.use_forecast(t - t[0], u_in, recorded=True)
-    outs = [mpc.step(0.0 if k == 0 else float(t[k] - t[k - 1]), u_in[k])
-            for k in range(t.size)]
+    live = forecasts is not None and params.preview > 0.0 and not future
+    outs = []
+    for k in range(t.size):
+        if live:
+            mpc.use_forecast(*forecasts(k))
+        outs.append(mpc.step(0.0 if k == 0 else float(t[k] - t[k - 1]), u_in[k]))
     return WashoutOutput(*(np.array([getattr(o, f) for o in outs])
                            for f in WashoutOutput._fields))
 
 
 def run_mpc_batch(sets: list[MpcParams], t: np.ndarray, u_in: np.ndarray,
-                  workspace: Workspace, future: bool = False) -> WashoutOutput:
+                  workspace: Workspace, future: bool = False,
+                  forecasts: Forecasts | None = None) -> WashoutOutput:
     """Several parameter sets over one series: arrays (N, T, ...), as washout.run_batch."""
-    runs = [run_mpc(p, t, u_in, workspace, future) for p in sets]
+    runs = [run_mpc(p, t, u_in, workspace, future, forecasts) for p in sets]
     return WashoutOutput(*(np.stack([getattr(r, f) for r in runs])
                            for f in WashoutOutput._fields))

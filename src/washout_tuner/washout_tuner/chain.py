@@ -43,6 +43,7 @@ from platform_sim.head import head_signals_series
 from platform_sim.tiers import LinearActuator, Platform, linear_batch
 
 from .driver import driver_fitness
+from .forecast_error import ForecastError
 
 TIERS = ('ideal', 'linear', 'hydraulic')
 
@@ -138,12 +139,19 @@ def candidate(batch: Candidates, i: int) -> WashoutParams | MpcParams:
 
 
 def run_cueing(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
-               future: bool = False) -> WashoutOutput:
+               future: bool = False, forecast_error: ForecastError | None = None
+               ) -> WashoutOutput:
     """The cueing algorithm's output (N, T, ...) for N candidates: the classical washout
-    (batched) or the MPC (one after the other; ``future``: with the series' future)."""
+    (batched) or the MPC (one after the other; ``future``: with the series' future; with
+    a preview, the series stands for the forecast, or with ``forecast_error`` an
+    imperfect vehicle model's forecast made from it)."""
     if isinstance(params, WashoutParams):
         return run_batch(params, t, u)
-    return run_mpc_batch(list(params), t, u, hexapod, future)
+    sets = list(params)
+    forecasts = None
+    if forecast_error is not None and not forecast_error.exact:
+        forecasts = forecast_error.forecasts(t, u, max(p.preview for p in sets))
+    return run_mpc_batch(sets, t, u, hexapod, future, forecasts)
 
 
 def evaluate_batch(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
@@ -151,14 +159,15 @@ def evaluate_batch(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: He
                    keep_series: bool = False,
                    actuator: LinearActuator = LinearActuator(),
                    reference: WashoutParams | MpcParams | None = None,
-                   future: bool = False) -> BatchResult:
+                   future: bool = False, forecast_error: ForecastError | None = None
+                   ) -> BatchResult:
     """Run N candidates (a washout batch (N,) or N MPC sets) over one uniformly sampled
     scenario; the desired acceleration is scaled with ``reference``'s a_max (else each
     candidate's)."""
     if tier not in TIERS:
         raise ValueError(f'unknown platform tier {tier!r}: one of {", ".join(TIERS)}')
     dt = float(t[1] - t[0])
-    out = run_cueing(params, t, u, hexapod, future)             # (N, T, ...)
+    out = run_cueing(params, t, u, hexapod, future, forecast_error)     # (N, T, ...)
     pose_cmd = np.concatenate([out.position, out.rpy], axis=-1)
     pose_lim, scale = hexapod.limit(pose_cmd)
     violation = 1.0 - scale.min(axis=-1)

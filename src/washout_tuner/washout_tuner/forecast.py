@@ -13,8 +13,9 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectory
 
 from motion_common.ros.messages import set_stamp, set_xyz
 
+from .forecast_error import MARGIN  # noqa: F401  (the tools' forecasts: how far beyond)
+
 TOPIC = '/vehicle/accel_forecast'
-MARGIN = 0.1   # s of forecast sent beyond the preview: one that overtakes its sample is harmless
 
 
 def forecast_message(stamp_ns: int, times: np.ndarray, u: np.ndarray

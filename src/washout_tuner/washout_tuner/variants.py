@@ -1,6 +1,6 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
-[--set variants|holdout]``: the MPC against a tuned classical filter on manoeuvres it was
-not chosen on.
+[--set variants|holdout|holdout2|shipped] [--forecast-gain G] [--forecast-stretch S]``:
+the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
@@ -19,7 +19,10 @@ from the scenario generators, never written as bags.  Three sets:
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
 the vehicle is below the classical filter's; the linear platform tier; a tally per MPC.
-An MPC with a prediction_preview gets each series as its forecast, as ``evaluate`` does.
+An MPC with a prediction_preview gets each series as its forecast, as ``evaluate`` does,
+or with ``--forecast-gain``/``--forecast-stretch`` an imperfect vehicle model's forecast
+made from it (forecast_error.py: how good the forecast must be).  ``shipped``: the
+shipped bags' own series, for the same table there.
 """
 from __future__ import annotations
 
@@ -37,6 +40,7 @@ from motion_cueing.params import WashoutParams, load_params_file
 from . import scenarios as sc
 from .chain import Weights
 from .driver import counted, meets
+from .forecast_error import ForecastError
 from .problem import Scenario
 from .reporting import scenario_report
 
@@ -115,14 +119,21 @@ def holdout2() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return out
 
 
-SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2}
+def shipped() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): the shipped bags' series, from the generators make_bags writes them
+    with (where every default and preset was chosen)."""
+    return {name: make() for name, make in sc.SCENARIOS.items()}
+
+
+SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2, 'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
-            which: str = 'variants'
+            which: str = 'variants', forecast_error: ForecastError | None = None
             ) -> tuple[list[str], dict[str, tuple[int, int, int]]]:
     """(a line per manoeuvre of the set ``which``, per MPC (axes, meeting the criteria,
-    meeting them with the lower RMS error))."""
+    meeting them with the lower RMS error)); an MPC with a preview is fed each series'
+    forecast as ``forecast_error`` makes it (default: exact)."""
     reference, weights = WashoutParams(), Weights()
     tally = {label: [0, 0, 0] for label in mpcs}
     lines = []
@@ -131,7 +142,8 @@ def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexap
         base, _ = scenario_report(classical, scen, hexapod, TIER, weights, reference=reference)
         cells = []
         for label, params in mpcs.items():
-            r, _ = scenario_report(params, scen, hexapod, TIER, weights, reference=reference)
+            r, _ = scenario_report(params, scen, hexapod, TIER, weights, reference=reference,
+                                   forecast_error=forecast_error)
             for ax, a in counted(r['axes']).items():
                 ok = meets(a)
                 c = base['axes'][ax]['vehicle_rms_error']
@@ -163,14 +175,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--set', dest='which', choices=tuple(SETS), default='variants',
                     help='variants: a check set (one number was chosen on it); holdout: '
                     'the first held-out set; holdout2: defined before a change made for '
-                    'what holdout showed, never used for a choice (default: variants)')
+                    'what holdout showed, never used for a choice; shipped: the shipped '
+                    'bags\' series (default: variants)')
+    ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
+                    help='an MPC with a preview is fed a forecast whose change from now is '
+                    'G times the true one (forecast_error.py; default 1: exact)')
+    ap.add_argument('--forecast-stretch', type=float, default=1.0, metavar='S',
+                    help='... and shows at τ ahead what comes at S·τ (> 1: early; default 1)')
     args = ap.parse_args(argv)
     try:
         classical = load_params_file(args.classical)
         mpcs = _mpcs(args.mpc)
+        error = ForecastError(args.forecast_gain, args.forecast_stretch)
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
-    lines, tally = compare(classical, mpcs, Hexapod(truck_cab_hexapod()), args.which)
+    lines, tally = compare(classical, mpcs, Hexapod(truck_cab_hexapod()), args.which, error)
     print('\n'.join(lines))
     for label, (n, ok, both) in tally.items():
         print(f'{label}: {ok} of {n} axes meet the criteria, {both} of them with an RMS '

@@ -1,0 +1,81 @@
+"""An imperfect vehicle model's forecast (forecast_error.py): its values against the
+closed form on a ramp, its plumbing against the recorded-series path, its timing error
+seen in when the platform first moves."""
+import numpy as np
+import pytest
+
+from hexapod_kinematics.geometry import truck_cab_hexapod
+from hexapod_kinematics.kinematics import Hexapod
+from motion_cueing.mpc import run_mpc
+from motion_cueing.mpc_params import MpcParams
+from washout_tuner.forecast_error import MARGIN, ForecastError
+
+HX = Hexapod(truck_cab_hexapod())
+
+
+def _ramp(c: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+    t = 3.0 + np.arange(0, 501) * 0.01           # not starting at 0: times are relative
+    u = np.zeros((t.size, 6))
+    u[:, 0] = c * (t - t[0])
+    u[:, 4] = -2.0 * c * (t - t[0])
+    return t, u
+
+
+@pytest.mark.parametrize('gain, stretch', [(1.0, 1.0), (0.5, 1.0), (1.3, 0.75),
+                                           (0.0, 1.5)])
+def test_on_a_ramp_the_forecast_is_the_present_plus_gain_times_the_stretched_change(
+        gain, stretch):
+    """u = c·t: the forecast from t_k at τ ahead is c·t_k + gain·c·stretch·τ (closed
+    form), on the filter's time base (the series' start at 0), for the preview + MARGIN;
+    past the series' end the last value, changed by gain."""
+    c = 0.5
+    t, u = _ramp(c)
+    at = ForecastError(gain, stretch).forecasts(t, u, preview=0.4)
+    k = 120
+    times, f = at(k)
+    tau = times - (t[k] - t[0])
+    assert tau[0] == pytest.approx(0.0) and tau[-1] == pytest.approx(0.4 + MARGIN)
+    np.testing.assert_allclose(f[:, 0], c * (t[k] - t[0]) + gain * c * stretch * tau,
+                               atol=1e-12)
+    np.testing.assert_allclose(f[:, 4], -2.0 * f[:, 0], atol=1e-12)
+    times, f = at(t.size - 1)                     # at the end: nothing comes any more
+    np.testing.assert_allclose(f[:, 0], u[-1, 0], atol=1e-12)
+
+
+def test_the_exact_forecast_sent_per_sample_plans_as_the_recorded_series():
+    """The per-sample path (as the node gets forecasts, joined one after the other) and
+    the recorded-series path (offline) are two ways to the same plans, up to the last
+    sample (where the record knows nothing ahead and the sent forecast one sample)."""
+    t = np.arange(0, 601) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 0] = -2.0 * np.clip((t - 1.0) / 0.5, 0, 1) * (t < 4.0)
+    u[:, 1] = 1.5 * np.sin(2 * np.pi * 0.3 * t)
+    p = MpcParams.defaults().with_values({'prediction_preview': 0.4})
+    recorded = run_mpc(p, t, u, HX)
+    sent = run_mpc(p, t, u, HX, forecasts=ForecastError().forecasts(t, u, p.preview))
+    np.testing.assert_allclose(sent.position[:-1], recorded.position[:-1], atol=1e-9)
+    np.testing.assert_allclose(sent.rpy[:-1], recorded.rpy[:-1], atol=1e-9)
+
+
+@pytest.mark.parametrize('stretch', [0.5, 1.0])
+def test_a_late_forecast_shows_the_onset_later_and_the_platform_waits_for_it(stretch):
+    """A braking step at 4 s: a forecast that shows at τ what comes at stretch·τ shows
+    it from 4 − stretch·P on, so the plan (made every control period) moves no earlier
+    than that, and still brakes in its direction."""
+    t = np.arange(0, 801) * 0.01
+    u = np.zeros((t.size, 6))
+    u[t >= 4.0, 0] = -2.0
+    p = MpcParams.defaults().with_values({'prediction_preview': 0.4})
+    out = run_mpc(p, t, u, HX, forecasts=ForecastError(1.0, stretch).forecasts(
+        t, u, p.preview))
+    moving = np.flatnonzero(np.abs(out.accel[:, 0]) > 1e-9)[0]
+    shows = 4.0 - stretch * p.preview
+    assert shows - p.control_period - 1e-9 <= t[moving] < 4.0
+    assert t[moving] < shows + 0.1                 # and it does use what it shows
+
+
+@pytest.mark.parametrize('gain, stretch', [(-0.1, 1.0), (np.nan, 1.0), (1.0, 0.0),
+                                           (1.0, np.inf), (3.5, 1.0)])
+def test_an_error_outside_its_range_is_refused(gain, stretch):
+    with pytest.raises(ValueError, match='forecast'):
+        ForecastError(gain, stretch)
