@@ -182,10 +182,11 @@ def test_the_variants_are_the_shipped_manoeuvres_with_other_numbers(capsys):
 
 
 def _check_held_out(h: dict, earlier: list[dict], brakings: tuple[float, float],
-                    steps: tuple[float, float], random_limit: tuple[str, float]) -> None:
+                    steps: tuple[float, float], random_limit: tuple[str, float],
+                    columns: slice = slice(None)) -> None:
     """A held-out set's peaks as named (two brakings, a step up and one down, a
-    random_linear within a limit) and no series equal to one of the ``earlier`` sets' or
-    the shipped generators' defaults."""
+    random_linear within a limit) and no series (its ``columns``) equal to one of the
+    ``earlier`` sets' or the shipped generators' defaults."""
     from washout_tuner.scenarios import SCENARIOS
     peak = {name: float(np.abs(u[:, :2]).max()) for name, (_, u) in h.items()}
     for level in brakings:
@@ -195,10 +196,11 @@ def _check_held_out(h: dict, earlier: list[dict], brakings: tuple[float, float],
     assert h[f'step of {down:g} m/s²'][1][:, 0].min() == pytest.approx(down)
     name, limit = random_limit
     assert peak[name] <= limit + 1e-9
-    others = [u for series in earlier for _, u in series.values()] + \
-        [f()[1] for f in SCENARIOS.values()]
+    others = [u[:, columns] for series in earlier for _, u in series.values()] + \
+        [f()[1][:, columns] for f in SCENARIOS.values()]
     for name, (_, u) in h.items():
-        assert not any(o.shape == u.shape and np.allclose(o, u) for o in others), name
+        assert not any(o.shape == u[:, columns].shape and np.allclose(o, u[:, columns])
+                       for o in others), name
 
 
 def test_the_holdout_set_shares_no_manoeuvre_with_the_variants_or_the_shipped():
@@ -220,6 +222,26 @@ def test_the_second_holdout_set_shares_no_manoeuvre_with_any_before_it():
     from washout_tuner.variants import holdout, holdout2, variants
     _check_held_out(holdout2(), [variants(), holdout()], (1.5, 3.2), (0.8, -2.0),
                     ('random_linear seed 9 within 2.5 m/s²', 2.5))
+
+
+def test_the_third_holdout_set_is_new_in_every_translational_series():
+    """Peaks as named (2.2 and 3.8 m/s² braking, 1.2 and −1.5 m/s² steps, random_linear
+    seed 12 within 2 m/s²); no x, y, z series equal to one of any earlier set's or the
+    shipped generators' defaults (what the criteria measure: a lateral manoeuvre varied
+    by speed alone changes only its yaw); its lane changes over the road against the
+    closed form: 88 m in 88/v s, peak 3.5 m·2π/T²."""
+    import math
+    from washout_tuner.variants import holdout, holdout2, holdout3, variants
+    h = holdout3()
+    _check_held_out(h, [variants(), holdout(), holdout2()], (2.2, 3.8), (1.2, -1.5),
+                    ('random_linear seed 12 within 2 m/s²', 2.0), columns=slice(0, 3))
+    for v in (16.0, 26.0):
+        t, u = h[f'lane_change over its road at {v:g} m/s']
+        period = 88.0 / v
+        moving = t[np.abs(u[:, 1]) > 1e-9]
+        assert moving[-1] - moving[0] == pytest.approx(period, abs=0.02)
+        assert np.abs(u[:, 1]).max() == pytest.approx(3.5 * 2 * math.pi / period ** 2,
+                                                      rel=1e-3)
 
 
 def test_the_mpc_gives_the_road_bumps_heave_through_the_actuators():

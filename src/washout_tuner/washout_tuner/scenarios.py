@@ -60,13 +60,15 @@ def braking(duration: float = 20.0, rate: float = RATE) -> tuple[np.ndarray, np.
     return t, u
 
 
-def lane_change(duration: float = 15.0, rate: float = RATE, speed: float = 22.0
-                ) -> tuple[np.ndarray, np.ndarray]:
+def lane_change(duration: float = 15.0, rate: float = RATE, speed: float = 22.0,
+                over_ground: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """A 3.5 m single lane change in 4 s at 22 m/s: a one-period sine of sway, with the
-    matching yaw acceleration (ψ̇ = a_y / v)."""
+    matching yaw acceleration (ψ̇ = a_y / v).  ``speed`` changes only the yaw, unless
+    ``over_ground``: then the lane change keeps its 88 m of road, so it takes 88 m / v and
+    its sway grows as v² (quicker and harder at a higher speed)."""
     t = _t(duration, rate)
     u = np.zeros((t.size, 6))
-    period, width, t0 = 4.0, 3.5, 3.0
+    period, width, t0 = 4.0 * (22.0 / speed if over_ground else 1.0), 3.5, 3.0
     tau = np.clip(t - t0, 0.0, period)
     inside = (t >= t0) & (t <= t0 + period)
     w = 2 * math.pi / period
@@ -75,13 +77,16 @@ def lane_change(duration: float = 15.0, rate: float = RATE, speed: float = 22.0
     return t, u
 
 
-def slalom(duration: float = 20.0, rate: float = RATE, speed: float = 15.0
-           ) -> tuple[np.ndarray, np.ndarray]:
-    """Slalom at 0.4 Hz, ±2.5 m/s² sway, faded in and out over 2 s."""
+def slalom(duration: float = 20.0, rate: float = RATE, speed: float = 15.0,
+           over_ground: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Slalom at 0.4 Hz, ±2.5 m/s² sway, faded in and out over 2 s.  ``speed`` changes only
+    the yaw, unless ``over_ground``: then the cones keep their 37.5 m period and the path
+    its sway (±0.40 m), so the frequency is v / 37.5 m and the sway 2.5 m/s²·(v / 15)²."""
     t = _t(duration, rate)
     u = np.zeros((t.size, 6))
+    k = speed / 15.0 if over_ground else 1.0
     env = smoothstep((t - 2.0) / 2.0) * (1 - smoothstep((t - duration + 4.0) / 2.0))
-    u[:, 1] = 2.5 * env * np.sin(2 * math.pi * 0.4 * (t - 2.0))
+    u[:, 1] = 2.5 * k * k * env * np.sin(2 * math.pi * 0.4 * k * (t - 2.0))
     u[:, 5] = np.gradient(u[:, 1] / speed, t)
     return t, u
 
@@ -121,16 +126,20 @@ def _sine_period(t: np.ndarray, t0: float, period: float, amplitude: float) -> n
     return np.where(inside, amplitude * np.sin(2 * math.pi * tau / period), 0.0)
 
 
-def double_lane_change(duration: float = 16.0, rate: float = RATE, speed: float = 19.4
-                       ) -> tuple[np.ndarray, np.ndarray]:
+def double_lane_change(duration: float = 16.0, rate: float = RATE, speed: float = 19.4,
+                       over_ground: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Out and back (after ISO 3888-1's obstacle avoidance): 3.5 m to the left in 2.5 s at
     70 km/h, 2 s in the other lane, 3.5 m back in 2.5 s; yaw from ψ̇ = a_y / v.  Kept out of
-    the tuning and of the choice of the MPC's defaults: a manoeuvre neither has seen."""
+    the tuning and of the choice of the MPC's defaults: a manoeuvre neither has seen.
+    ``speed`` changes only the yaw, unless ``over_ground``: then the course keeps its
+    length (48.5 m per lane change, 38.8 m between), its times scale as 19.4 / v."""
     t = _t(duration, rate)
     u = np.zeros((t.size, 6))
-    period, width = 2.5, 3.5
+    k = 19.4 / speed if over_ground else 1.0
+    period, hold, width = 2.5 * k, 2.0 * k, 3.5
     amp = width * (2 * math.pi / period) ** 2 / (2 * math.pi)
-    u[:, 1] = _sine_period(t, 3.0, period, amp) - _sine_period(t, 7.5, period, amp)
+    u[:, 1] = _sine_period(t, 3.0, period, amp) - \
+        _sine_period(t, 3.0 + period + hold, period, amp)
     u[:, 5] = np.gradient(u[:, 1] / speed, t)
     return t, u
 

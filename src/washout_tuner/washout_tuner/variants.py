@@ -1,11 +1,11 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
-[--set variants|holdout|holdout2|shipped] [--forecast-gain G] [--forecast-stretch S]``:
+[--set variants|holdout|holdout2|holdout3|shipped] [--forecast-gain G] [--forecast-stretch S]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags.  Three sets:
+from the scenario generators, never written as bags.  Four sets:
 
 - ``variants`` (the default): looked at over several sessions, and one number was chosen
   on them (mpc_preview.yaml's weight.velocity.x, 2026-12-14): a check, no longer unseen;
@@ -14,7 +14,15 @@ from the scenario generators, never written as bags.  Three sets:
   check too and a new held-out set is due (say so in the README);
 - ``holdout2``: that new set, defined in a commit of its own (2026-12-14) before any
   cueing ran on it, when a change was to be made for what ``holdout`` had shown (its
-  random_linear seed 4 missed by every cueing); never to be used for a choice.
+  random_linear seed 4 missed by every cueing); never to be used for a choice;
+- ``holdout3``: defined in a commit of its own (2026-12-14) before any cueing ran on it,
+  when the sets above were found to vary the lane change, the slalom and the double lane
+  change by speed alone, which changes only their yaw: their lateral acceleration there
+  is the shipped bags' (variants: the lane change at 30 m/s; holdout: at 18 m/s and the
+  slalom at 20 m/s; holdout2: the lane change at 15 m/s, the slalom at 12 m/s, the double
+  lane change at 22 m/s), so those axes were never unseen.  Here the course stays on
+  the road and speed changes timing and size; every translational series is new.  Never
+  to be used for a choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -125,7 +133,38 @@ def shipped() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return {name: make() for name, make in sc.SCENARIOS.items()}
 
 
-SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2, 'shipped': shipped}
+def holdout3() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a third held-out set, defined (2026-12-14) before any cueing ran on
+    it, when the earlier sets were found to vary some manoeuvres by speed alone, which
+    changes only their yaw (a lane change, slalom or double lane change "at v m/s" had
+    the shipped lateral acceleration): here those keep their course on the road
+    (``over_ground``), so speed changes their timing and size.  Numbers none of the
+    earlier sets use, every translational series new."""
+    out = {f'random_linear seed {s}': sc.random_linear(seed=s) for s in (10, 11)}
+    out.update({
+        'random_linear seed 12 within 2 m/s²': sc.random_linear(seed=12, limit=2.0),
+        'braking at 2.2 m/s²': _scaled(sc.braking(), 2.2 / 3.0),
+        'braking at 3.8 m/s²': _scaled(sc.braking(), 3.8 / 3.0),
+        'lane_change over its road at 16 m/s': sc.lane_change(speed=16.0, over_ground=True),
+        'lane_change over its road at 26 m/s': sc.lane_change(speed=26.0, over_ground=True),
+        'slalom through its cones at 13 m/s': sc.slalom(speed=13.0, over_ground=True),
+        'slalom through its cones at 16 m/s': sc.slalom(speed=16.0, over_ground=True),
+        'step of 1.2 m/s²': _scaled(sc.unit_step(), 1.2),
+        'step of -1.5 m/s²': _scaled(sc.unit_step(), -1.5),
+        'double_lane_change over its course at 14 m/s':
+            sc.double_lane_change(speed=14.0, over_ground=True),
+        'double_lane_change over its course at 18 m/s':
+            sc.double_lane_change(speed=18.0, over_ground=True),
+        'accelerate_and_corner 0.7 times': _scaled(sc.accelerate_and_corner(), 0.7),
+        'accelerate_and_corner 1.2 times': _scaled(sc.accelerate_and_corner(), 1.2),
+        'road_bumps 3 cm high at 20 m/s': sc.road_bumps(speed=20.0, height=0.03),
+        'road_bumps 7 cm high at 14 m/s': sc.road_bumps(speed=14.0, height=0.07),
+    })
+    return out
+
+
+SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
+        'holdout3': holdout3, 'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -175,7 +214,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--set', dest='which', choices=tuple(SETS), default='variants',
                     help='variants: a check set (one number was chosen on it); holdout: '
                     'the first held-out set; holdout2: defined before a change made for '
-                    'what holdout showed, never used for a choice; shipped: the shipped '
+                    'what holdout showed, never used for a choice; holdout3: defined '
+                    'when the earlier sets were found to vary lateral manoeuvres by speed '
+                    'alone (only their yaw), never used for a choice; shipped: the shipped '
                     'bags\' series (default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
