@@ -93,6 +93,7 @@ bad=(
   "variants|washout_tuner variants typo.yaml --set unseen"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-gain -1"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-stretch nan"
+  "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-reach 0"
   "preset_search|washout_tuner preset_search typo.yaml --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --bag nope --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --base typo.yaml --output ps"

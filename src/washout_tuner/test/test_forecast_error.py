@@ -42,6 +42,14 @@ def test_on_a_ramp_the_forecast_is_the_present_plus_gain_times_the_stretched_cha
     np.testing.assert_allclose(f[:, 0], u[-1, 0], atol=1e-12)
 
 
+def test_a_forecast_of_shorter_reach_ends_that_far_ahead_and_is_exact_so_far():
+    t, u = _ramp(0.5)
+    times, f = ForecastError(reach=0.2).forecasts(t, u, preview=0.4)(50)
+    tau = times - (t[50] - t[0])
+    assert tau[-1] == pytest.approx(0.2) and tau.size == 21
+    np.testing.assert_allclose(f[:, 0], 0.5 * (t[50] - t[0] + tau), atol=1e-12)
+
+
 def test_the_exact_forecast_sent_per_sample_plans_as_the_recorded_series():
     """The per-sample path (as the node gets forecasts, joined one after the other) and
     the recorded-series path (offline) are two ways to the same plans, up to the last
@@ -57,25 +65,29 @@ def test_the_exact_forecast_sent_per_sample_plans_as_the_recorded_series():
     np.testing.assert_allclose(sent.rpy[:-1], recorded.rpy[:-1], atol=1e-9)
 
 
-@pytest.mark.parametrize('stretch', [0.5, 1.0])
-def test_a_late_forecast_shows_the_onset_later_and_the_platform_waits_for_it(stretch):
-    """A braking step at 4 s: a forecast that shows at τ what comes at stretch·τ shows
-    it from 4 − stretch·P on, so the plan (made every control period) moves no earlier
-    than that, and still brakes in its direction."""
+@pytest.mark.parametrize('stretch, reach', [(0.5, None), (1.0, None), (1.0, 0.15)])
+def test_a_late_or_short_forecast_shows_the_onset_later_and_the_platform_waits(
+        stretch, reach):
+    """A braking step at 4 s: a forecast that shows at τ what comes at stretch·τ, out to
+    the preview P (or ``reach``), shows it from 4 − stretch·min(P, reach) on, so the plan
+    (made every control period) moves no earlier than that, and still brakes in its
+    direction."""
     t = np.arange(0, 801) * 0.01
     u = np.zeros((t.size, 6))
     u[t >= 4.0, 0] = -2.0
     p = MpcParams.defaults().with_values({'prediction_preview': 0.4})
-    out = run_mpc(p, t, u, HX, forecasts=ForecastError(1.0, stretch).forecasts(
+    out = run_mpc(p, t, u, HX, forecasts=ForecastError(1.0, stretch, reach).forecasts(
         t, u, p.preview))
     moving = np.flatnonzero(np.abs(out.accel[:, 0]) > 1e-9)[0]
-    shows = 4.0 - stretch * p.preview
+    shows = 4.0 - stretch * min(p.preview, reach or np.inf)
     assert shows - p.control_period - 1e-9 <= t[moving] < 4.0
     assert t[moving] < shows + 0.1                 # and it does use what it shows
 
 
-@pytest.mark.parametrize('gain, stretch', [(-0.1, 1.0), (np.nan, 1.0), (1.0, 0.0),
-                                           (1.0, np.inf), (3.5, 1.0)])
-def test_an_error_outside_its_range_is_refused(gain, stretch):
+@pytest.mark.parametrize('gain, stretch, reach', [(-0.1, 1.0, None), (np.nan, 1.0, None),
+                                                  (1.0, 0.0, None), (1.0, np.inf, None),
+                                                  (3.5, 1.0, None), (1.0, 1.0, 0.0),
+                                                  (1.0, 1.0, np.nan)])
+def test_an_error_outside_its_range_is_refused(gain, stretch, reach):
     with pytest.raises(ValueError, match='forecast'):
-        ForecastError(gain, stretch)
+        ForecastError(gain, stretch, reach)

@@ -9,7 +9,10 @@ the steering wheel to the lateral force), so it errs as that model does:
 - in size (``gain``): a load, a road friction or a tyre it does not know makes the change
   it forecasts from now ``gain`` times the true change;
 - in timing (``stretch``): an actuation faster or slower than modelled makes what comes
-  τ ahead appear in the forecast at τ / stretch (stretch > 1: early, < 1: late).
+  τ ahead appear in the forecast at τ / stretch (stretch > 1: early, < 1: late);
+- in reach (``reach``): a model that knows less far ahead (a quicker actuation, a
+  command that is only partly on its way) sends a forecast ending ``reach`` s ahead; the
+  node then uses it that far and its live prediction beyond.
 
 Both leave the present as it is (the forecast at τ = 0 is the input now, which the node
 measures anyway): a forecast with gain 0 holds the present for the preview.
@@ -23,35 +26,41 @@ import numpy as np
 MARGIN = 0.1   # s of forecast sent beyond the preview: one that overtakes its sample is harmless
 GAIN_RANGE = (0.0, 3.0)
 STRETCH_RANGE = (0.25, 4.0)
+REACH_RANGE = (0.01, 10.0)
 
 
 @dataclass(frozen=True)
 class ForecastError:
-    """The forecast from sample k at τ ahead: u(t_k) + gain·(u(t_k + stretch·τ) − u(t_k))."""
+    """The forecast from sample k at τ ahead: u(t_k) + gain·(u(t_k + stretch·τ) − u(t_k)),
+    for τ up to ``reach`` (None: the preview and MARGIN beyond, as the tools send)."""
 
     gain: float = 1.0
     stretch: float = 1.0
+    reach: float | None = None
 
     def __post_init__(self) -> None:
-        for name, value, (lo, hi) in (('gain', self.gain, GAIN_RANGE),
-                                      ('stretch', self.stretch, STRETCH_RANGE)):
+        checks = [('gain', self.gain, GAIN_RANGE), ('stretch', self.stretch, STRETCH_RANGE)]
+        if self.reach is not None:
+            checks.append(('reach', self.reach, REACH_RANGE))
+        for name, value, (lo, hi) in checks:
             if not (np.isfinite(value) and lo <= value <= hi):
                 raise ValueError(f'forecast {name} {value!r} outside [{lo:g}, {hi:g}]')
 
     @property
     def exact(self) -> bool:
-        return self.gain == 1.0 and self.stretch == 1.0
+        return self.gain == 1.0 and self.stretch == 1.0 and self.reach is None
 
     def forecasts(self, t: np.ndarray, u: np.ndarray, preview: float):
         """k → (times s after t[0], u (M, 6)): the forecast sent before sample k, of the
-        next ``preview`` + MARGIN s (as evaluate --live sends the exact one), on the
-        samples' own spacing, as far as the series knows (at least two points: at its
-        end the last value)."""
+        next ``preview`` + MARGIN s (as evaluate --live sends the exact one) or ``reach``
+        s, on the samples' own spacing, as far as the series knows (at least two points:
+        at its end the last value)."""
         t = np.asarray(t, float)
         u = np.asarray(u, float)
         rel = t - t[0]
         dt = float(np.median(np.diff(rel)))
-        ahead = np.arange(0.0, preview + MARGIN + 0.5 * dt, dt)     # (M,) τ
+        span = preview + MARGIN if self.reach is None else self.reach
+        ahead = np.arange(0.0, max(span, dt) + 0.5 * dt, dt)        # (M ≥ 2,) τ
 
         def at(k: int) -> tuple[np.ndarray, np.ndarray]:
             known = int(np.searchsorted(self.stretch * ahead, rel[-1] - rel[k] + 1e-9))

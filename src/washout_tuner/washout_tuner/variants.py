@@ -1,5 +1,6 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
-[--set variants|holdout|holdout2|holdout3|shipped] [--forecast-gain G] [--forecast-stretch S]``:
+[--set variants|holdout|holdout2|holdout3|shipped] [--forecast-gain G] [--forecast-stretch S]
+[--forecast-reach R]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
@@ -28,7 +29,7 @@ Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (c
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
 the vehicle is below the classical filter's; the linear platform tier; a tally per MPC.
 An MPC with a prediction_preview gets each series as its forecast, as ``evaluate`` does,
-or with ``--forecast-gain``/``--forecast-stretch`` an imperfect vehicle model's forecast
+or with ``--forecast-gain``/``-stretch``/``-reach`` an imperfect vehicle model's forecast
 made from it (forecast_error.py: how good the forecast must be).  ``shipped``: the
 shipped bags' own series, for the same table there.
 """
@@ -223,11 +224,13 @@ def main(argv: list[str] | None = None) -> int:
                     'G times the true one (forecast_error.py; default 1: exact)')
     ap.add_argument('--forecast-stretch', type=float, default=1.0, metavar='S',
                     help='... and shows at τ ahead what comes at S·τ (> 1: early; default 1)')
+    ap.add_argument('--forecast-reach', type=float, metavar='R',
+                    help='... and ends R s ahead (default: the preview and 0.1 s beyond)')
     args = ap.parse_args(argv)
     try:
         classical = load_params_file(args.classical)
         mpcs = _mpcs(args.mpc)
-        error = ForecastError(args.forecast_gain, args.forecast_stretch)
+        error = ForecastError(args.forecast_gain, args.forecast_stretch, args.forecast_reach)
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
     lines, tally = compare(classical, mpcs, Hexapod(truck_cab_hexapod()), args.which, error)
