@@ -202,6 +202,8 @@ class _Problem:
         for r in (RX, RY, YAW):
             term({r: eye}, 1e-6 * h)                         # strictly convex
         self.tracks_rate = p.w_force_rate > 0.0 and bool(self.mid_weight.any())
+        self.rate_intervals = int(np.count_nonzero(self.mid_weight)) if self.tracks_rate \
+            else 0
         if self.tracks_rate:    # x and y
             for c, r in ((0, RX), (1, RY)):
                 term({c: self.mid_diff, r: G * self.mid_diff @ g.svm},
@@ -229,6 +231,14 @@ class _Problem:
                                       np.diag(SLACK_CURVATURE * p.w_false * hh)]])
             self.gain = np.vstack([self.gain, np.zeros((self.ns, self.gain.shape[1]))])
             self.linear[self.nv:] = p.w_false * hh
+
+    def rate_intervals_within(self, reach: float) -> int:
+        """How many of the intervals the rate term covers a forecast ``reach`` s long
+        gives the reference for (their midpoints within it)."""
+        if not self.tracks_rate or reach <= 0.0:
+            return 0
+        known = np.count_nonzero((np.arange(self.n) > 0) & (self.grid.t_mid <= reach + 1e-9))
+        return min(int(known), self.rate_intervals)
 
     def offsets(self, s: MpcState, ref: np.ndarray,
                 felt: list[np.ndarray] | None = None) -> np.ndarray:
@@ -479,11 +489,16 @@ class MpcCueing:
         """New parameters; the platform state is kept, so the pose stays continuous."""
         old = getattr(self, '_problem', None)
         self._problem = _Problem(params)
-        # without the forecast the rate term would track the live prediction's guessed
-        # shape (it cost the preview preset 3 of the shipped axes' lower RMS, README):
-        # those plans are made by the same problem without it
-        self._live_problem = self._problem if not self._problem.tracks_rate else \
-            _Problem(params.with_values({'weight.specific_force_rate': 0.0}))
+        # where no forecast reaches, the rate term would track the live prediction's
+        # guessed shape (without any forecast it cost the preview preset 3 of the shipped
+        # axes' lower RMS, README): a plan whose forecast reaches k of the intervals the
+        # term covers is made by the same problem with the term on those k only (k = 0:
+        # none), each built here (1.5 ms apiece) with a solver of its own
+        self._reach_problems = {self._problem.rate_intervals: self._problem}
+        for k in range(self._problem.rate_intervals):
+            self._reach_problems[k] = _Problem(params.with_values(
+                {'prediction_preview': float(self._problem.grid.t_mid[k])} if k else
+                {'weight.specific_force_rate': 0.0}))
         self._new_solvers()
         if old is None:
             self._heave = HeaveFeedthrough(params.feedthrough())
@@ -499,10 +514,10 @@ class MpcCueing:
             self._tilt_felt = self._neutral_tilt_felt()
 
     def _new_solvers(self) -> None:
-        """Cold solvers for the problem and (when they differ) the one without a forecast."""
-        self._solver = SOLVERS[self._solver_name](self._problem)
-        self._live_solver = self._solver if self._live_problem is self._problem else \
-            SOLVERS[self._solver_name](self._live_problem)
+        """Cold solvers for the problem and those for a forecast reaching less far."""
+        self._reach_solvers = {k: SOLVERS[self._solver_name](q)
+                               for k, q in self._reach_problems.items()}
+        self._solver = self._reach_solvers[self._problem.rate_intervals]
 
     def _neutral_tilt_felt(self) -> list[np.ndarray] | None:
         canals = self._problem.tilt_canals
@@ -735,10 +750,10 @@ class MpcCueing:
         s = self.state
         pose = self._pose()
         reach = self._forecast_reach()
-        prob, solver = self._problem, self._solver
         if reach <= 0.0 and self.params.preview > 0.0:
             self.forecast_misses += 1          # a plan without the forecast asked for
-            prob, solver = self._live_problem, self._live_solver
+        k = self._problem.rate_intervals_within(reach)
+        prob, solver = self._reach_problems[k], self._reach_solvers[k]
         ref = self._reference(reach)
         f = prob.gain @ prob.offsets(s, ref, self._felt) + prob.linear
         a, upper, lower = prob.constraints(s, self.workspace, pose, ref, self._tilt_felt)

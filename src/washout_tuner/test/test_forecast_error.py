@@ -84,6 +84,29 @@ def test_a_late_or_short_forecast_shows_the_onset_later_and_the_platform_waits(
     assert t[moving] < shows + 0.1                 # and it does use what it shows
 
 
+def test_a_forecast_reaching_less_than_the_preview_plans_as_a_preview_that_long():
+    """The rate term acts only where the forecast gives the reference: the preview
+    preset's weights with P = 0.4 s fed a forecast reaching 0.2 s plan exactly as with
+    P = 0.2 s (same reference, the term on the same intervals); its term then covers
+    fewer intervals than the preset's own."""
+    from motion_cueing.mpc import MpcCueing
+    t = np.arange(0, 601) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 0] = -2.5 * np.clip((t - 1.0) / 0.5, 0, 1) * (t < 4.0)
+    u[:, 1] = 1.5 * np.sin(2 * np.pi * 0.3 * t)
+    base = MpcParams.defaults().with_values({'weight.specific_force_rate': 0.3})
+    long_, short = (base.with_values({'prediction_preview': v}) for v in (0.4, 0.2))
+    sent = ForecastError(reach=0.2).forecasts(t, u, 0.4)
+    a = run_mpc(long_, t, u, HX, forecasts=sent)
+    b = run_mpc(short, t, u, HX, forecasts=sent)
+    np.testing.assert_allclose(a.position, b.position, atol=1e-12)
+    np.testing.assert_allclose(a.rpy, b.rpy, atol=1e-12)
+    mpc = MpcCueing(long_, HX)
+    assert mpc._problem.rate_intervals_within(0.2) < mpc._problem.rate_intervals
+    full = run_mpc(long_, t, u, HX, forecasts=ForecastError().forecasts(t, u, 0.4))
+    assert np.abs(full.position - a.position).max() > 1e-3
+
+
 @pytest.mark.parametrize('gain, stretch, reach', [(-0.1, 1.0, None), (np.nan, 1.0, None),
                                                   (1.0, 0.0, None), (1.0, np.inf, None),
                                                   (3.5, 1.0, None), (1.0, 1.0, 0.0),
