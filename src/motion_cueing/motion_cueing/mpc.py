@@ -472,6 +472,7 @@ class MpcCueing:
         self.fallbacks = 0
         self.solves = 0
         self.forecast_misses = 0
+        self.forecast_short = 0     # plans whose forecast reached less than the preview
         self.solve_seconds: list[float] = []
         self.set_params(params or MpcParams.defaults())
         self.reset()
@@ -752,6 +753,8 @@ class MpcCueing:
         reach = self._forecast_reach()
         if reach <= 0.0 and self.params.preview > 0.0:
             self.forecast_misses += 1          # a plan without the forecast asked for
+        elif reach < self.params.preview - 1e-9:
+            self.forecast_short += 1           # with one that reached less far
         k = self._problem.rate_intervals_within(reach)
         prob, solver = self._reach_problems[k], self._reach_solvers[k]
         ref = self._reference(reach)

@@ -14,9 +14,10 @@ motion_common.ros.messages.forecast_of: what the vehicle model knows of its acce
 ahead, stamped on the /vehicle/accel time base), used with ``prediction_preview`` > 0 (and
 ignored otherwise): the latest forecast is the reference as far as the preview reaches
 (mpc.py).  Without a
-fresh one the plan uses the live prediction (counted: forecast_misses).
+fresh one the plan uses the live prediction (counted: forecast_misses); with one reaching
+less than the preview, it as far as it reaches (counted: forecast_short).
 /diagnostics: solves, fallbacks (a failed or over-budget solve: the previous plan's next
-input is used instead), the solve time, forecasts used, refused and missed.
+input is used instead), the solve time, forecasts used, refused, missed and short.
 """
 from __future__ import annotations
 
@@ -150,7 +151,8 @@ class MpcNode(CueingNode):
         if m.params.preview > 0.0:
             st.values += [KeyValue(key='forecasts', value=str(self.forecasts)),
                           KeyValue(key='forecasts_refused', value=str(self.forecasts_refused)),
-                          KeyValue(key='forecast_misses', value=str(m.forecast_misses))]
+                          KeyValue(key='forecast_misses', value=str(m.forecast_misses)),
+                          KeyValue(key='forecast_short', value=str(m.forecast_short))]
             if m.forecast_misses and st.level == DiagnosticStatus.OK:
                 st.level = DiagnosticStatus.WARN
                 st.message += (f'; {m.forecast_misses} plans without a forecast (the live '

@@ -103,6 +103,10 @@ def test_a_forecast_reaching_less_than_the_preview_plans_as_a_preview_that_long(
     np.testing.assert_allclose(a.rpy, b.rpy, atol=1e-12)
     mpc = MpcCueing(long_, HX)
     assert mpc._problem.rate_intervals_within(0.2) < mpc._problem.rate_intervals
+    for k in range(t.size):                       # every plan's forecast short, none missing
+        mpc.use_forecast(*sent(k))
+        mpc.step(0.0 if k == 0 else 0.01, u[k])
+    assert mpc.forecast_short == mpc.solves and mpc.forecast_misses == 0
     full = run_mpc(long_, t, u, HX, forecasts=ForecastError().forecasts(t, u, 0.4))
     assert np.abs(full.position - a.position).max() > 1e-3
 
