@@ -14,7 +14,7 @@ the steering wheel to the lateral force), so it errs as that model does:
   command that is only partly on its way) sends a forecast ending ``reach`` s ahead; the
   node then uses it that far and its live prediction beyond.
 
-Both leave the present as it is (the forecast at τ = 0 is the input now, which the node
+None of them changes the present (the forecast at τ = 0 is the input now, which the node
 measures anyway): a forecast with gain 0 holds the present for the preview.
 """
 from __future__ import annotations
@@ -22,6 +22,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from motion_cueing.mpc import Forecasts
 
 MARGIN = 0.1   # s of forecast sent beyond the preview: one that overtakes its sample is harmless
 GAIN_RANGE = (0.0, 3.0)
@@ -50,7 +52,7 @@ class ForecastError:
     def exact(self) -> bool:
         return self.gain == 1.0 and self.stretch == 1.0 and self.reach is None
 
-    def forecasts(self, t: np.ndarray, u: np.ndarray, preview: float):
+    def forecasts(self, t: np.ndarray, u: np.ndarray, preview: float) -> Forecasts:
         """k → (times s after t[0], u (M, 6)): the forecast sent before sample k, of the
         next ``preview`` + MARGIN s (as evaluate --live sends the exact one) or ``reach``
         s, on the samples' own spacing, as far as the series knows (at least two points:
