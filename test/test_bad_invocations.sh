@@ -100,6 +100,7 @@ bad=(
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --samples 0 --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --spread -1 --output ps"
   "play|washout_tuner play $bag --forecast -1"
+  "play|washout_tuner play $bag --forecast 0.5 --forecast-gain -1"
 )
 printf '%-18s %-4s %s\n' "executable" "exit" "what it said" > table.txt
 for row in "${bad[@]}"; do

@@ -4,7 +4,8 @@
 # commands equal the offline MPC's on the same bag (whose forecast is the bag itself);
 # malformed forecasts sent meanwhile (NaN, times backwards, a point without an
 # acceleration, 1e6 m/s²) are refused one by one (the node's /diagnostics count), and
-# nothing non-finite leaves the node.
+# nothing non-finite leaves the node; then again with an imperfect forecast
+# (--forecast-gain 0.75), against the offline MPC fed the same.
 source "$(dirname "$0")/lib.sh"
 geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
 preset="$MC_ROOT/src/motion_cueing/config/mpc_preview.yaml"
@@ -38,6 +39,23 @@ poses = json.load(open(sys.argv[1]))['poses']
 assert poses and all(math.isfinite(v) for p in poses for v in p[1:]), 'non-finite pose'
 print(f'{len(poses)} pose commands, all finite')
 PY
+# Again, as an imperfect vehicle model would send it (play --forecast-gain 0.75: the change
+# it forecasts three quarters of the bag's; forecast_error.py): the same bag on a new time
+# base (after the input timeout), the pose commands within 5 mm of the offline MPC fed
+# the same imperfect forecasts (4.6 cm from the offline MPC fed the exact ones). Not to
+# 1e-6 as above: an imperfect forecast differs from the one before it where they overlap,
+# so one that reaches the node after its sample (the two subscriptions' order) changes
+# that plan a little (0.75 mm here, where the exact forecasts agree to 5e-10 m).
+sleep 3
+start listen2 python3 "$HELPERS/time_base_probe.py" listen "$WORK/played2.json" --seconds 35
+l2=$LAST_PID
+wait_log listen2 listening
+ros2 run washout_tuner play "$MC_ROOT/bags/braking" --forecast 0.5 --forecast-gain 0.75 \
+  --ros-args -p wait_for_subscribers:=2 > "$WORK/play2.log" 2>&1 \
+  || { cat "$WORK/play2.log"; fail "play --forecast-gain"; }
+wait "$l2" || fail "listener (second pass)"
+python3 "$HELPERS/check_forecast_play.py" "$WORK/played2.json" "$MC_ROOT/bags/braking" \
+  "$preset" 5e-3 0.75 0.5 || fail "the pose commands differ from the offline MPC with the imperfect forecast"
 stop "$pipe" || fail "cueing_pipeline did not stop cleanly"
 stop "$p" || fail "platform did not stop cleanly"
 log "PASS"

@@ -4,7 +4,10 @@ is the bag itself: equal where the forecasts arrived (they reach beyond the prev
 one overtaking its sample changes nothing), for every sample but a leading run the
 listener connected too late for (common.late_listener_prefix).
 
-  check_forecast_play.py PLAYED.json BAG PARAMS.yaml TOLERANCE_M
+  check_forecast_play.py PLAYED.json BAG PARAMS.yaml TOLERANCE_M [GAIN F]
+
+With GAIN and F (``play --forecast F --forecast-gain GAIN``): the offline MPC fed, sample
+by sample, the imperfect forecast forecast_error.py makes of the bag, reaching F s.
 """
 import json
 import sys
@@ -17,6 +20,7 @@ from hexapod_kinematics.kinematics import Hexapod
 from motion_cueing.mpc import run_mpc
 from motion_cueing.mpc_params import load_mpc_params_file
 from washout_tuner.bags import read_scenario
+from washout_tuner.forecast_error import ForecastError
 
 
 def main() -> int:
@@ -24,7 +28,11 @@ def main() -> int:
     g = json.load(open(played))
     t, u, _ = read_scenario(bag)
     params = load_mpc_params_file(params_file)
-    off = run_mpc(params, t, u, Hexapod(truck_cab_hexapod()))
+    forecasts = None
+    if len(sys.argv) > 6:
+        gain, reach = float(sys.argv[5]), float(sys.argv[6])
+        forecasts = ForecastError(gain, 1.0, reach).forecasts(t, u, reach)
+    off = run_mpc(params, t, u, Hexapod(truck_cab_hexapod()), forecasts=forecasts)
     pose_off = np.concatenate([off.position, off.rpy], axis=1)
     poses = g['poses']            # [stamp ns (int: exact), x, y, z, roll, pitch, yaw]
     sent = np.array(g['accel'], dtype=np.int64)
@@ -39,7 +47,8 @@ def main() -> int:
     diff = per_sample.max()
     moved = np.abs(pose_off[:, 0]).max()
     print(f'{len(rows)} pose commands against the offline MPC with a '
-          f'{params.preview:g} s preview: largest difference {diff:.2e} (x up to {moved:.3f} m)'
+          f'{params.preview:g} s preview' + (f' (forecast gain {gain:g})' if forecasts else '')
+          + f': largest difference {diff:.2e} (x up to {moved:.3f} m)'
           + (f'; the first {late} samples commanded before the listener was connected'
              if late else ''))
     off = np.flatnonzero(per_sample > tol)

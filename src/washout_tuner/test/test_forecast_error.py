@@ -118,3 +118,19 @@ def test_a_forecast_reaching_less_than_the_preview_plans_as_a_preview_that_long(
 def test_an_error_outside_its_range_is_refused(gain, stretch, reach):
     with pytest.raises(ValueError, match='forecast'):
         ForecastError(gain, stretch, reach)
+
+
+def test_play_sends_the_recorded_next_seconds_or_an_imperfect_model_s():
+    """play --forecast F [--forecast-gain G]: before sample k the recorded samples from k
+    to the first at or beyond F s (times after sample k), or with G the closed form on a
+    ramp: c·(t_k + G·τ) at τ after sample k, out to F."""
+    from washout_tuner.forecast import sent_forecasts
+    t, u = _ramp(0.5)
+    stamps = (t * 1e9).astype(np.int64) + 1_700_000_000_000_000_000
+    times, f = sent_forecasts(stamps, u, 0.5)(100)
+    assert 0.5 - 1e-9 <= times[-1] <= 0.51 + 1e-9
+    np.testing.assert_allclose(times, np.arange(times.size) * 0.01, atol=1e-6)
+    np.testing.assert_allclose(f, u[100:100 + times.size], atol=1e-12)
+    times, f = sent_forecasts(stamps, u, 0.5, ForecastError(gain=0.5))(100)
+    assert times[0] == pytest.approx(0.0) and times[-1] == pytest.approx(0.5)
+    np.testing.assert_allclose(f[:, 0], 0.5 * (t[100] - t[0] + 0.5 * times), atol=1e-9)

@@ -1,14 +1,16 @@
 """ROS 2 nodes ``play`` and ``record``: bags to topics and topics to bags, without ros2cli.
 
 ``play BAG [--rate R] [--loop] [--loop-pause P] [--start-offset S] [--topic T …]
-[--forecast F]`` (as ``ros2 bag play``; or ``--ros-args -p bag:=DIR -p rate:=1.0 …``)
+[--forecast F [--forecast-gain G] [--forecast-stretch S]]`` (as ``ros2 bag play``; or
+``--ros-args -p bag:=DIR -p rate:=1.0 …``)
 publishes every message of
 the bag (or of the chosen topics) as it was recorded (the serialized CDR bytes, so any
 message type the ROS installation knows), spaced as the bag's receive times divided by
 the rate, first waiting up to ``wait_timeout`` s for ``wait_for_subscribers`` subscribers
 on each topic; with ``forecast`` F > 0 also, before each /vehicle/accel sample
 (AccelStamped), the bag's next F s of it on /vehicle/accel_forecast (forecast.py: what a
-vehicle model that knows ahead would send, for mpc_cueing's prediction_preview).  Exits
+vehicle model that knows ahead would send, for mpc_cueing's prediction_preview; with G
+or S ≠ 1 as an imperfect one would, forecast_error.py).  Exits
 when done unless looping; each pass of a loop starts after
 ``loop_pause`` s of silence, so that the graph takes its stamps as a new time base.  A
 bag without a vehicle acceleration topic, or with nothing left to play, is one error line.
@@ -43,7 +45,7 @@ from motion_common.ros.runner import run_nodes
 
 from .bags import SUPPORTED, TYPESTORE
 from .forecast import TOPIC as FORECAST_TOPIC
-from .forecast import ahead, forecast_message
+from .forecast import ForecastError, forecast_message, sent_forecasts
 
 ACCEL_TOPIC = '/vehicle/accel'
 
@@ -75,6 +77,12 @@ class Player(Node):
         self.forecast = declare_float(self, 'forecast', 0.0, 'also send, before each '
                                       f'{ACCEL_TOPIC} sample, the bag\'s next this many s '
                                       f'of it on {FORECAST_TOPIC} (0: none)', 0.0, 10.0, 's')
+        self.forecast_error = ForecastError(
+            declare_float(self, 'forecast_gain', 1.0, 'the forecast\'s change from each '
+                          'sample on, times the recorded one (an imperfect vehicle model, '
+                          'forecast_error.py)', 0.0, 3.0),
+            declare_float(self, 'forecast_stretch', 1.0, 'the forecast shows at τ ahead '
+                          'what the bag has at this times τ (> 1: early)', 0.25, 4.0))
         self.declare_parameter('wait_for_subscribers', 1, described(
             'subscribers to wait for on each topic before playing'))
         self.wait_timeout = declare_float(self, 'wait_timeout', 20.0, 'longest wait for '
@@ -134,6 +142,8 @@ class Player(Node):
             raise ValueError(f'{bag}: --forecast needs ≥ 2 {ACCEL_TOPIC} samples with '
                              'increasing stamps')
         self.pub_forecast = self.create_publisher(MultiDOFJointTrajectory, FORECAST_TOPIC, QOS)
+        self._forecasts = sent_forecasts(self.accel_stamps, self.accel_values,
+                                         self.forecast, self.forecast_error)
         self._sample = 0
 
     def _send_forecast(self) -> None:
@@ -142,9 +152,7 @@ class Player(Node):
         self._sample += 1
         if k + 1 >= st.size:
             return                              # the last sample has nothing ahead
-        nxt = ahead(st, k, self.forecast)
-        self.pub_forecast.publish(forecast_message(int(st[k]), (st[nxt] - st[k]) * 1e-9,
-                                                   self.accel_values[nxt]))
+        self.pub_forecast.publish(forecast_message(int(st[k]), *self._forecasts(k)))
 
     def wait(self) -> None:
         need = int(self.get_parameter('wait_for_subscribers').value)
@@ -263,12 +271,17 @@ def _play_arguments(argv: list[str]) -> tuple[list[Parameter], list[str]]:
     ap.add_argument('--topic', action='append', help='a topic to play (repeatable)')
     ap.add_argument('--forecast', type=float, help='also send the bag\'s next F s of '
                     '/vehicle/accel before each sample on /vehicle/accel_forecast, s')
+    ap.add_argument('--forecast-gain', type=float, help='... its change from each sample '
+                    'on G times the recorded one (default 1)')
+    ap.add_argument('--forecast-stretch', type=float, help='... showing at τ ahead what '
+                    'the bag has at S·τ (default 1; > 1: early)')
     args = ap.parse_args(own)
     overrides = []
     for name, value in (('bag', args.bag), ('rate', args.rate), ('loop_pause',
                         args.loop_pause), ('start_offset', args.start_offset),
                         ('topics', args.topic), ('loop', True if args.loop else None),
-                        ('forecast', args.forecast)):
+                        ('forecast', args.forecast), ('forecast_gain', args.forecast_gain),
+                        ('forecast_stretch', args.forecast_stretch)):
         if value is not None:
             overrides.append(Parameter(name, value=value))
     return overrides, [argv[0]] + ros_args
