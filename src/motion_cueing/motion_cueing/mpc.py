@@ -178,8 +178,7 @@ class _Problem:
         self.mid_diff = eye - np.eye(n, k=-1)
         self.mid_diff[0, 0] = 0.0
         gaps = np.diff(g.t_mid, prepend=0.0)
-        known = (np.arange(n) > 0) & (g.t_mid <= p.preview + 1e-9)
-        self.mid_weight = np.where(known, 1.0 / gaps, 0.0)
+        self.mid_weight = np.where(self._rate_mask(p.preview), 1.0 / gaps, 0.0)
 
         def term(parts: dict[int, np.ndarray], w: np.ndarray) -> None:
             rows.append(self._rows(parts))
@@ -232,13 +231,17 @@ class _Problem:
             self.gain = np.vstack([self.gain, np.zeros((self.ns, self.gain.shape[1]))])
             self.linear[self.nv:] = p.w_false * hh
 
+    def _rate_mask(self, reach: float) -> np.ndarray:
+        """(N,) the intervals a forecast ``reach`` s long gives the rate term for: their
+        midpoints within it, the first interval never (no change before it)."""
+        return (np.arange(self.n) > 0) & (self.grid.t_mid <= reach + 1e-9)
+
     def rate_intervals_within(self, reach: float) -> int:
         """How many of the intervals the rate term covers a forecast ``reach`` s long
-        gives the reference for (their midpoints within it)."""
+        gives the reference for."""
         if not self.tracks_rate or reach <= 0.0:
             return 0
-        known = np.count_nonzero((np.arange(self.n) > 0) & (self.grid.t_mid <= reach + 1e-9))
-        return min(int(known), self.rate_intervals)
+        return min(int(np.count_nonzero(self._rate_mask(reach))), self.rate_intervals)
 
     def offsets(self, s: MpcState, ref: np.ndarray,
                 felt: list[np.ndarray] | None = None) -> np.ndarray:
@@ -847,10 +850,10 @@ def run_mpc(params: MpcParams, t: np.ndarray, u_in: np.ndarray, workspace: Works
         mpc.use_future(t - t[0], u_in)
     elif params.preview > 0.0 and forecasts is None:  # the bag: the vehicle model's record
         mpc.use_forecast(t - t[0], u_in, recorded=True)
-    live = forecasts is not None and params.preview > 0.0 and not future
+    sent = forecasts is not None and params.preview > 0.0 and not future
     outs = []
     for k in range(t.size):
-        if live:
+        if sent:
             mpc.use_forecast(*forecasts(k))
         outs.append(mpc.step(0.0 if k == 0 else float(t[k] - t[k - 1]), u_in[k]))
     return WashoutOutput(*(np.array([getattr(o, f) for o in outs])

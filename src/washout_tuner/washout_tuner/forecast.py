@@ -6,6 +6,8 @@ series' next seconds from that sample on.
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from builtin_interfaces.msg import Duration
 from geometry_msgs.msg import Twist
@@ -55,7 +57,7 @@ def sent_forecasts(stamps_ns: np.ndarray, u: np.ndarray, seconds: float,
             return (st[nxt] - st[k]) * 1e-9, u[nxt]
         return exact
     rel = (st - st[0]) * 1e-9
-    erring = ForecastError(error.gain, error.stretch, seconds).forecasts(rel, u, seconds)
+    erring = replace(error, reach=seconds).forecasts(rel, u, seconds)
 
     def imperfect(k: int) -> tuple[np.ndarray, np.ndarray]:
         times, fu = erring(k)
