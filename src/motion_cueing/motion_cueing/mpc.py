@@ -84,6 +84,7 @@ class MpcCueing:
         self.solves = 0
         self.forecast_misses = 0
         self.forecast_short = 0     # plans whose forecast reached less than the preview
+        self.forecast_declined = 0  # plans made while the sender said it knows nothing ahead
         self.yaw_relaxed = 0        # plans made again with the yaw-rate band relaxed
         self.solve_seconds: list[float] = []
         self.set_params(params or MpcParams.defaults())
@@ -175,6 +176,7 @@ class MpcCueing:
         self._rate_axes = BOTH
         self._unlimited = False     # the forecast is the series' whole future (offline)
         self._recorded = False      # the forecast is a recorded series (never stale)
+        self._declined_at: float | None = None   # when a sender last said it knows nothing
         self._t = 0.0
         self._felt = self._neutral_felt()
         self._tilt_felt = self._neutral_tilt_felt()
@@ -217,18 +219,26 @@ class MpcCueing:
         then lies ahead of this filter's present, where the last forecast still knows the
         way.  A forecast that does not reach past the present, or began more than
         FORECAST_MAX_AGE ago, or lies in the future, is not used (``forecast_misses``
-        counts the plans made without one while a preview is asked for).  ``recorded``: a
-        recorded series standing for a forecast sent with every sample (offline), never
-        stale."""
+        counts the plans made without one while a preview is asked for).  One NaN on every
+        axis says the sender knows nothing ahead from its start on (standstill.py: not
+        braking): the plans then use the live prediction, counted as ``forecast_declined``
+        for FORECAST_MAX_AGE after it (then as misses: its sender may have stopped).
+        ``recorded``: a recorded series standing for a forecast sent with every sample
+        (offline), never stale."""
         t = np.asarray(t, float)
         u = np.asarray(u_in, float)[:, :3]
         given = forecast_axes(u)
         if t.ndim != 1 or t.size < 2 or u.shape[0] != t.size or np.any(np.diff(t) <= 0) \
-                or not (np.all(np.isfinite(t)) and np.all(np.isfinite(u[:, given]))) \
-                or not given.any():
+                or not (np.all(np.isfinite(t)) and np.all(np.isfinite(u[:, given]))):
             raise ValueError('a forecast needs ≥ 2 finite samples at increasing times (an '
                              'axis it does not give: NaN at every point)')
-        old = None if recorded or self._recorded else self._forecast
+        if not given.any():     # the sender knows nothing ahead from t[0] on (standstill.py)
+            self._declined_at = float(t[0])     # the last forecast kept until then
+            self._unlimited = self._recorded = False
+            return
+        old = None if recorded or self._recorded or self._declined_at is not None \
+            else self._forecast
+        self._declined_at = None
         if old is not None and not np.array_equal(given, self._forecast_axes):
             old = None                      # another sender's kind: it replaces the last
         if old is not None and self._t < t[0] <= old[0][-1]:     # the last one joins it
@@ -328,7 +338,7 @@ class MpcCueing:
         fade = np.exp(-t_mid / self.params.decay)
         ref = fade * now[None, :]
         sf = t_mid[:, :3]
-        if self.params.persistence > 0.0:     # a level held long is expected to last
+        if np.any(self.params.persistence > 0.0):    # a level held long lasts longer
             over = np.maximum(self.state.held_for - self.params.hold_after, 0.0)
             tau = self.params.decay + self.params.persistence * over
             ref[:, :3] = np.exp(-sf / tau[None, :]) * now[None, :3]
@@ -355,12 +365,19 @@ class MpcCueing:
         if self.params.preview <= 0.0:
             return 0.0
         reach = 0.0
+        if self._declined():
+            return 0.0
         if self._forecast is not None:
             t = self._forecast[0]
             fresh = self._recorded or self._t - FORECAST_MAX_AGE <= t[0] + 1e-9
             if fresh and t[0] <= self._t + 1e-9:
                 reach = min(self.params.preview, t[-1] - self._t)
         return max(reach, 0.0)
+
+    def _declined(self) -> bool:
+        """Whether the last sender said, from a time now past, that it knows nothing
+        ahead (a forecast NaN on every axis)."""
+        return self._declined_at is not None and self._declined_at <= self._t + 1e-9
 
     def _forecast_reference(self, t_mid: np.ndarray, reach: float) -> np.ndarray:
         """(N, 3) sf reference at the times ``t_mid`` (N, 3) ahead, per axis: the forecast
@@ -391,7 +408,10 @@ class MpcCueing:
         pose = self._pose()
         reach = self._forecast_reach()
         if reach <= 0.0 and self.params.preview > 0.0:
-            self.forecast_misses += 1          # a plan without the forecast asked for
+            if self._declined() and self._t - FORECAST_MAX_AGE <= self._declined_at + 1e-9:
+                self.forecast_declined += 1    # the sender knows nothing ahead now
+            else:
+                self.forecast_misses += 1      # a plan without the forecast asked for
         elif reach < self.params.preview - 1e-9:
             self.forecast_short += 1           # with one that reached less far
         k = self._problem.rate_intervals_within(reach)

@@ -15,11 +15,13 @@ ahead, stamped on the /vehicle/accel time base), used with ``prediction_preview`
 ignored otherwise): the latest forecast is the reference as far as the preview reaches
 (mpc.py).  Without a
 fresh one the plan uses the live prediction (counted: forecast_misses); with one reaching
-less than the preview, it as far as it reaches (counted: forecast_short).
+less than the preview, it as far as it reaches (counted: forecast_short); one NaN on every
+axis says the sender knows nothing ahead now (standstill.py: not braking), and the plan uses
+the live prediction (counted: forecast_declined).
 /diagnostics: solves, fallbacks (a failed or over-budget solve: the previous plan's next
 input is used instead), yaw_relaxed (plans made again with the yaw-rate band stretched to
 a still platform, when the vehicle's yaw was beyond the workspace), the solve time,
-forecasts used, refused, missed and short.
+forecasts used, refused, missed, short and declined.
 """
 from __future__ import annotations
 
@@ -158,7 +160,8 @@ class MpcNode(CueingNode):
             st.values += [KeyValue(key='forecasts', value=str(self.forecasts)),
                           KeyValue(key='forecasts_refused', value=str(self.forecasts_refused)),
                           KeyValue(key='forecast_misses', value=str(m.forecast_misses)),
-                          KeyValue(key='forecast_short', value=str(m.forecast_short))]
+                          KeyValue(key='forecast_short', value=str(m.forecast_short)),
+                          KeyValue(key='forecast_declined', value=str(m.forecast_declined))]
             if m.forecast_misses and st.level == DiagnosticStatus.OK:
                 st.level = DiagnosticStatus.WARN
                 st.message += (f'; {m.forecast_misses} plans without a forecast (the live '

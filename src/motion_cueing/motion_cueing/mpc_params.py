@@ -77,10 +77,6 @@ def _mpc_specs() -> list[ParamSpec]:
             ('prediction_trend', 'trend', 0.5, 0.0, 5.0, 's',
              'how far the input\'s present rate of change is carried on '
              '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),
-            ('prediction_persistence', 'persistence', 0.0, 0.0, 5.0, '1',
-             'how much longer a held level is expected to last per second it has been held: '
-             'its fade time constant becomes prediction_decay + this × (time held − '
-             'prediction_hold_after); 0: off (reference:=trend and decay)'),
             ('prediction_hold_after', 'hold_after', 0.5, 0.0, 10.0, 's',
              'how long the input must stay within 0.05 m/s² + 5 % of a level before it '
              'counts as held'),):
@@ -93,6 +89,12 @@ def _mpc_specs() -> list[ParamSpec]:
                            '0.13 s: the braking\'s delay 0.28 s at 0 → 0.14 s, measured '
                            'before the pose was commanded ahead of the actuators\' lag, '
                            'which takes 0.02-0.04 s more off)'))
+    for i, ax in enumerate(AXES):   # per axis: a forecast may give one and not the other
+        s.append(ParamSpec(f'prediction_persistence.{ax}', 'persistence', i, 0.0, 0.0, 5.0,
+                           '1', f'on {ax}: how much longer a held level is expected to last '
+                           'per second it has been held: its fade time constant becomes '
+                           'prediction_decay + this × (time held − prediction_hold_after); '
+                           '0: off (reference:=trend and decay)'))
     s.append(ParamSpec('weight.false_cue', 'w_false', None, 3.0, 0.0, 1e5, '1/(m^2 s^3)',
                        'weight of a specific force felt (beyond the 0.1 m/s^2 threshold, x '
                        'and y) opposite to the predicted vehicle\'s, or where it predicts '
@@ -184,11 +186,13 @@ def _limit_specs() -> list[ParamSpec]:
 SPECS: tuple[ParamSpec, ...] = tuple(_mpc_specs())
 SPEC_BY_NAME: dict[str, ParamSpec] = {p.name: p for p in SPECS}
 VECTOR_FIELDS = {'a_max': 3, 'w_force': 3, 'w_position': 3, 'w_velocity': 3, 'w_jerk': 3,
-                 'lead': 3, 'tilt_max_angle': 2}
+                 'lead': 3, 'persistence': 3, 'tilt_max_angle': 2}
 # Names of earlier files standing for several of today's: a file written before the lead
 # and the tilt limit were split per axis sets them all (an axis's own name, given as
 # well, wins); tune's tuned.yaml and the presets of that time load unchanged.
 ALIASES = {'prediction_lead': ('prediction_lead.x', 'prediction_lead.y', 'prediction_lead.z'),
+           'prediction_persistence': ('prediction_persistence.x', 'prediction_persistence.y',
+                                      'prediction_persistence.z'),
            'tilt.max_angle': ('tilt.x.max_angle', 'tilt.y.max_angle')}
 # text parameters: default, allowed values, description
 TEXT_SPECS = {
@@ -224,7 +228,7 @@ class MpcParams:
     decay: float
     lead: np.ndarray
     trend: float
-    persistence: float
+    persistence: np.ndarray
     hold_after: float
     preview: float
     heave_split: float
@@ -250,7 +254,9 @@ class MpcParams:
         return MpcParams(**_values_to_fields({}))
 
     def get(self, name: str) -> float:
-        p = SPEC_BY_NAME[name]
+        """A parameter's value by its ROS name; an earlier name (ALIASES) gives its first
+        axis's."""
+        p = spec_of(name)
         v = getattr(self, p.attr)
         return float(v if p.index is None else v[p.index])
 
@@ -303,6 +309,12 @@ def _values_to_fields(values: Mapping[str, Any]) -> dict[str, Any]:
     if out['control_period'] * 2 > out['horizon']:
         raise ValueError('horizon must be at least twice the control_period')
     return out
+
+
+def spec_of(name: str) -> ParamSpec:
+    """The spec of a parameter by its ROS name; an earlier name (ALIASES): its first
+    axis's, whose range all of them share."""
+    return SPEC_BY_NAME[ALIASES[name][0] if name in ALIASES else name]
 
 
 def alias_value(old: str, value: Any) -> float:

@@ -392,6 +392,21 @@ def test_a_level_held_long_is_sustained_by_tilt_with_persistence():
     assert steady[0.0][0] < 0.7 * steady[1.0][0]
 
 
+def test_persistence_per_axis_acts_on_its_own_axis_only():
+    """A sway step held 20 s: persistence on x alone plans it as none does, on y alone as
+    on every axis (x has no input, so its level is 0 however long it is held), to
+    rounding; and persistence changes the sway's plan."""
+    t, u = _vehicle('step', seconds=25.0)
+    u[:, 1], u[:, 0] = u[:, 0], 0.0
+    plans = {k: run_mpc(MpcParams.defaults().with_values(v), t, u, HX).rpy[:, 0]
+             for k, v in {'x': {'prediction_persistence.x': 1.0},
+                          'y': {'prediction_persistence.y': 1.0},
+                          'both': {'prediction_persistence': 1.0}, 'none': {}}.items()}
+    np.testing.assert_allclose(plans['x'], plans['none'], atol=1e-9)
+    np.testing.assert_allclose(plans['y'], plans['both'], atol=1e-9)
+    assert np.abs(plans['both'] - plans['none']).max() > 0.2 * np.abs(plans['none']).max()
+
+
 def test_a_level_counts_as_held_only_while_the_input_stays_near_it():
     mpc = MpcCueing(MpcParams.defaults().with_values({'prediction_persistence': 1.0}), HX)
     for k in range(200):
@@ -406,7 +421,7 @@ def test_the_sustained_preset_loads_and_sustains_a_held_level():
     from motion_cueing.mpc_params import load_mpc_params_file
     path = Path(__file__).resolve().parents[1] / 'config' / 'mpc_sustained.yaml'
     p = load_mpc_params_file(str(path))
-    assert p.persistence == 0.41 and p.lead[0] == 0.17
+    assert np.all(p.persistence == 0.41) and p.lead[0] == 0.17
     assert p.tilt_max_angle == pytest.approx(np.radians([6.4, 6.1]), rel=0.01)
     t, u = _vehicle('step', seconds=20.0)
     out = run_mpc(p, t, u, HX)
@@ -560,7 +575,32 @@ def test_without_a_forecast_reaching_past_now_the_live_prediction_is_used_and_co
     with pytest.raises(ValueError):
         m.use_forecast(np.array([0.0, 0.0]), np.zeros((2, 6)))      # not increasing
     with pytest.raises(ValueError):
-        m.use_forecast(np.array([0.0, 0.1]), np.full((2, 6), np.nan))
+        m.use_forecast(np.array([0.0, 0.1]), np.array([[0.0] * 6, [np.nan] + [0.0] * 5]))
+
+
+def test_a_forecast_nan_on_every_axis_says_nothing_is_known_ahead():
+    """standstill.py's sender between brakings: the plans from its start on are the live
+    prediction's, counted as declined (not as misses) while it is fresh, and a real
+    forecast after it is used again."""
+    from motion_cueing.mpc import FORECAST_MAX_AGE
+    p = MpcParams.defaults().with_values({'prediction_preview': 0.3})
+    m, live = MpcCueing(p, HX), MpcCueing(MpcParams.defaults(), HX)
+    u = np.zeros(6)
+    u[0] = -1.0
+    ahead = np.array([0.0, 0.4])
+    m.use_forecast(ahead, np.full((2, 6), -2.0))          # a braking's forecast ...
+    m.use_forecast(ahead + 0.2, np.full((2, 6), np.nan))  # ... then nothing from 0.2 s on
+    for k in range(21):
+        m.step(0.01 if k else 0.0, u), live.step(0.01 if k else 0.0, u)
+        if k == 10:
+            assert m._forecast_reach() == pytest.approx(0.3)   # kept until the decline
+    np.testing.assert_allclose(m._reference(), live._reference(), atol=1e-12)
+    assert (m.forecast_declined, m.forecast_misses) == (1, 0)   # the plan at 0.2 s
+    for k in range(int(FORECAST_MAX_AGE / 0.01) + 6):            # the sender went quiet
+        m.step(0.01, u)
+    assert m.forecast_misses >= 1
+    m.use_forecast(m.now + ahead, np.full((2, 6), -2.0))
+    assert m._forecast_reach() == pytest.approx(0.3)
 
 
 def test_a_forecast_older_than_its_max_age_is_not_used():

@@ -147,8 +147,8 @@ def test_a_forecast_of_some_axes_only_sends_nan_on_the_others_and_the_rate_term_
     bad[3, 0] = np.nan
     with pytest.raises(ValueError, match='NaN at every point'):
         mpc.use_forecast(times, bad)
-    with pytest.raises(ValueError):
-        mpc.use_forecast(times, np.full_like(f, np.nan))
+    mpc.use_forecast(times, np.full_like(f, np.nan))     # no axis: nothing known ahead
+    assert mpc._declined_at == times[0]                  # from its start on
     from pathlib import Path
     from motion_cueing.mpc_params import load_mpc_params_file
     preset = load_mpc_params_file(str(Path(__file__).resolve().parents[2] / 'motion_cueing'

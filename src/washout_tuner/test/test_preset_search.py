@@ -49,14 +49,14 @@ def test_draws_around_a_set_scatter_log_normally_about_it():
     """log(v / centre) ~ N(0, spread²): its mean near 0 and its spread near the asked one
     over 2 000 draws (standard errors 0.002 and 0.0016 at 0.1); a persistence of 0 stays
     off; nothing leaves the parameter's valid range."""
-    from motion_cueing.mpc_params import SPEC_BY_NAME, MpcParams
+    from motion_cueing.mpc_params import MpcParams, spec_of
     centre = MpcParams.defaults().with_values({'prediction_persistence': 0.4})
     rng = np.random.default_rng(5)
     draws = [draw_around(rng, centre, 0.1) for _ in range(2000)]
     for k in RANGES:
         r = np.log([d[k] / centre.get(k) for d in draws])
         assert abs(r.mean()) < 0.01 and abs(r.std() - 0.1) < 0.01, k
-        spec = SPEC_BY_NAME[k]
+        spec = spec_of(k)
         assert all(spec.low <= d[k] <= spec.high for d in draws)
     off = MpcParams.defaults()                       # persistence 0: off
     assert draw_around(rng, off, 0.5)['prediction_persistence'] == 0.0
@@ -89,7 +89,7 @@ def test_a_small_search_writes_every_candidate_and_a_loadable_best(tmp_path, cap
     assert len(rows) == 2 and all('step x' in r['axes'] for r in rows)
     best = max(rows, key=lambda r: (r['met'], r['soft']))
     p = load_mpc_params_file(str(out / 'best.yaml'))
-    assert p.persistence == pytest.approx(best['values']['prediction_persistence'])
+    assert p.persistence == pytest.approx([best['values']['prediction_persistence']] * 3)
     (tmp_path / 'base.yaml').write_text('mpc_cueing:\n  ros__parameters:\n'
                                         '    prediction_preview: 0.2\n')
     assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'step'),

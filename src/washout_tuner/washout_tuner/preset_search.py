@@ -35,7 +35,7 @@ import numpy as np
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_common.ros.cli import fail
-from motion_cueing.mpc_params import SPEC_BY_NAME as MPC_SPECS
+from motion_cueing.mpc_params import spec_of
 from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file, write_params_file
 
@@ -105,7 +105,7 @@ def draw_around(rng: np.random.Generator, centre: MpcParams, spread: float
     range; a persistence of 0 stays off."""
     values = {}
     for k in RANGES:
-        spec = MPC_SPECS[k]
+        spec = spec_of(k)
         v = centre.get(k) * math.exp(spread * rng.standard_normal())
         values[k] = float(min(max(v, spec.low), spec.high))
     return values
