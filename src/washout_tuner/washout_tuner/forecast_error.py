@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from motion_cueing.mpc import Forecasts
+from motion_cueing.standstill import speed_series, standstill_forecasts
 
 MARGIN = 0.1   # s of forecast sent beyond the preview: one that overtakes its sample is harmless
 GAIN_RANGE = (0.0, 3.0)
@@ -84,3 +85,23 @@ class ForecastError:
             return rel[k] + tau, sent
 
         return at
+
+
+@dataclass(frozen=True)
+class FromSpeed:
+    """The forecast of a vehicle model that knows no more ahead than its speed tells
+    (motion_cueing.standstill): a braking held to standstill, x only, reaching the preview
+    and MARGIN beyond; nothing known otherwise.  ``v0`` (m/s): the manoeuvre's speed at
+    its start (scenarios.initial_speed), the speed after it from its a_x; None: a series
+    with no vehicle speed, of which nothing is known ahead."""
+
+    v0: float | None
+
+    exact = False
+
+    def forecasts(self, t: np.ndarray, u: np.ndarray, preview: float) -> Forecasts:
+        t = np.asarray(t, float)
+        u = np.asarray(u, float)
+        speed = np.full(t.size, np.nan) if self.v0 is None else \
+            speed_series(t, u[:, 0], self.v0)
+        return standstill_forecasts(t, u, speed, preview + MARGIN)

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .scenarios import RATE, _t, smoothstep
+from .scenarios import RATE, Driven, _t, smoothstep
 
 
 def pulse(t: np.ndarray, on: float, off: float, ramp_on: float, ramp_off: float) -> np.ndarray:
@@ -52,7 +52,7 @@ def emergency_braking(duration: float = 10.0, rate: float = RATE, speed: float =
     off = on + speed / decel                  # ∫ a dt = −speed exactly (pulse)
     u = np.zeros((t.size, 6))
     u[:, 0] = -decel * pulse(t, on, off, 0.45, 0.15)
-    return t, u
+    return Driven((t, u), speed)
 
 
 def stop_and_go(levels: tuple[tuple[float, float, float], ...] = ((1.0, 5.0, 1.5),
@@ -72,7 +72,7 @@ def stop_and_go(levels: tuple[tuple[float, float, float], ...] = ((1.0, 5.0, 1.5
     a_x = np.zeros(t.size)
     for accel, on, off, brake, b_on, b_off in events:
         a_x += accel * pulse(t, on, off, 0.6, 0.4) + brake * pulse(t, b_on, b_off, 0.45, 0.3)
-    return t, along_path(t, 0.0, a_x, np.zeros(t.size))
+    return Driven((t, along_path(t, 0.0, a_x, np.zeros(t.size))), 0.0)
 
 
 def clothoid_curve(t: np.ndarray, start: float, entry: float, hold: float,
@@ -91,8 +91,8 @@ def long_curve(duration: float = 22.0, rate: float = RATE, speed: float = 20.0,
     """A motorway curve at a steady ``speed``: clothoid in, ``hold`` s on the radius
     (a_y = v²/R held: 2.7 m/s² at 20 m/s on 150 m), clothoid out."""
     t = _t(duration, rate)
-    return t, along_path(t, speed, np.zeros(t.size), clothoid_curve(t, 2.0, entry, hold,
-                                                                      radius))
+    kappa = clothoid_curve(t, 2.0, entry, hold, radius)
+    return Driven((t, along_path(t, speed, np.zeros(t.size), kappa)), speed)
 
 
 def braking_in_curve(duration: float = 20.0, rate: float = RATE, speed: float = 22.0,
@@ -103,7 +103,8 @@ def braking_in_curve(duration: float = 20.0, rate: float = RATE, speed: float = 
     longitudinal one is held, both axes at once."""
     t = _t(duration, rate)
     a_x = -decel * pulse(t, 6.0, 9.5, 0.45, 0.3)
-    return t, along_path(t, speed, a_x, clothoid_curve(t, 2.0, 3.0, 11.0, radius))
+    kappa = clothoid_curve(t, 2.0, 3.0, 11.0, radius)
+    return Driven((t, along_path(t, speed, a_x, kappa)), speed)
 
 
 def roundabout(duration: float = 26.0, rate: float = RATE, speed: float = 14.0,
@@ -120,7 +121,7 @@ def roundabout(duration: float = 26.0, rate: float = RATE, speed: float = 14.0,
     kappa = (clothoid_curve(t, enter, 1.0, 1.5, -30.0)
              + clothoid_curve(t, enter + 3.0, 1.0, 6.0, ring)
              + clothoid_curve(t, enter + 11.0, 1.0, 1.5, -30.0))
-    return t, along_path(t, speed, a_x, kappa)
+    return Driven((t, along_path(t, speed, a_x, kappa)), speed)
 
 
 def weave_sweep(duration: float = 30.0, rate: float = RATE, speed: float = 20.0,
@@ -138,4 +139,4 @@ def weave_sweep(duration: float = 30.0, rate: float = RATE, speed: float = 20.0,
     u = np.zeros((t.size, 6))
     u[:, 1] = peak * env * np.sin(phase)
     u[:, 5] = np.gradient(u[:, 1] / speed, t)
-    return t, u
+    return Driven((t, u), speed)

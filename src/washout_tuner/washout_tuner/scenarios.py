@@ -1,7 +1,9 @@
 """Driving scenarios as series of /vehicle/accel: a (m/s², head, gravity excluded) and α
 (rad/s²) in the cab frame (REP 103), sampled at a fixed rate.
 
-Each generator returns (t (T,), u (T, 6)).  Shapes follow the usual test manoeuvres of
+Each generator returns (t (T,), u (T, 6)), as a ``Driven`` where the manoeuvre has a
+vehicle speed (its forward speed at the start, ``v0`` m/s; a synthetic signal such as the
+step or random_linear has none).  Shapes follow the usual test manoeuvres of
 driving-simulator studies; amplitudes are typical of a loaded truck (Negele 2007 via the
 paper: passenger-car drivers stay within ±4 m/s²).
 """
@@ -14,6 +16,25 @@ import numpy as np
 from .suspension import QuarterCar, cosine_bump
 
 RATE = 100.0  # Hz
+
+
+class Driven(tuple):
+    """(t, u) of a manoeuvre driven from the forward speed ``v0`` (m/s) at its start: what
+    a vehicle model would know of its speed (motion_cueing.standstill), which the series
+    of accelerations alone does not give.  Unpacks as (t, u)."""
+
+    v0: float | None
+
+    def __new__(cls, series: tuple[np.ndarray, np.ndarray], v0: float | None = None
+                ) -> 'Driven':
+        out = super().__new__(cls, series)
+        out.v0 = v0
+        return out
+
+
+def initial_speed(series: tuple[np.ndarray, np.ndarray]) -> float | None:
+    """The forward speed (m/s) a manoeuvre starts at, None where it has none."""
+    return getattr(series, 'v0', None)
 
 
 def _t(duration: float, rate: float) -> np.ndarray:
@@ -57,7 +78,7 @@ def braking(duration: float = 20.0, rate: float = RATE) -> tuple[np.ndarray, np.
     u = np.zeros((t.size, 6))
     on, stop = 2.0, 2.0 + 22.0 / 3.0        # 22 m/s (80 km/h) → 0 at 3 m/s²
     u[:, 0] = -3.0 * (smoothstep((t - on) / 0.5) - smoothstep((t - stop) / 0.3))
-    return t, u
+    return Driven((t, u), float(-np.trapezoid(u[:, 0], t)))   # at rest after the stop
 
 
 def lane_change(duration: float = 15.0, rate: float = RATE, speed: float = 22.0,
@@ -74,7 +95,7 @@ def lane_change(duration: float = 15.0, rate: float = RATE, speed: float = 22.0,
     w = 2 * math.pi / period
     u[:, 1] = np.where(inside, width * w * w / (2 * math.pi) * np.sin(w * tau), 0.0)
     u[:, 5] = np.gradient(u[:, 1] / speed, t)
-    return t, u
+    return Driven((t, u), speed)
 
 
 def slalom(duration: float = 20.0, rate: float = RATE, speed: float = 15.0,
@@ -88,7 +109,7 @@ def slalom(duration: float = 20.0, rate: float = RATE, speed: float = 15.0,
     env = smoothstep((t - 2.0) / 2.0) * (1 - smoothstep((t - duration + 4.0) / 2.0))
     u[:, 1] = 2.5 * k * k * env * np.sin(2 * math.pi * 0.4 * k * (t - 2.0))
     u[:, 5] = np.gradient(u[:, 1] / speed, t)
-    return t, u
+    return Driven((t, u), speed)
 
 
 def road_bumps(duration: float = 15.0, rate: float = RATE, speed: float = 15.0,
@@ -141,7 +162,7 @@ def double_lane_change(duration: float = 16.0, rate: float = RATE, speed: float 
     u[:, 1] = _sine_period(t, 3.0, period, amp) - \
         _sine_period(t, 3.0 + period + hold, period, amp)
     u[:, 5] = np.gradient(u[:, 1] / speed, t)
-    return t, u
+    return Driven((t, u), speed)
 
 
 def accelerate_and_corner(duration: float = 24.0, rate: float = RATE
@@ -158,7 +179,7 @@ def accelerate_and_corner(duration: float = 24.0, rate: float = RATE
     u[:, 0] -= 2.0 * smoothstep((t - 18.0) / 0.5) * (1 - smoothstep((t - 22.0) / 0.3))
     u[:, 1] = 2.0 * smoothstep((t - 10.0) / 1.0) * (1 - smoothstep((t - 16.0) / 1.0))
     u[:, 5] = np.gradient(u[:, 1] / 12.0, t)                # ψ̇ = a_y / v at ~43 km/h
-    return t, u
+    return Driven((t, u), 0.0)                              # pulls away from rest
 
 
 SCENARIOS = {'step': unit_step, 'random_linear': random_linear, 'braking': braking,

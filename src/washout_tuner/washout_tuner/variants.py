@@ -60,7 +60,7 @@ from . import scenarios as sc
 from .chain import Weights
 from .comparison import spurious
 from .driver import counted, meets
-from .forecast_error import ForecastError
+from .forecast_error import ForecastError, FromSpeed
 from .problem import Scenario
 from .reporting import scenario_report
 
@@ -69,8 +69,11 @@ TIER = 'linear'
 
 def _scaled(series: tuple[np.ndarray, np.ndarray], k: float
             ) -> tuple[np.ndarray, np.ndarray]:
+    """The manoeuvre with every acceleration k times (so its speed change too, from
+    k times its speed at the start)."""
     t, u = series
-    return t, u * k
+    v0 = sc.initial_speed(series)
+    return sc.Driven((t, u * k), None if v0 is None else v0 * k)
 
 
 def variants() -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -205,16 +208,21 @@ SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
-            which: str = 'variants', forecast_error: ForecastError | None = None
+            which: str = 'variants', forecast_error: ForecastError | None = None,
+            from_speed: bool = False
             ) -> tuple[list[str], dict[str, tuple[int, int, int]]]:
     """(a line per manoeuvre of the set ``which``, per MPC (axes, meeting the criteria,
     meeting them with the lower RMS error)); an MPC with a preview is fed each series'
-    forecast as ``forecast_error`` makes it (default: exact)."""
+    forecast as ``forecast_error`` makes it (default: exact), or with ``from_speed`` what
+    its speed tells (FromSpeed: a braking to standstill)."""
     reference, weights = WashoutParams(), Weights()
     tally = {label: [0, 0, 0] for label in mpcs}
     lines = []
-    for name, (t, u) in SETS[which]().items():
+    for name, series in SETS[which]().items():
+        t, u = series
         scen = Scenario(name, t, u)
+        if from_speed:
+            forecast_error = FromSpeed(sc.initial_speed(series))
         base, _ = scenario_report(classical, scen, hexapod, TIER, weights, reference=reference)
         cells = []
         for label, params in mpcs.items():
