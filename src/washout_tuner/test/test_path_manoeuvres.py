@@ -105,6 +105,29 @@ def test_the_fourth_holdout_set_is_new_in_every_series():
     assert axes == 14
 
 
+def test_the_fifth_holdout_set_is_new_in_every_series():
+    """No x, y, z series equal to one of any earlier set's; 10 axes above 0.5 m/s²."""
+    from washout_tuner.scenarios import SCENARIOS
+    from washout_tuner.variants import (holdout, holdout2, holdout3, holdout4, holdout5,
+                                        variants)
+    others = [u[:, :3] for s in (variants(), holdout(), holdout2(), holdout3(), holdout4())
+              for _, u in s.values()] + [f()[1][:, :3] for f in SCENARIOS.values()]
+    h = holdout5()
+    for name, (_, u) in h.items():
+        assert not any(o.shape == u[:, :3].shape and np.allclose(o, u[:, :3])
+                       for o in others), name
+    axes = sum(int(np.abs(u[:, c]).max() > 0.5) for _, u in h.values() for c in range(3))
+    assert axes == 10
+
+
+def test_slowing_down_ends_its_braking_at_the_speed_asked_for():
+    t, u = pm.slowing_down(speed=22.0, to=8.0, decel=2.0)
+    v = 22.0 + np.concatenate([[0.0], np.cumsum(0.5 * (u[1:, 0] + u[:-1, 0]) * np.diff(t))])
+    assert v[-1] == pytest.approx(8.0, abs=1e-3) and v.min() > 7.99
+    assert u[:, 0].min() == pytest.approx(-2.0, abs=1e-3)
+    assert np.all(np.abs(u[t > 2.0 + 7.0 + 0.31, 0]) < 1e-12)     # eased off over 0.6 s
+
+
 def test_a_roundabout_through_the_preview_preset_never_falls_back():
     """The ring reverses the vehicle's yaw from −11 to +17 °/s and holds it for 6 s: the
     hard yaw-rate band (within 3 °/s of the vehicle's estimated rate over the horizon)

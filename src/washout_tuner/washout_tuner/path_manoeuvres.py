@@ -55,6 +55,17 @@ def emergency_braking(duration: float = 10.0, rate: float = RATE, speed: float =
     return Driven((t, u), speed)
 
 
+def slowing_down(duration: float = 14.0, rate: float = RATE, speed: float = 22.0,
+                 to: float = 8.0, decel: float = 2.0) -> tuple[np.ndarray, np.ndarray]:
+    """A braking released at speed: from ``speed`` to ``to`` (m/s) at ``decel`` (built
+    within 0.45 s, eased off over 0.6 s, a driver slowing for a junction or in traffic),
+    then on at ``to``: the braking ends where the driver chooses, not at standstill."""
+    t = _t(duration, rate)
+    on = 2.0
+    a_x = -decel * pulse(t, on, on + (speed - to) / decel, 0.45, 0.6)
+    return Driven((t, along_path(t, speed, a_x, np.zeros(t.size))), speed)
+
+
 def stop_and_go(levels: tuple[tuple[float, float, float], ...] = ((1.0, 5.0, 1.5),
                                                                  (0.8, 4.0, 2.0)),
                 rate: float = RATE, cruise: float = 3.0, stand: float = 3.0

@@ -1,12 +1,12 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
-[--set variants|holdout|holdout2|holdout3|holdout4|shipped] [--forecast-gain G]
+[--set variants|holdout|holdout2|holdout3|holdout4|holdout5|shipped] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags.  Five sets:
+from the scenario generators, never written as bags.  Six sets:
 
 - ``variants`` (the default): looked at over several sessions, and one number was chosen
   on them (mpc_preview.yaml's weight.velocity.x, 2026-12-14): a check, no longer unseen;
@@ -28,7 +28,12 @@ from the scenario generators, never written as bags.  Five sets:
   braking, stop-and-go, long clothoid curves, braking in a curve, a roundabout, a weave
   swept in frequency), defined in a commit of its own (2026-12-14) before any cueing
   ran on it, so that a choice may be made on holdout3 and still be checked on something
-  unseen.  Never to be used for a choice.
+  unseen.  Never to be used for a choice.  Looked at (2026-12-14) with the forecast
+  from speed's first rule (a braking held over the whole reach while its stop lay
+  beyond it), which that showed wrong for brakings released at speed: a check set since;
+- ``holdout5``: the path manoeuvres with other numbers, and brakings released at speed,
+  defined in a commit of its own (2026-12-14) before any cueing ran on it, when that
+  rule was to be changed.  Never to be used for a choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -203,8 +208,34 @@ def holdout4() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout5() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a fifth held-out set, defined (2026-12-14) before any cueing ran on
+    it, when a forecast from the vehicle's speed (motion_cueing.standstill) was to be
+    chosen and holdout4 had been looked at with one: the path manoeuvres with numbers
+    holdout4 does not use, and brakings released at speed (slowing_down), which a
+    forecast of the stop must not mistake for a braking to rest.  Never to be used for a
+    choice."""
+    return {
+        'emergency braking from 20 m/s at 4.5 m/s²':
+            pm.emergency_braking(duration=11.0, speed=20.0, decel=4.5),
+        'slowing for a junction, 22 to 8 m/s at 2 m/s²': pm.slowing_down(),
+        'motorway slowdown, 28 to 20 m/s at 1.2 m/s²':
+            pm.slowing_down(duration=14.0, speed=28.0, to=20.0, decel=1.2),
+        'stop_and_go, two brisk cycles':
+            pm.stop_and_go(((1.5, 3.0, 2.8), (1.0, 4.5, 1.6)), cruise=2.5, stand=2.5),
+        'long curve left, 220 m at 24 m/s':
+            pm.long_curve(duration=20.0, speed=24.0, radius=220.0, entry=3.5, hold=8.0),
+        'braking at 2 m/s² in a 180 m curve from 19 m/s':
+            pm.braking_in_curve(speed=19.0, radius=180.0, decel=2.0),
+        'roundabout from 12 m/s, 25 m of ring': pm.roundabout(speed=12.0, ring=25.0),
+        'weave swept 0.2-0.7 Hz at 1.2 m/s²':
+            pm.weave_sweep(duration=26.0, speed=18.0, f0=0.2, f1=0.7, peak=1.2),
+    }
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
-        'holdout3': holdout3, 'holdout4': holdout4, 'shipped': shipped}
+        'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
+        'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -264,7 +295,9 @@ def main(argv: list[str] | None = None) -> int:
                     'what holdout showed, never used for a choice; holdout3: defined '
                     'when the earlier sets were found to vary lateral manoeuvres by speed '
                     'alone (only their yaw), never used for a choice; holdout4: kinds of '
-                    'manoeuvre no earlier set has, never used for a choice; shipped: the shipped '
+                    'manoeuvre no earlier set has, a check since; holdout5: those with other '
+                    'numbers and brakings released at speed, never used for a choice; '
+                    'shipped: the shipped '
                     'bags\' series (default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
