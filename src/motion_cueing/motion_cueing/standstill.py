@@ -8,11 +8,13 @@ cannot know (README, "When a braking ends, from the speed").
 The forecast from a sample braking at a_x < −BRAKING (m/s²) with the forward speed v above
 MOVING (m/s): a_x held, then released to 0 over RELEASE s centred on the stop time v/|a_x|
 (a linear ramp, antisymmetric about its centre, so the forecast's area is exactly −v: the
-vehicle comes to rest where the forecast says); the whole reach held when the stop lies
-beyond it.  What it does not know: a driver who eases off before the stop (the forecast
+vehicle comes to rest where the forecast says).  What it does not know: a driver who eases off before the stop (the forecast
 then says the level lasts longer than it does, at most by the time to standstill) and the
 lateral axis of a braking in a curve (v²κ falls with v: not forecast, left to the live
-prediction).  At rest (below MOVING) and not pulling away, the vehicle stays at rest: what
+prediction).  While the stop lies beyond the reach nothing is known: a braking released at
+speed (slowing for a junction) ends where the driver chooses, and a forecast holding it
+over the whole reach made the plan linger (+0.46 to +0.51 s on holdout4's brakings in a
+curve, README).  At rest (below MOVING) and not pulling away, the vehicle stays at rest: what
 is left of its deceleration ends within RELEASE/2, then 0.  Otherwise (moving and not
 braking, or pulling away: when and how hard is the driver's choice) nothing is known
 ahead: every axis NaN, which the node takes as "no forecast now" and plans on its live
@@ -47,9 +49,9 @@ def standstill_forecast(a_x: float, speed: float, reach: float
         stop = speed / -a_x
         start = max(stop - 0.5 * RELEASE, 0.0)
         end = 2.0 * stop - start        # the ramp centred on the stop time
-    if start >= reach:
-        tau, x = np.array([0.0, reach]), np.array([a_x, a_x])
-    elif end >= reach:
+    if start >= reach:                  # the stop beyond the reach: whether the braking
+        return tau, u                   # lasts until then is the driver's choice
+    if end >= reach:
         x_end = a_x * (end - reach) / (end - start)
         tau, x = np.array([0.0, start, reach]), np.array([a_x, a_x, x_end])
     else:

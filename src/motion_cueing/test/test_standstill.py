@@ -29,10 +29,9 @@ def test_a_braking_whose_stop_lies_within_reach_brings_the_vehicle_to_rest(a_x, 
     assert np.all(np.isnan(u[:, 1:]))                    # only x is forecast
 
 
-def test_a_stop_beyond_the_reach_is_a_level_held_throughout_and_a_stop_at_its_edge_clipped():
+def test_a_stop_beyond_the_reach_is_not_known_and_one_at_its_edge_is_clipped():
     tau, u = standstill_forecast(-2.0, 10.0, 2.0)          # stop 5 s ahead
-    np.testing.assert_array_equal(tau, [0.0, 2.0])
-    np.testing.assert_array_equal(u[:, 0], [-2.0, -2.0])
+    assert np.all(np.isnan(u))                             # the driver may release first
     tau, u = standstill_forecast(-2.0, 4.0, 2.0)           # stop at 2 s: ramp cut at 2 s
     assert u[-1, 0] == pytest.approx(-1.0)                 # halfway down its ramp
     assert np.interp(2.0 - 0.5 * RELEASE, tau, u[:, 0]) == pytest.approx(-2.0)
