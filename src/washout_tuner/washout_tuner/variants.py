@@ -1,6 +1,6 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
 [--set variants|holdout|holdout2|holdout3|holdout4|holdout5|shipped] [--forecast-gain G]
-[--forecast-stretch S] [--forecast-reach R] [--forecast-axes A]``:
+[--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
@@ -44,7 +44,10 @@ the threshold), correlation, delay, false cues / that share for the MPC: the cla
 filter can win the RMS error by lingering (a long curve's roll felt after it).
 An MPC with a prediction_preview gets each series as its forecast, as ``evaluate`` does,
 or with ``--forecast-gain``/``-stretch``/``-reach`` an imperfect vehicle model's forecast
-made from it (forecast_error.py: how good the forecast must be).  ``shipped``: the
+made from it (forecast_error.py: how good the forecast must be), or with
+``--forecast-from-speed`` what its speed tells (a braking's stop; FromSpeed: each
+manoeuvre's speed at its start, scenarios.initial_speed; none for the step and
+random_linear, which are signals without a vehicle).  ``shipped``: the
 shipped bags' own series, for the same table there.
 """
 from __future__ import annotations
@@ -309,15 +312,23 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--forecast-axes', default='xyz', metavar='A',
                     help='... and gives these linear axes only (of xyz; default all): '
                     'the others are planned on the live prediction')
+    ap.add_argument('--forecast-from-speed', action='store_true',
+                    help='... or instead what each manoeuvre\'s speed tells (a braking\'s '
+                    'stop within the preview, x only; motion_cueing.standstill): what '
+                    'vehicle_input sends from odometry with stop_forecast_reach')
     args = ap.parse_args(argv)
     try:
         classical = load_params_file(args.classical)
         mpcs = _mpcs(args.mpc)
         error = ForecastError(args.forecast_gain, args.forecast_stretch, args.forecast_reach,
                               args.forecast_axes)
+        if args.forecast_from_speed and not error.exact:
+            raise ValueError('--forecast-from-speed is a forecast of its own: it takes no '
+                             '--forecast-gain, -stretch, -reach or -axes')
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
-    lines, tally = compare(classical, mpcs, Hexapod(truck_cab_hexapod()), args.which, error)
+    lines, tally = compare(classical, mpcs, Hexapod(truck_cab_hexapod()), args.which, error,
+                           args.forecast_from_speed)
     print('\n'.join(lines))
     for label, (n, ok, both) in tally.items():
         print(f'{label}: {ok} of {n} axes meet the criteria, {both} of them with an RMS '
