@@ -5,8 +5,14 @@ Subscribes  ``input_topic`` (sensor_msgs/Imu with ``source:=imu``, nav_msgs/Odom
 Publishes   /vehicle/accel (geometry_msgs/AccelStamped, the topic contract: acceleration
             at the driver's head, gravity excluded, m/s², and angular acceleration, rad/s²,
             cab frame), under the input's stamp.
+            With ``source:=odometry`` and ``stop_forecast_reach`` > 0, also
+            ``forecast_topic`` (/vehicle/accel_forecast, trajectory_msgs/
+            MultiDOFJointTrajectory, before each sample under its stamp): what the speed
+            tells of a braking's stop (standstill.py; x only, NaN on every axis when
+            nothing is known), for mpc_cueing with prediction_preview (mpc_standstill.yaml).
 Parameters  source, input_topic (empty = /imu or /odom), head_offset (sensor → driver's
-            head in the vehicle frame, m).
+            head in the vehicle frame, m), stop_forecast_reach (s, 0 = off),
+            forecast_topic.
 
 The conversion is motion_common.vehicle's, the one the offline bag readers use: gravity
 removed with the orientation (a level sensor when the Imu gives none), the transport term
@@ -26,15 +32,19 @@ from geometry_msgs.msg import AccelStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from sensor_msgs.msg import Imu
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from motion_common.refusal import Refusal, RefusalKind
-from motion_common.ros.messages import quaternion_of, set_accel, stamp_ns, xyz
-from motion_common.ros.params import described
+from motion_common.ros.messages import (forecast_message, quaternion_of, set_accel,
+                                         stamp_ns, xyz)
+from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import CHAIN_QOS
 from motion_common.ros.runner import run_nodes
 from motion_common.timebase import Arrival, StreamClock
 from motion_common.vehicle import (Differentiator, accel_from_imu, accel_from_odometry,
                                    at_head)
+
+from .standstill import standstill_forecast
 
 SOURCES = {'imu': (Imu, '/imu'), 'odometry': (Odometry, '/odom')}
 SILENCE = 0.5   # s without input: an earlier stamp then starts a new time base
@@ -43,9 +53,14 @@ SILENCE = 0.5   # s without input: an earlier stamp then starts a new time base
 class VehicleInput:
     """The node's logic without ROS: one sensor sample → (u (6,) or None, refusal)."""
 
-    def __init__(self, source: str, head_offset: np.ndarray) -> None:
+    def __init__(self, source: str, head_offset: np.ndarray, stop_reach: float = 0.0
+                 ) -> None:
+        if stop_reach > 0.0 and source != 'odometry':
+            raise ValueError('parameter stop_forecast_reach needs source:=odometry (an Imu '
+                             'gives no speed)')
         self.source = source
         self.offset = np.asarray(head_offset, dtype=float)
+        self.stop_reach = stop_reach
         self.clock = StreamClock(SILENCE)
         self._rate_w = Differentiator()
         self._rate_v = Differentiator()
@@ -74,6 +89,14 @@ class VehicleInput:
         return np.concatenate([at_head(a, w, alpha, self.offset), alpha]), note
 
 
+    def stop_forecast(self, u: np.ndarray, velocity: np.ndarray, w: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray]:
+        """(τ s ahead, u (M, 6)): what the speed at the head tells of the braking now
+        (standstill.py), from the head's surge u[0] and the sensor's velocity and ω."""
+        forward = (np.asarray(velocity, float) + np.cross(w, self.offset))[0]
+        return standstill_forecast(float(u[0]), float(forward), self.stop_reach)
+
+
 class VehicleInputNode(Node):
     def __init__(self) -> None:
         super().__init__('vehicle_input')
@@ -92,14 +115,25 @@ class VehicleInputNode(Node):
         offset = np.array(self.get_parameter('head_offset').value, dtype=float)
         if offset.shape != (3,) or not np.all(np.isfinite(offset)):
             raise ValueError('parameter head_offset must be three numbers (m)')
+        reach = declare_float(self, 'stop_forecast_reach', 0.0, 'with source:=odometry, '
+                              'how far ahead a braking\'s stop is forecast from the speed '
+                              '(standstill.py; mpc_standstill.yaml: 2.1, its preview and 0.1 '
+                              'beyond); 0: no forecast', 0.0, 10.0, 's', read_only=True)
+        self.declare_parameter('forecast_topic', '/vehicle/accel_forecast', described(
+            'where the stop forecast goes (mpc_cueing\'s forecast_topic)', read_only=True))
         kind, default_topic = SOURCES[source]
         topic = self.get_parameter('input_topic').value or default_topic
-        self.core = VehicleInput(source, offset)
+        self.core = VehicleInput(source, offset, reach)
+        self.pub_forecast = None
+        if reach > 0.0:
+            self.pub_forecast = self.create_publisher(
+                MultiDOFJointTrajectory, self.get_parameter('forecast_topic').value, CHAIN_QOS)
         self.pub = self.create_publisher(AccelStamped, '/vehicle/accel', CHAIN_QOS)
         self.create_subscription(kind, topic, self._on_imu if source == 'imu'
                                  else self._on_odometry, CHAIN_QOS)
         self.get_logger().info(f'vehicle_input ready: {topic} [{source}] → /vehicle/accel '
-                               f'(head offset {offset.tolist()} m)')
+                               f'(head offset {offset.tolist()} m)' + (
+                                   f', stop forecast {reach:g} s ahead' if reach else ''))
 
     def _on_imu(self, m: Imu) -> None:
         q = None if m.orientation_covariance[0] == -1.0 else quaternion_of(m.orientation)
@@ -117,6 +151,9 @@ class VehicleInputNode(Node):
                                    throttle_duration_sec=1.0)
         if u is None or not self.context.ok():
             return
+        if self.pub_forecast is not None:      # before its sample, as the tools send them
+            tau, fu = self.core.stop_forecast(u, f_or_v, w)
+            self.pub_forecast.publish(forecast_message(stamp_ns(m), tau, fu))
         out = AccelStamped()
         out.header.stamp = m.header.stamp
         out.header.frame_id = 'cab'

@@ -9,33 +9,12 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-from builtin_interfaces.msg import Duration
-from geometry_msgs.msg import Twist
-from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
-from motion_common.ros.messages import set_stamp, set_xyz
+from motion_common.ros.messages import forecast_message  # noqa: F401  (the tools send it)
 
 from .forecast_error import MARGIN, ForecastError  # noqa: F401  (MARGIN: how far beyond)
 
 TOPIC = '/vehicle/accel_forecast'
-
-
-def forecast_message(stamp_ns: int, times: np.ndarray, u: np.ndarray
-                     ) -> MultiDOFJointTrajectory:
-    """u (T, 6) (a m/s² at the head, gravity excluded; α rad/s²; cab frame) at ``times`` s
-    after the stamp, one joint: the cab."""
-    msg = MultiDOFJointTrajectory()
-    set_stamp(msg.header, stamp_ns)
-    msg.header.frame_id = 'cab'
-    msg.joint_names = ['cab']
-    for tk, uk in zip(times, u):
-        acc = Twist()
-        set_xyz(acc.linear, uk[:3])
-        set_xyz(acc.angular, uk[3:])
-        sec, nsec = divmod(int(round(tk * 1e9)), 1_000_000_000)
-        msg.points.append(MultiDOFJointTrajectoryPoint(
-            accelerations=[acc], time_from_start=Duration(sec=sec, nanosec=nsec)))
-    return msg
 
 
 def ahead(stamps_ns: np.ndarray, k: int, seconds: float) -> slice:

@@ -95,6 +95,27 @@ def forecast_of(msg) -> tuple[int, np.ndarray, np.ndarray]:
     return stamp_ns(msg), np.array(times, float), np.array(accel, float).reshape(-1, 6)
 
 
+def forecast_message(stamp: int, times: np.ndarray, u: np.ndarray):
+    """The trajectory_msgs/MultiDOFJointTrajectory forecast_of reads: u (T, 6) (a m/s² at
+    the head, gravity excluded; α rad/s²; cab frame; NaN on an axis not forecast) at
+    ``times`` s after the stamp (ns), one joint: the cab."""
+    from builtin_interfaces.msg import Duration       # message types only where built
+    from geometry_msgs.msg import Twist
+    from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
+    msg = MultiDOFJointTrajectory()
+    set_stamp(msg.header, stamp)
+    msg.header.frame_id = 'cab'
+    msg.joint_names = ['cab']
+    for tk, uk in zip(times, u):
+        acc = Twist()
+        set_xyz(acc.linear, uk[:3])
+        set_xyz(acc.angular, uk[3:])
+        sec, nsec = divmod(int(round(tk * 1e9)), 1_000_000_000)
+        msg.points.append(MultiDOFJointTrajectoryPoint(
+            accelerations=[acc], time_from_start=Duration(sec=sec, nanosec=nsec)))
+    return msg
+
+
 def diagnostic_value(msg, status: str, key: str) -> str | None:
     """The value under ``key`` of the status named ``status`` in a
     diagnostic_msgs/DiagnosticArray, or None where it has none."""

@@ -1,0 +1,134 @@
+"""Publish nav_msgs/Odometry of a truck braking to rest, as a vehicle model would, to
+vehicle_input (source:=odometry, stop_forecast_reach) and mpc_cueing (mpc_standstill.yaml),
+and check the graph's pose commands against the offline MPC fed the forecast from the
+same speeds (motion_cueing.standstill, as ``variants --forecast-from-speed`` emulates it):
+
+  odometry_source.py PARAMS.yaml TOLERANCE_M
+
+The braking: 6 m/s, 1 s of cruise, 3 m/s² built over 0.3 s and released over 0.2 s about
+the stop (the stop at 3.15 s), then 3 s at rest.  The forecasts must reach the node (some
+used, the others declined: NaN on every axis), and the plans must differ from the offline
+MPC fed nothing by far more than the tolerance, or the check proves nothing.
+"""
+import sys
+import time
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import AccelStamped, PoseStamped
+from nav_msgs.msg import Odometry
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from trajectory_msgs.msg import MultiDOFJointTrajectory
+
+from common import set_stamp, spin_for, spin_until, stamp_ns
+from hexapod_kinematics.geometry import truck_cab_hexapod
+from hexapod_kinematics.kinematics import Hexapod
+from motion_common.frames import rpy_from_quaternion
+from motion_common.ros.messages import forecast_of
+from motion_cueing.mpc import run_mpc
+from motion_cueing.mpc_params import load_mpc_params_file
+from motion_cueing.standstill import standstill_forecasts
+
+QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+DT = 0.01
+
+
+def speed_profile() -> np.ndarray:
+    """(T,) m/s at 100 Hz: cruise, braking to rest, standing (the a_x of module's doc)."""
+    t = np.arange(0, 701) * DT
+    stop = 1.15 + 6.0 / 3.0          # the onset's ramp (1.0 to 1.3 s) costs 0.15 s of level
+    a = -3.0 * np.clip((t - 1.0) / 0.3, 0, 1) * np.clip((stop + 0.1 - t) / 0.2, 0, 1)
+    v = 6.0 + np.concatenate([[0.0], np.cumsum(0.5 * (a[1:] + a[:-1]) * DT)])
+    return np.maximum(v, 0.0)
+
+
+def main() -> int:
+    params_file, tol = sys.argv[1], float(sys.argv[2])
+    rclpy.init()
+    node = rclpy.create_node('odometry_source')
+    pub = node.create_publisher(Odometry, '/odom', QOS)
+    accel, poses, forecasts = {}, {}, {}
+    node.create_subscription(AccelStamped, '/vehicle/accel', lambda m: accel.__setitem__(
+        stamp_ns(m), [m.accel.linear.x, m.accel.linear.y, m.accel.linear.z,
+                      m.accel.angular.x, m.accel.angular.y, m.accel.angular.z]), QOS)
+
+    def on_pose(m: PoseStamped) -> None:
+        q = m.pose.orientation
+        poses[stamp_ns(m)] = [m.pose.position.x, m.pose.position.y, m.pose.position.z,
+                              *rpy_from_quaternion(np.array([q.x, q.y, q.z, q.w]))]
+    node.create_subscription(PoseStamped, '/platform/pose_cmd', on_pose, QOS)
+    node.create_subscription(MultiDOFJointTrajectory, '/vehicle/accel_forecast',
+                             lambda m: forecasts.__setitem__(*_known(m)), QOS)
+    spin_until(node, lambda: pub.get_subscription_count() > 0, 30.0, 'vehicle_input')
+    spin_until(node, lambda: node.count_publishers('/platform/pose_cmd') > 0, 30.0,
+               'mpc_cueing')
+    t0, k = time.time_ns(), 0
+
+    def send(v: float) -> int:
+        nonlocal k
+        m = Odometry()
+        ns = t0 + k * 10_000_000
+        set_stamp(m.header, ns)
+        m.header.frame_id, m.child_frame_id = 'odom', 'base_link'
+        m.pose.pose.orientation.w = 1.0
+        m.twist.twist.linear.x = v
+        pub.publish(m)
+        k += 1
+        spin_for(node, DT)
+        return ns
+
+    # cruise until a pose command comes back (discovered is not yet connected), then the
+    # braking that is checked
+    warm = [send(6.0)]
+    while not any(s in poses for s in warm):
+        if len(warm) > 3000:
+            raise TimeoutError('no pose command came back within 30 s of Odometry samples')
+        warm.append(send(6.0))
+    v = speed_profile()
+    sent = [send(float(vk)) for vk in v]
+    spin_for(node, 1.0)
+    node.destroy_node()
+    rclpy.shutdown()
+    return check(warm, sent, v, accel, poses, forecasts, params_file, tol)
+
+
+def _known(m: MultiDOFJointTrajectory) -> tuple[int, bool]:
+    """(stamp, whether the forecast gives an axis: NaN on every axis says nothing)."""
+    stamp, _, u = forecast_of(m)
+    return stamp, bool(np.isfinite(u).any())
+
+
+def check(warm, sent, v, accel, poses, forecasts, params_file, tol) -> int:
+    """The live pose commands from the first commanded sample on against the offline MPC
+    from the same sample, fed the recorded /vehicle/accel and the forecast from speed."""
+    stamps = warm + sent
+    first = next(i for i, s in enumerate(stamps) if s in poses)
+    stamps = stamps[first:]
+    speed = np.r_[np.full(len(warm), 6.0), v][first:]
+    missing = [s for s in stamps if s not in accel or s not in poses]
+    if missing:
+        print(f'{len(missing)} of {len(stamps)} samples without /vehicle/accel or a pose')
+        return 1
+    t = (np.array(stamps, dtype=np.int64) - stamps[0]) * 1e-9
+    u = np.array([accel[s] for s in stamps])
+    live = np.array([poses[s] for s in stamps])
+    params = load_mpc_params_file(params_file)
+    hx = Hexapod(truck_cab_hexapod())
+    fed = run_mpc(params, t, u, hx, forecasts=standstill_forecasts(t, u, speed, 2.1))
+    nothing = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hx)
+    off = np.concatenate([fed.position, fed.rpy], axis=1)
+    off0 = np.concatenate([nothing.position, nothing.rpy], axis=1)
+    diff = np.abs(live - off).max()
+    apart = np.abs(off - off0).max()
+    used = sum(1 for s in sent if forecasts.get(s))
+    declined = sum(1 for s in sent if s in forecasts and not forecasts[s])
+    print(f'{len(stamps)} pose commands against the offline MPC fed the forecast from speed: '
+          f'largest difference {diff:.2e} m or rad (tolerance {tol:g}); the offline plans '
+          f'fed nothing lie {apart:.3f} away; braking {u[:, 0].min():.2f} m/s² at the head; '
+          f'forecasts seen for the braking\'s samples: {used} of the stop, {declined} '
+          f'with nothing known')
+    return 0 if diff <= tol and apart > 10 * tol and used > 100 and declined > 100 else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
