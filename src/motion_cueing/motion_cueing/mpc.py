@@ -65,6 +65,7 @@ def forecast_axes(u: np.ndarray) -> np.ndarray:
     """(columns,) bool: the axes a forecast u (points × axes) gives — all but those NaN
     at every point, the sender's way of saying it does not forecast them."""
     return ~np.all(np.isnan(np.asarray(u, float)), axis=0)
+COLUMN_AXIS = (0, 1, 2, 0, 1, 1)   # the reference's columns (sf x, y, z, θ_x, φ, ψ) → axis
 LEAD_RAMP = 0.1       # s: the lag compensation's share moves this fast to its setting (from
 #                       0 at a start or resume, and at a live change: no jump in the command)
 
@@ -314,8 +315,7 @@ class MpcCueing:
         too."""
         g = self._problem.grid
         lead = self.params.lead
-        t_mid = g.t_mid[:, None] + np.array([lead[0], lead[1], lead[2],
-                                             lead[0], lead[1], lead[1]])[None, :]
+        t_mid = g.t_mid[:, None] + lead[list(COLUMN_AXIS)][None, :]
         w = self.state.omega      # θ_x = −pitch, φ = roll
         now = np.array([self._u[0], self._u[1], self._u[2], -w[1], w[0], w[2]])
         reach = self._forecast_reach() if reach is None else reach
@@ -335,15 +335,15 @@ class MpcCueing:
         times ``t_mid`` (N, 6) ahead, per column."""
         if self.params.reference == 'hold':
             return np.array(np.broadcast_to(now, t_mid.shape))
-        fade = np.exp(-t_mid / self.params.decay)
+        decay = self.params.decay
+        fade = np.exp(-t_mid / decay[list(COLUMN_AXIS)][None, :])
         ref = fade * now[None, :]
         sf = t_mid[:, :3]
         if np.any(self.params.persistence > 0.0):    # a level held long lasts longer
             over = np.maximum(self.state.held_for - self.params.hold_after, 0.0)
-            tau = self.params.decay + self.params.persistence * over
+            tau = decay + self.params.persistence * over
             ref[:, :3] = np.exp(-sf / tau[None, :]) * now[None, :3]
-        tt = self.params.trend
-        if self.params.reference == 'trend' and tt > 0.0:
+        if self.params.reference == 'trend' and np.any(self.params.trend > 0.0):
             ref[:, :3] += fade[:, :3] * self._carried(sf) * self.state.slope[None, :]
             a_max = self.params.a_max
             ref[:, :3] = np.clip(ref[:, :3], -a_max, a_max)
@@ -352,10 +352,11 @@ class MpcCueing:
     def _carried(self, tau: np.ndarray) -> np.ndarray:
         """How far (s) the present rate of change is carried on at τ ahead:
         τ_t(1 − e^(−τ/τ_t)) (reference:=trend; 0 otherwise)."""
-        tt = self.params.trend
-        if self.params.reference != 'trend' or tt <= 0.0:
+        tt = self.params.trend                  # (3,): per column of tau (N, 3)
+        if self.params.reference != 'trend':
             return np.zeros_like(tau)
-        return tt * (1.0 - np.exp(-tau / tt))
+        on = tt > 0.0
+        return np.where(on, tt * (1.0 - np.exp(-tau / np.where(on, tt, 1.0))), 0.0)
 
     def _forecast_reach(self) -> float:
         """How far ahead (s) the forecast is used now: inf for the offline bound, else up
@@ -399,7 +400,7 @@ class MpcCueing:
         back = min(RATE_FILTER, reach)      # the forecast's slope over its last 0.1 s
         ends = forecast_at(np.repeat([[end - back], [end]], 3, axis=1))
         slope = (ends[1] - ends[0]) / back if back > 0.0 else np.zeros(3)
-        fade = np.exp(-beyond / self.params.decay)
+        fade = np.exp(-beyond / self.params.decay[None, :])
         ref = fade * (ref + self._carried(beyond) * slope[None, :])
         return np.clip(ref, -a_max, a_max)
 

@@ -72,11 +72,6 @@ def _mpc_specs() -> list[ParamSpec]:
              'geometrically to fill the horizon)'),
             ('control_period', 'control_period', 0.05, 0.005, 0.2, 's',
              'how often the plan is made again; the first input is held in between'),
-            ('prediction_decay', 'decay', 0.8, 0.02, 5.0, 's',
-             'time constant with which the predicted input fades over the horizon'),
-            ('prediction_trend', 'trend', 0.5, 0.0, 5.0, 's',
-             'how far the input\'s present rate of change is carried on '
-             '(reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'),
             ('prediction_hold_after', 'hold_after', 0.5, 0.0, 10.0, 's',
              'how long the input must stay within 0.05 m/s² + 5 % of a level before it '
              'counts as held'),):
@@ -90,6 +85,12 @@ def _mpc_specs() -> list[ParamSpec]:
                            'before the pose was commanded ahead of the actuators\' lag, '
                            'which takes 0.02-0.04 s more off)'))
     for i, ax in enumerate(AXES):   # per axis: a forecast may give one and not the other
+        s.append(ParamSpec(f'prediction_decay.{ax}', 'decay', i, 0.8, 0.02, 5.0, 's',
+                           f'on {LEAD_SERVES[ax]}: time constant with which the predicted '
+                           'input fades over the horizon'))
+        s.append(ParamSpec(f'prediction_trend.{ax}', 'trend', i, 0.5, 0.0, 5.0, 's',
+                           f'on {ax}: how far the input\'s present rate of change is carried '
+                           'on (reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'))
         s.append(ParamSpec(f'prediction_persistence.{ax}', 'persistence', i, 0.0, 0.0, 5.0,
                            '1', f'on {ax}: how much longer a held level is expected to last '
                            'per second it has been held: its fade time constant becomes '
@@ -186,13 +187,13 @@ def _limit_specs() -> list[ParamSpec]:
 SPECS: tuple[ParamSpec, ...] = tuple(_mpc_specs())
 SPEC_BY_NAME: dict[str, ParamSpec] = {p.name: p for p in SPECS}
 VECTOR_FIELDS = {'a_max': 3, 'w_force': 3, 'w_position': 3, 'w_velocity': 3, 'w_jerk': 3,
-                 'lead': 3, 'persistence': 3, 'tilt_max_angle': 2}
+                 'lead': 3, 'decay': 3, 'trend': 3, 'persistence': 3, 'tilt_max_angle': 2}
 # Names of earlier files standing for several of today's: a file written before the lead
 # and the tilt limit were split per axis sets them all (an axis's own name, given as
 # well, wins); tune's tuned.yaml and the presets of that time load unchanged.
 ALIASES = {'prediction_lead': ('prediction_lead.x', 'prediction_lead.y', 'prediction_lead.z'),
-           'prediction_persistence': ('prediction_persistence.x', 'prediction_persistence.y',
-                                      'prediction_persistence.z'),
+           **{f'prediction_{name}': tuple(f'prediction_{name}.{ax}' for ax in AXES)
+              for name in ('decay', 'trend', 'persistence')},
            'tilt.max_angle': ('tilt.x.max_angle', 'tilt.y.max_angle')}
 # text parameters: default, allowed values, description
 TEXT_SPECS = {
@@ -225,9 +226,9 @@ class MpcParams:
     horizon: float
     steps: float
     control_period: float
-    decay: float
+    decay: np.ndarray
     lead: np.ndarray
-    trend: float
+    trend: np.ndarray
     persistence: np.ndarray
     hold_after: float
     preview: float

@@ -429,13 +429,16 @@ def test_the_sustained_preset_loads_and_sustains_a_held_level():
     assert felt[-100:].mean() > 0.85 * 4.0 * np.tanh(0.25)       # most of the scaled 1 m/s²
 
 
-def test_each_axis_is_predicted_its_own_lead_later():
-    """reference:=decay of held inputs: sf_i(τ) = a_i·e^(−(τ + lead_i)/τ_d) at the
-    intervals' midpoints τ, θ_x's rate with x's lead, φ's and ψ's with y's."""
+def test_each_axis_is_predicted_its_own_lead_later_with_its_own_decay():
+    """reference:=decay of held inputs: sf_i(τ) = a_i·e^(−(τ + lead_i)/τ_d,i) at the
+    intervals' midpoints τ, θ_x's rate with x's lead and decay, φ's and ψ's with y's."""
     lead = {'x': 0.3, 'y': 0.05, 'z': 0.15}
+    decay = {'x': 0.8, 'y': 0.4, 'z': 1.3}
     p = MpcParams.defaults().with_values({'reference': 'decay', 'heave.split_frequency': 0.0,
                                           **{f'prediction_lead.{a}': v
-                                             for a, v in lead.items()}})
+                                             for a, v in lead.items()},
+                                          **{f'prediction_decay.{a}': v
+                                             for a, v in decay.items()}})
     m = MpcCueing(p, HX)
     u = np.array([1.0, -0.8, 0.5, 0.02, -0.03, 0.04])    # m/s², rad/s²: roll, pitch, yaw
     for k in range(300):               # 3 s: the angular velocity's filter has settled
@@ -445,7 +448,7 @@ def test_each_axis_is_predicted_its_own_lead_later():
     at = np.array([lead['x'], lead['y'], lead['z'], lead['x'], lead['y'], lead['y']])
     w = m.state.omega                                     # the vehicle's, as integrated
     now = np.r_[scaled, -w[1], w[0], w[2]]               # θ_x = −pitch, φ = roll
-    want = now * np.exp(-(tau + at) / p.decay)
+    want = now * np.exp(-(tau + at) / np.array([decay[a] for a in 'xyzxyy']))
     np.testing.assert_allclose(m._reference(), want, rtol=1e-9, atol=1e-12)
 
 
@@ -530,9 +533,9 @@ def test_the_reference_is_the_forecast_as_far_as_the_preview_then_its_trend_fadi
     scaled = lambda a: a_max * np.tanh(a / a_max)      # noqa: E731
     beyond = np.maximum(tau - 0.3, 0.0)
     slope = (scaled(0.5 * 0.8) - scaled(0.5 * 0.7)) / 0.1
-    carried = p.trend * (1 - np.exp(-beyond / p.trend))
+    carried = p.trend[0] * (1 - np.exp(-beyond / p.trend[0]))
     want = (scaled(0.5 * (0.5 + np.minimum(tau, 0.3))) + carried * slope) \
-        * np.exp(-beyond / p.decay)
+        * np.exp(-beyond / p.decay[0])
     np.testing.assert_allclose(m._reference()[:, 0], want, rtol=1e-9, atol=1e-12)
     assert m.forecast_misses == 0
 
