@@ -5,16 +5,18 @@
 # `ros2 run motion_cueing vehicle_input --ros-args -p source:=odometry
 # -p stop_forecast_reach:=2.1` sends it; offline `variants --forecast-from-speed` emulates
 # it from each manoeuvre's speed.
-# The preview preset (mpc_preview.yaml) with: prediction_preview 2.0 (the stop is known up to
-# 2 s ahead), actuator.lag_compensation 1.0 (the defaults': the lateral axis and a braking's
-# onset have no forecast, so the pose is commanded ahead of the actuators' lag) and
-# prediction_persistence.y 0 (a held lateral level is not expected to last: the preview
-# preset's 0.355 on y without a forecast of y made the corners' ends 0.20-0.25 s late).
-# Chosen (2026-12-14) among 12 candidates on the shipped bags, variants and holdout to
-# holdout4 (104 axes): 97 meet the criteria, 77 with the lower RMS error (the defaults
-# without a forecast: 97 / 64); checked on holdout5 (never chosen on): 7 of 10, all 7
-# with the lower RMS error (defaults 8 / 2; the preview preset fed an exact 0.4 s forecast
-# of every axis 8 / 7).  README, "When a braking ends, from the speed".
+# The preview preset (mpc_preview.yaml) on x, the defaults' live prediction on y:
+# prediction_preview 2.0 (the stop is known up to 2 s ahead); actuator.lag_compensation
+# 1.0 (the defaults': the lateral axis and a braking's onset have no forecast, so the pose
+# is commanded ahead of the actuators' lag); on y prediction_persistence 0, decay 0.8 and
+# trend 0.5, the defaults' (the preview preset's 0.355, 0.71 and 0.783 there, without a
+# forecast of y, cued the corners' ends 0.20-0.25 s late and slow curves 0.19-0.23 s early).
+# Chosen (2026-12-14) among 14 candidates on the shipped bags, variants and holdout to
+# holdout4 (104 axes): 99 meet the criteria, 78 with the lower RMS error (the defaults
+# without a forecast: 97 / 64; the preview preset fed an exact 0.4 s forecast of every
+# axis: 101 / 98).  On holdout5, not chosen on (but looked at with an earlier candidate,
+# README): 9 of 10, 7 with the lower RMS error (defaults 8 / 2; the preview preset fed an
+# exact 0.4 s forecast 8 / 7).  README, "When a braking ends, from the speed".
 mpc_cueing:
   ros__parameters:
     actuator.lag_compensation: 1.0
@@ -23,11 +25,15 @@ mpc_cueing:
     prediction_persistence.y: 0.0
     prediction_persistence.z: 0.355
     prediction_hold_after: 0.836
-    prediction_decay: 0.71
+    prediction_decay.x: 0.71
+    prediction_decay.y: 0.8
+    prediction_decay.z: 0.71
     prediction_lead.x: 0.109
     prediction_lead.y: 0.109
     prediction_lead.z: 0.109
-    prediction_trend: 0.783
+    prediction_trend.x: 0.783
+    prediction_trend.y: 0.5
+    prediction_trend.z: 0.783
     weight.specific_force.x: 1.24
     weight.specific_force.y: 0.779
     weight.false_cue: 3.86
