@@ -84,18 +84,7 @@ def _mpc_specs() -> list[ParamSpec]:
                            '0.13 s: the braking\'s delay 0.28 s at 0 → 0.14 s, measured '
                            'before the pose was commanded ahead of the actuators\' lag, '
                            'which takes 0.02-0.04 s more off)'))
-    for i, ax in enumerate(AXES):   # per axis: a forecast may give one and not the other
-        s.append(ParamSpec(f'prediction_decay.{ax}', 'decay', i, 0.8, 0.02, 5.0, 's',
-                           f'on {LEAD_SERVES[ax]}: time constant with which the predicted '
-                           'input fades over the horizon'))
-        s.append(ParamSpec(f'prediction_trend.{ax}', 'trend', i, 0.5, 0.0, 5.0, 's',
-                           f'on {ax}: how far the input\'s present rate of change is carried '
-                           'on (reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'))
-        s.append(ParamSpec(f'prediction_persistence.{ax}', 'persistence', i, 0.0, 0.0, 5.0,
-                           '1', f'on {ax}: how much longer a held level is expected to last '
-                           'per second it has been held: its fade time constant becomes '
-                           'prediction_decay + this × (time held − prediction_hold_after); '
-                           '0: off (reference:=trend and decay)'))
+    s += _prediction_specs()
     s.append(ParamSpec('weight.false_cue', 'w_false', None, 3.0, 0.0, 1e5, '1/(m^2 s^3)',
                        'weight of a specific force felt (beyond the 0.1 m/s^2 threshold, x '
                        'and y) opposite to the predicted vehicle\'s, or where it predicts '
@@ -118,6 +107,25 @@ def _mpc_specs() -> list[ParamSpec]:
                        'vehicle model up to 0.45 s, README)',
                        tunable=False))
     return s + _heave_specs() + _limit_specs()
+
+
+def _prediction_specs() -> list[ParamSpec]:
+    """The live prediction's per-axis numbers: per axis since a forecast may give one axis
+    and not the other (mpc_standstill.yaml: x from the speed, y on the live prediction)."""
+    out: list[ParamSpec] = []
+    for i, ax in enumerate(AXES):
+        out.append(ParamSpec(f'prediction_decay.{ax}', 'decay', i, 0.8, 0.02, 5.0, 's',
+                             f'on {LEAD_SERVES[ax]}: time constant with which the predicted '
+                             'input fades over the horizon'))
+        out.append(ParamSpec(f'prediction_trend.{ax}', 'trend', i, 0.5, 0.0, 5.0, 's',
+                             f'on {ax}: how far the input\'s present rate of change is carried '
+                             'on (reference:=trend: a + ȧ·τ_t·(1 − e^(−τ/τ_t)), then decaying)'))
+        out.append(ParamSpec(f'prediction_persistence.{ax}', 'persistence', i, 0.0, 0.0, 5.0,
+                             '1', f'on {ax}: how much longer a held level is expected to last '
+                             'per second it has been held: its fade time constant becomes '
+                             'prediction_decay + this × (time held − prediction_hold_after); '
+                             '0: off (reference:=trend and decay)'))
+    return out
 
 
 def _heave_specs() -> list[ParamSpec]:

@@ -90,34 +90,29 @@ def test_a_speed_below_standstill_is_refused():
         pm.along_path(t, 1.0, np.full(t.size, -1.0), np.zeros(t.size))
 
 
-def test_the_fourth_holdout_set_is_new_in_every_series():
-    """No x, y, z series equal to one of any earlier set's or the shipped generators'
-    defaults; 14 axes above the criteria's 0.5 m/s²."""
+def _new_in_every_series(h: dict, earlier: list[dict]) -> int:
+    """Asserts that no x, y, z series of ``h`` equals one of the earlier sets' or the
+    shipped generators' defaults; returns its count of axes above the criteria's 0.5 m/s²."""
     from washout_tuner.scenarios import SCENARIOS
-    from washout_tuner.variants import holdout, holdout2, holdout3, holdout4, variants
-    others = [u[:, :3] for s in (variants(), holdout(), holdout2(), holdout3())
-              for _, u in s.values()] + [f()[1][:, :3] for f in SCENARIOS.values()]
-    h = holdout4()
+    others = [u[:, :3] for s in earlier for _, u in s.values()] + \
+        [f()[1][:, :3] for f in SCENARIOS.values()]
     for name, (_, u) in h.items():
         assert not any(o.shape == u[:, :3].shape and np.allclose(o, u[:, :3])
                        for o in others), name
-    axes = sum(int(np.abs(u[:, c]).max() > 0.5) for _, u in h.values() for c in range(3))
-    assert axes == 14
+    return sum(int(np.abs(u[:, c]).max() > 0.5) for _, u in h.values() for c in range(3))
+
+
+def test_the_fourth_holdout_set_is_new_in_every_series():
+    from washout_tuner.variants import holdout, holdout2, holdout3, holdout4, variants
+    assert _new_in_every_series(holdout4(), [variants(), holdout(), holdout2(),
+                                             holdout3()]) == 14
 
 
 def test_the_fifth_holdout_set_is_new_in_every_series():
-    """No x, y, z series equal to one of any earlier set's; 10 axes above 0.5 m/s²."""
-    from washout_tuner.scenarios import SCENARIOS
     from washout_tuner.variants import (holdout, holdout2, holdout3, holdout4, holdout5,
                                         variants)
-    others = [u[:, :3] for s in (variants(), holdout(), holdout2(), holdout3(), holdout4())
-              for _, u in s.values()] + [f()[1][:, :3] for f in SCENARIOS.values()]
-    h = holdout5()
-    for name, (_, u) in h.items():
-        assert not any(o.shape == u[:, :3].shape and np.allclose(o, u[:, :3])
-                       for o in others), name
-    axes = sum(int(np.abs(u[:, c]).max() > 0.5) for _, u in h.values() for c in range(3))
-    assert axes == 10
+    assert _new_in_every_series(holdout5(), [variants(), holdout(), holdout2(), holdout3(),
+                                             holdout4()]) == 10
 
 
 def test_slowing_down_ends_its_braking_at_the_speed_asked_for():
