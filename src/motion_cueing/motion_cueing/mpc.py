@@ -65,6 +65,8 @@ def forecast_axes(u: np.ndarray) -> np.ndarray:
     """(columns,) bool: the axes a forecast u (points × axes) gives — all but those NaN
     at every point, the sender's way of saying it does not forecast them."""
     return ~np.all(np.isnan(np.asarray(u, float)), axis=0)
+
+
 COLUMN_AXIS = (0, 1, 2, 0, 1, 1)   # the reference's columns (sf x, y, z, θ_x, φ, ψ) → axis
 LEAD_RAMP = 0.1       # s: the lag compensation's share moves this fast to its setting (from
 #                       0 at a start or resume, and at a live change: no jump in the command)
@@ -365,9 +367,9 @@ class MpcCueing:
             return np.inf
         if self.params.preview <= 0.0:
             return 0.0
-        reach = 0.0
         if self._declined():
             return 0.0
+        reach = 0.0
         if self._forecast is not None:
             t = self._forecast[0]
             fresh = self._recorded or self._t - FORECAST_MAX_AGE <= t[0] + 1e-9
