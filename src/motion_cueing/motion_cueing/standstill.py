@@ -18,7 +18,8 @@ curve, README).  At rest (below MOVING) and not pulling away, the vehicle stays 
 is left of its deceleration ends within RELEASE/2, then 0.  Otherwise (moving and not
 braking, or pulling away: when and how hard is the driver's choice) nothing is known
 ahead: every axis NaN, which the node takes as "no forecast now" and plans on its live
-prediction.
+prediction.  Reversing (speed below −MOVING) is left to the driver as well: the forecast is
+of a forward braking.
 """
 from __future__ import annotations
 
@@ -41,9 +42,9 @@ def standstill_forecast(a_x: float, speed: float, reach: float
     u = np.full((4, 6), np.nan)
     tau = np.array([0.0, reach / 3.0, 2.0 * reach / 3.0, reach])
     if not (np.isfinite(a_x) and np.isfinite(speed)) or a_x > BRAKING \
-            or (a_x > -BRAKING and speed >= MOVING):
-        return tau, u                   # not braking; or pulling away: the driver's choice
-    if speed < MOVING:                  # at rest: what is left ends within RELEASE/2
+            or (a_x > -BRAKING and speed >= MOVING) or speed <= -MOVING:
+        return tau, u       # not braking; pulling away; reversing: the driver's choice
+    if abs(speed) < MOVING:             # at rest: what is left ends within RELEASE/2
         start, end = 0.0, 0.5 * RELEASE
     else:
         stop = speed / -a_x

@@ -45,7 +45,8 @@ def test_at_rest_and_not_pulling_away_the_vehicle_stays_at_rest(a_x):
 
 
 @pytest.mark.parametrize('a_x, v', [(0.0, 10.0), (-BRAKING + 1e-6, 10.0), (1.5, 5.0),
-                                    (BRAKING + 1e-6, 0.0), (-3.0, np.nan), (np.nan, 3.0)])
+                                    (BRAKING + 1e-6, 0.0), (-3.0, np.nan), (np.nan, 3.0),
+                                    (-1.0, -2.0), (1.0, -2.0)])      # reversing
 def test_moving_without_braking_or_pulling_away_nothing_is_known_ahead(a_x, v):
     tau, u = standstill_forecast(a_x, v, 2.0)
     assert tau.size >= 2 and np.all(np.diff(tau) > 0) and np.all(np.isnan(u))
@@ -98,3 +99,16 @@ def test_fed_its_stop_the_mpc_plans_as_fed_the_braking_s_own_future_from_its_ons
     far = np.abs(live.position[:, 0] - known.position[:, 0]).max()
     assert far > 0.05
     assert np.abs(fed.position[:, 0] - known.position[:, 0]).max() < 0.02 * far   # 0.9 %
+
+
+def test_the_sender_takes_the_speed_at_the_driver_s_head():
+    """vehicle_input's core: the head 0.4 m left of the sensor, yawing at 0.5 rad/s to the
+    left, moves forward at v_x − ω_z·r_y = 1.2 − 0.2 = 1.0 m/s: braking at 2 m/s² it
+    stops 0.5 s ahead (the forecast's area −1.0, not −1.2)."""
+    from motion_cueing.vehicle_input_node import VehicleInput
+    core = VehicleInput('odometry', np.array([0.0, 0.4, 0.0]), stop_reach=2.0)
+    tau, u = core.stop_forecast(np.r_[-2.0, np.zeros(5)], np.array([1.2, 0.0, 0.0]),
+                                np.array([0.0, 0.0, 0.5]))
+    assert _area(tau, u[:, 0]) == pytest.approx(-1.0, rel=1e-12)
+    with pytest.raises(ValueError, match='source:=odometry'):
+        VehicleInput('imu', np.zeros(3), stop_reach=2.0)
