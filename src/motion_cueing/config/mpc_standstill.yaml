@@ -12,9 +12,9 @@
 # trend 0.5, the defaults' (the preview preset's 0.355, 0.71 and 0.783 there, without a
 # forecast of y, cued the corners' ends 0.20-0.25 s late and slow curves 0.19-0.23 s early).
 # Chosen (2026-12-14) among 18 candidates (8 under the first rule) on the shipped bags,
-# variants and holdout to holdout4 (104 axes): 99 meet the criteria, 78 with the lower RMS error (the defaults
-# without a forecast: 97 / 64; the preview preset fed an exact 0.4 s forecast of every
-# axis: 101 / 98).  On holdout5, not chosen on (but looked at with an earlier candidate,
+# variants and holdout to holdout4 (104 axes): 99 meet the criteria, 78 with the lower
+# RMS error (the defaults without a forecast: 97 / 64; the preview preset fed an exact
+# 0.4 s forecast of every axis: 101 / 98).  On holdout5, not chosen on (but looked at with an earlier candidate,
 # README): 9 of 10, 7 with the lower RMS error (defaults 8 / 2; the preview preset fed an
 # exact 0.4 s forecast 8 / 7).  README, "When a braking ends, from the speed".
 mpc_cueing:
