@@ -100,33 +100,45 @@ def _known(m: MultiDOFJointTrajectory) -> tuple[int, bool]:
 
 def check(warm, sent, v, accel, poses, forecasts, params_file, tol) -> int:
     """The live pose commands from the first commanded sample on against the offline MPC
-    from the same sample, fed the recorded /vehicle/accel and the forecast from speed."""
+    fed the recorded /vehicle/accel and the forecast from speed.  The node plans every
+    50 ms from its own first sample, which the listener may not have heard (a subscription
+    connected a little late): the offline run is started 0-4 cruise samples earlier (at
+    zero input the plan stays at neutral, so only the plans' phase changes) and the phase
+    that matches is taken — out of phase the plans differ by 5e-3 m, far beyond the
+    tolerance, so a wrong node still fails."""
     stamps = warm + sent
     first = next(i for i, s in enumerate(stamps) if s in poses)
-    stamps = stamps[first:]
-    speed = np.r_[np.full(len(warm), 6.0), v][first:]
-    missing = [s for s in stamps if s not in accel or s not in poses]
+    speed_all = np.r_[np.full(len(warm), 6.0), v]
+    missing = [s for s in stamps[first:] if s not in accel or s not in poses]
     if missing:
-        print(f'{len(missing)} of {len(stamps)} samples without /vehicle/accel or a pose')
+        print(f'{len(missing)} of {len(stamps) - first} samples without /vehicle/accel or '
+              'a pose')
         return 1
-    t = (np.array(stamps, dtype=np.int64) - stamps[0]) * 1e-9
-    u = np.array([accel[s] for s in stamps])
-    live = np.array([poses[s] for s in stamps])
     params = load_mpc_params_file(params_file)
     hx = Hexapod(truck_cab_hexapod())
-    fed = run_mpc(params, t, u, hx, forecasts=standstill_forecasts(t, u, speed, 2.1))
-    nothing = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hx)
-    off = np.concatenate([fed.position, fed.rpy], axis=1)
-    off0 = np.concatenate([nothing.position, nothing.rpy], axis=1)
-    diff = np.abs(live - off).max()
-    apart = np.abs(off - off0).max()
+    live = np.array([poses[s] for s in stamps[first:]])
+    best = None
+    for shift in range(min(first, 4) + 1):
+        start = first - shift
+        t = (np.array(stamps[start:], dtype=np.int64) - stamps[start]) * 1e-9
+        u = np.array([accel.get(s, [0.0] * 6) if k >= first else [0.0] * 6
+                      for k, s in enumerate(stamps[start:], start)])
+        speed = speed_all[start:]
+        fed = run_mpc(params, t, u, hx, forecasts=standstill_forecasts(t, u, speed, 2.1))
+        off = np.concatenate([fed.position, fed.rpy], axis=1)[shift:]
+        diff = float(np.abs(live - off).max())
+        if best is None or diff < best[0]:
+            nothing = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hx)
+            off0 = np.concatenate([nothing.position, nothing.rpy], axis=1)[shift:]
+            best = (diff, shift, float(np.abs(off - off0).max()), u)
+    diff, shift, apart, u = best
     used = sum(1 for s in sent if forecasts.get(s))
     declined = sum(1 for s in sent if s in forecasts and not forecasts[s])
-    print(f'{len(stamps)} pose commands against the offline MPC fed the forecast from speed: '
-          f'largest difference {diff:.2e} m or rad (tolerance {tol:g}); the offline plans '
-          f'fed nothing lie {apart:.3f} away; braking {u[:, 0].min():.2f} m/s² at the head; '
-          f'forecasts seen for the braking\'s samples: {used} of the stop, {declined} '
-          f'with nothing known')
+    print(f'{len(live)} pose commands against the offline MPC fed the forecast from speed '
+          f'(its plans started {shift} samples earlier): largest difference {diff:.2e} m or '
+          f'rad (tolerance {tol:g}); the offline plans fed nothing lie {apart:.3f} away; '
+          f'braking {u[:, 0].min():.2f} m/s² at the head; forecasts seen for the braking\'s '
+          f'samples: {used} of the stop, {declined} with nothing known')
     return 0 if diff <= tol and apart > 10 * tol and used > 100 and declined > 100 else 1
 
 
