@@ -1,12 +1,12 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
-[--set variants|holdout|holdout2|holdout3|holdout4|holdout5|shipped] [--forecast-gain G]
+[--set variants|holdout|holdout2|holdout3|holdout4|holdout5|holdout6|shipped] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags.  Six sets:
+from the scenario generators, never written as bags.  Seven sets:
 
 - ``variants`` (the default): looked at over several sessions, and one number was chosen
   on them (mpc_preview.yaml's weight.velocity.x, 2026-12-14): a check, no longer unseen;
@@ -33,7 +33,11 @@ from the scenario generators, never written as bags.  Six sets:
   beyond it), which that showed wrong for brakings released at speed: a check set since;
 - ``holdout5``: the path manoeuvres with other numbers, and brakings released at speed,
   defined in a commit of its own (2026-12-14) before any cueing ran on it, when that
-  rule was to be changed.  Never to be used for a choice.
+  rule was to be changed.  Looked at with two candidates of the standstill preset
+  (2026-12-14), so no longer quite unseen;
+- ``holdout6``: the same kinds with numbers no earlier set uses, defined in a commit of its
+  own (2026-12-14) before any cueing ran on it, for the next choice.  Never to be used
+  for a choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -236,9 +240,32 @@ def holdout5() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout6() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a sixth held-out set, defined (2026-12-14) before any cueing ran on
+    it, for the next choice: holdout5 was looked at with two candidates of the standstill
+    preset.  The path manoeuvres and brakings released at speed with numbers no earlier
+    set uses.  Never to be used for a choice."""
+    return {
+        'emergency braking from 12 m/s at 5.5 m/s²':
+            pm.emergency_braking(duration=10.0, speed=12.0, decel=5.5),
+        'slowing from 18 to 5 m/s at 2.6 m/s²': pm.slowing_down(speed=18.0, to=5.0, decel=2.6),
+        'slowing from 25 to 15 m/s at 1.5 m/s²':
+            pm.slowing_down(duration=12.0, speed=25.0, to=15.0, decel=1.5),
+        'stop_and_go, a gentle and a brisk cycle':
+            pm.stop_and_go(((0.9, 5.0, 1.2), (1.4, 2.5, 2.2)), cruise=3.5, stand=2.0),
+        'long curve right, 110 m at 16 m/s':
+            pm.long_curve(duration=20.0, speed=16.0, radius=-110.0, entry=2.5, hold=8.0),
+        'braking at 1.5 m/s² in a 300 m curve from 20 m/s':
+            pm.braking_in_curve(speed=20.0, radius=300.0, decel=1.5),
+        'roundabout from 16 m/s, 18 m of ring': pm.roundabout(speed=16.0, ring=18.0),
+        'weave swept 0.1-0.5 Hz at 0.9 m/s²':
+            pm.weave_sweep(duration=28.0, speed=22.0, f0=0.1, f1=0.5, peak=0.9),
+    }
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
-        'shipped': shipped}
+        'holdout6': holdout6, 'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -299,7 +326,8 @@ def main(argv: list[str] | None = None) -> int:
                     'when the earlier sets were found to vary lateral manoeuvres by speed '
                     'alone (only their yaw), never used for a choice; holdout4: kinds of '
                     'manoeuvre no earlier set has, a check since; holdout5: those with other '
-                    'numbers and brakings released at speed, never used for a choice; '
+                    'numbers and brakings released at speed, looked at; holdout6: the same '
+                    'kinds again, never used for a choice; '
                     'shipped: the shipped '
                     'bags\' series (default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
