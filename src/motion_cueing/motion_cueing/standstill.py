@@ -5,21 +5,22 @@ model knows its speed; sent as a forecast of x (the topic contract's
 tells mpc_cueing when the braking's level will be given back, which its live prediction
 cannot know (README, "When a braking ends, from the speed").
 
-The forecast from a sample braking at a_x < −BRAKING (m/s²) with the forward speed v above
-MOVING (m/s): a_x held, then released to 0 over RELEASE s centred on the stop time v/|a_x|
-(a linear ramp, antisymmetric about its centre, so the forecast's area is exactly −v: the
-vehicle comes to rest where the forecast says).  What it does not know: a driver who eases off before the stop (the forecast
-then says the level lasts longer than it does, at most by the time to standstill) and the
-lateral axis of a braking in a curve (v²κ falls with v: not forecast, left to the live
-prediction).  While the stop lies beyond the reach nothing is known: a braking released at
-speed (slowing for a junction) ends where the driver chooses, and a forecast holding it
-over the whole reach made the plan linger (+0.46 to +0.51 s on holdout4's brakings in a
-curve, README).  At rest (below MOVING) and not pulling away, the vehicle stays at rest: what
-is left of its deceleration ends within RELEASE/2, then 0.  Otherwise (moving and not
-braking, or pulling away: when and how hard is the driver's choice) nothing is known
-ahead: every axis NaN, which the node takes as "no forecast now" and plans on its live
-prediction.  Reversing (speed below −MOVING) is left to the driver as well: the forecast is
-of a forward braking.
+- Braking (a_x < −BRAKING m/s²) at a forward speed v of at least MOVING m/s, the stop
+  within the reach: a_x held, then released to 0 over RELEASE s centred on the stop time
+  v/|a_x| (a linear ramp, antisymmetric about its centre, so the forecast's area is
+  exactly −v: the vehicle comes to rest where the forecast says).
+- The stop beyond the reach: nothing known.  A braking released at speed (slowing for a
+  junction) ends where the driver chooses; a forecast holding it over the whole reach made
+  the plan linger (+0.46 and +0.51 s on holdout4's brakings in a curve, README).
+- At rest (|v| below MOVING) and not pulling away: the vehicle stays at rest, what is left
+  of its deceleration ends within RELEASE/2.
+- Otherwise (moving without braking, pulling away, reversing: the driver's choice) nothing
+  is known: every axis NaN, which the node takes as "no forecast now".
+
+What it cannot know: a driver who eases off in the last seconds before the stop (the
+forecast then says the level lasts longer than it does, at most by the time to
+standstill), and the lateral axis of a braking in a curve (v²κ falls with v; not forecast,
+left to the live prediction).
 """
 from __future__ import annotations
 
