@@ -31,6 +31,7 @@ import numpy as np
 BRAKING = 0.3     # m/s²: a deceleration below this is no braking (engine drag, a slope)
 MOVING = 0.05     # m/s: slower than this the vehicle is at rest
 RELEASE = 0.2     # s: the deceleration's end at the stop (the stop's jolt: 0.15-0.3 s)
+SPACING = 1e-6    # s: points closer than this are one (added to a stamp they could merge)
 
 
 def standstill_forecast(a_x: float, speed: float, reach: float
@@ -51,14 +52,14 @@ def standstill_forecast(a_x: float, speed: float, reach: float
         stop = speed / -a_x
         start = max(stop - 0.5 * RELEASE, 0.0)
         end = 2.0 * stop - start        # the ramp centred on the stop time
-    if start >= reach:                  # the stop beyond the reach: whether the braking
+    if start >= reach - SPACING:        # the stop beyond the reach: whether the braking
         return tau, u                   # lasts until then is the driver's choice
-    if end >= reach:
+    if end >= reach - SPACING:
         x_end = a_x * (end - reach) / (end - start)
         tau, x = np.array([0.0, start, reach]), np.array([a_x, a_x, x_end])
     else:
         tau, x = np.array([0.0, start, end, reach]), np.array([a_x, a_x, 0.0, 0.0])
-    keep = np.concatenate([[True], np.diff(tau) > 0.0])      # start at 0: no repeat
+    keep = np.concatenate([[True], np.diff(tau) > SPACING])  # start at 0: no repeat
     u = np.full((int(keep.sum()), 6), np.nan)
     u[:, 0] = x[keep]
     return tau[keep], u

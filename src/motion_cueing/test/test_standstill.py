@@ -112,3 +112,14 @@ def test_the_sender_takes_the_speed_at_the_driver_s_head():
     assert _area(tau, u[:, 0]) == pytest.approx(-1.0, rel=1e-12)
     with pytest.raises(ValueError, match='source:=odometry'):
         VehicleInput('imu', np.zeros(3), stop_reach=2.0)
+
+
+@pytest.mark.parametrize('a_x, v', [(-6.0, 13.2), (-6.0, 13.2 - 1e-12), (-6.0, 13.2 + 1e-9)])
+def test_points_stay_apart_once_added_to_a_stamp(a_x, v):
+    """At 6 m/s² from 13.2 m/s the release begins 2.1 − 4e-16 s ahead, one rounding short
+    of the 2.1 s reach: the two points merged once added to the sample's time, 2.74 s (found
+    with the speed 1.25 times the true one: the offline run refused the forecast and
+    stopped)."""
+    tau, _ = standstill_forecast(a_x, v, 2.1)
+    for now in (0.0, 2.74, 1e4):
+        assert np.all(np.diff(now + tau) > 0.0)
