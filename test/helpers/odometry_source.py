@@ -27,7 +27,7 @@ from motion_common.frames import rpy_from_quaternion
 from motion_common.ros.messages import forecast_of
 from motion_cueing.mpc import run_mpc
 from motion_cueing.mpc_params import load_mpc_params_file
-from motion_cueing.standstill import standstill_forecasts
+from motion_cueing.standstill import speed_series, standstill_forecasts
 
 QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 DT = 0.01
@@ -38,8 +38,7 @@ def speed_profile() -> np.ndarray:
     t = np.arange(0, 701) * DT
     stop = 1.15 + 6.0 / 3.0          # the onset's ramp (1.0 to 1.3 s) costs 0.15 s of level
     a = -3.0 * np.clip((t - 1.0) / 0.3, 0, 1) * np.clip((stop + 0.1 - t) / 0.2, 0, 1)
-    v = 6.0 + np.concatenate([[0.0], np.cumsum(0.5 * (a[1:] + a[:-1]) * DT)])
-    return np.maximum(v, 0.0)
+    return speed_series(t, a, 6.0)
 
 
 def main() -> int:

@@ -67,7 +67,8 @@ def forecast_axes(u: np.ndarray) -> np.ndarray:
     return ~np.all(np.isnan(np.asarray(u, float)), axis=0)
 
 
-COLUMN_AXIS = (0, 1, 2, 0, 1, 1)   # the reference's columns (sf x, y, z, θ_x, φ, ψ) → axis
+COLUMN_AXIS = np.array([0, 1, 2, 0, 1, 1])   # the reference's columns (sf x, y, z, θ_x, φ, ψ)
+#                                              → the axis whose lead and decay they take
 LEAD_RAMP = 0.1       # s: the lag compensation's share moves this fast to its setting (from
 #                       0 at a start or resume, and at a live change: no jump in the command)
 
@@ -317,7 +318,7 @@ class MpcCueing:
         too."""
         g = self._problem.grid
         lead = self.params.lead
-        t_mid = g.t_mid[:, None] + lead[list(COLUMN_AXIS)][None, :]
+        t_mid = g.t_mid[:, None] + lead[COLUMN_AXIS][None, :]
         w = self.state.omega      # θ_x = −pitch, φ = roll
         now = np.array([self._u[0], self._u[1], self._u[2], -w[1], w[0], w[2]])
         reach = self._forecast_reach() if reach is None else reach
@@ -338,7 +339,7 @@ class MpcCueing:
         if self.params.reference == 'hold':
             return np.array(np.broadcast_to(now, t_mid.shape))
         decay = self.params.decay
-        fade = np.exp(-t_mid / decay[list(COLUMN_AXIS)][None, :])
+        fade = np.exp(-t_mid / decay[COLUMN_AXIS][None, :])
         ref = fade * now[None, :]
         sf = t_mid[:, :3]
         if np.any(self.params.persistence > 0.0):    # a level held long lasts longer

@@ -65,13 +65,19 @@ def standstill_forecast(a_x: float, speed: float, reach: float
     return tau[keep], u
 
 
-def speed_series(t: np.ndarray, a_x: np.ndarray, v0: float) -> np.ndarray:
-    """(T,) the forward speed (m/s) of a vehicle at ``v0`` with surge a_x (T,) (trapezoids;
-    not below standstill: a vehicle at rest does not roll back under its brakes)."""
+def integrated_speed(t: np.ndarray, a_x: np.ndarray, v0: float) -> np.ndarray:
+    """(T,) ``v0`` plus the surge a_x (T,, m/s²) integrated over t (s) by trapezoids: the
+    forward speed as the accelerations say, below standstill too (a caller that builds a
+    manoeuvre refuses that; speed_series stops there)."""
     t = np.asarray(t, float)
     a_x = np.asarray(a_x, float)
-    v = v0 + np.concatenate([[0.0], np.cumsum(0.5 * (a_x[1:] + a_x[:-1]) * np.diff(t))])
-    return np.maximum(v, 0.0)
+    return v0 + np.concatenate([[0.0], np.cumsum(0.5 * (a_x[1:] + a_x[:-1]) * np.diff(t))])
+
+
+def speed_series(t: np.ndarray, a_x: np.ndarray, v0: float) -> np.ndarray:
+    """(T,) the forward speed (m/s) of a vehicle at ``v0`` with surge a_x (T,) (not below
+    standstill: a vehicle at rest does not roll back under its brakes)."""
+    return np.maximum(integrated_speed(t, a_x, v0), 0.0)
 
 
 def standstill_forecasts(t: np.ndarray, u: np.ndarray, speed: np.ndarray, reach: float

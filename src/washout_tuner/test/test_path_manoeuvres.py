@@ -124,7 +124,7 @@ def test_the_sixth_holdout_set_is_new_in_every_series():
 
 def test_slowing_down_ends_its_braking_at_the_speed_asked_for():
     t, u = pm.slowing_down(speed=22.0, to=8.0, decel=2.0)
-    v = 22.0 + np.concatenate([[0.0], np.cumsum(0.5 * (u[1:, 0] + u[:-1, 0]) * np.diff(t))])
+    v = _speed(t, u[:, 0], 22.0)
     assert v[-1] == pytest.approx(8.0, abs=1e-3) and v.min() > 7.99
     assert u[:, 0].min() == pytest.approx(-2.0, abs=1e-3)
     assert np.all(np.abs(u[t > 2.0 + 7.0 + 0.31, 0]) < 1e-12)     # eased off over 0.6 s

@@ -16,6 +16,8 @@ import math
 
 import numpy as np
 
+from motion_cueing.standstill import integrated_speed
+
 from .scenarios import RATE, Driven, _t, smoothstep
 
 
@@ -31,7 +33,7 @@ def along_path(t: np.ndarray, v0: float, a_x: np.ndarray, curvature: np.ndarray
                ) -> np.ndarray:
     """(T, 6) the head's input for a truck at v0 (m/s) with surge a_x (m/s²) along a path
     of curvature κ (1/m, positive to the left): a_y = v²κ, α_z = d(vκ)/dt."""
-    v = v0 + np.concatenate([[0.0], np.cumsum(0.5 * (a_x[1:] + a_x[:-1]) * np.diff(t))])
+    v = integrated_speed(t, a_x, v0)
     if np.any(v < -1e-3):     # beyond the trapezoids' rounding at a standstill
         raise ValueError('the speed profile goes below standstill')
     v = np.maximum(v, 0.0)
