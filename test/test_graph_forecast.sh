@@ -45,11 +45,13 @@ PY
 # braking offline as the forecast of every axis to 1e-14, and 0.48 m from no forecast at
 # all, so a node that refused such forecasts would fail here; forecast_error.py): the
 # same bag on a new time
-# base (after the input timeout), the pose commands within 5 mm of the offline MPC fed
-# the same imperfect forecasts (4.6 cm from the offline MPC fed the exact ones). Not to
-# 1e-6 as above: an imperfect forecast differs from the one before it where they overlap,
-# so one that reaches the node after its sample (the two subscriptions' order) changes
-# that plan a little (0.75 mm here, where the exact forecasts agree to 5e-10 m).
+# base (after the input timeout), the pose commands within 0.1 mm of the offline MPC fed
+# the same imperfect forecasts (4.6 cm from the offline MPC fed the exact ones). An
+# imperfect forecast differs from the one before it where they overlap, so one taken
+# after its sample moves that plan: 0.75 mm here while the node's forecast subscription
+# was made after its sample's (rclpy serves a node's ready subscriptions in the order
+# made: a forecast and its sample published together were taken sample first); made
+# before it, 5e-10 m (the tolerance leaves room for a forecast delivered late).
 sleep 3
 start listen2 python3 "$HELPERS/time_base_probe.py" listen "$WORK/played2.json" --seconds 35
 l2=$LAST_PID
@@ -59,7 +61,7 @@ ros2 run washout_tuner play "$MC_ROOT/bags/braking" --forecast 0.5 --forecast-ga
   || { cat "$WORK/play2.log"; fail "play --forecast-gain"; }
 wait "$l2" || fail "listener (second pass)"
 python3 "$HELPERS/check_forecast_play.py" "$WORK/played2.json" "$MC_ROOT/bags/braking" \
-  "$preset" 5e-3 0.75 0.5 x || fail "the pose commands differ from the offline MPC with the imperfect forecast"
+  "$preset" 1e-4 0.75 0.5 x || fail "the pose commands differ from the offline MPC with the imperfect forecast"
 stop "$pipe" || fail "cueing_pipeline did not stop cleanly"
 stop "$p" || fail "platform did not stop cleanly"
 log "PASS"

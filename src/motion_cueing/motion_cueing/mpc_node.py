@@ -58,12 +58,20 @@ class MpcNode(CueingNode):
         self._names.update(mpc_params.TEXT)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
                                               DIAGNOSTICS_DEPTH)
-        self.forecasts = self.forecasts_refused = 0
         self._fallbacks_said = 0          # fallbacks already warned about
+        self.create_timer(1.0, self._diagnose)
+
+    def subscribe_ahead(self) -> None:
+        """The forecast before /vehicle/accel: a forecast and its sample queued together
+        (a loaded node, a bag replayed faster than real time) are then taken in the order
+        sent, forecast first.  Made after the sample's subscription, every plan of such a
+        run used the forecast of the sample before (evaluate --live with the stop forecast
+        from the speed: 6.3e-5 m from the offline plans, exactly the offline plans fed each
+        forecast a sample late)."""
+        self.forecasts = self.forecasts_refused = 0
         self.create_subscription(MultiDOFJointTrajectory,
                                  self.get_parameter('forecast_topic').value,
                                  self._on_forecast, CHAIN_QOS)
-        self.create_timer(1.0, self._diagnose)
 
     def start_default(self, spec) -> float:
         """An earlier name given for several axes (mpc_params.ALIASES: a file of before the

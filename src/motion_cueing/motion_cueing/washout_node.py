@@ -82,6 +82,7 @@ class CueingNode(Node):
         qos = CHAIN_QOS
         self.pub_pose = self.create_publisher(PoseStamped, '/platform/pose_cmd', qos)
         self.pub_desired = self.create_publisher(AccelStamped, '~/desired_accel', qos)
+        self.subscribe_ahead()
         self.create_subscription(AccelStamped, '/vehicle/accel', self._on_accel, qos)
         self.create_service(Trigger, '~/return_to_neutral', self._on_return_to_neutral)
         self.create_service(Trigger, '~/resume', self._on_resume)
@@ -99,6 +100,11 @@ class CueingNode(Node):
 
     def declare_extra(self) -> None:
         """Parameters of the algorithm besides its table (none for the washout)."""
+
+    def subscribe_ahead(self) -> None:
+        """Subscriptions whose messages, when queued together with a sample, are to be
+        taken before it: rclpy's executor serves the ready subscriptions of a node in the
+        order they were made (none for the washout)."""
 
     def validate(self, values: dict) -> tuple[object, dict[str, float]]:
         return validate(values)
