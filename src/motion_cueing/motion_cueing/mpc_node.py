@@ -36,7 +36,7 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.messages import forecast_of
+from motion_common.ros.messages import forecast_of, stamp_ns
 from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
 from motion_common.ros.runner import run_nodes
@@ -46,6 +46,10 @@ from .mpc import MpcCueing, forecast_axes
 from .qp_solvers import SOLVERS
 from .supervisor import SupervisorSettings
 from .washout_node import CueingNode
+
+
+HOLD_AHEAD_NS = 500_000_000   # a forecast up to 0.5 s ahead of the last input waits for its sample
+MAX_HELD = 64                  # forecasts held at most (at 100 Hz: 0.64 s of them)
 
 
 class MpcNode(CueingNode):
@@ -69,9 +73,15 @@ class MpcNode(CueingNode):
         from the speed: 6.3e-5 m from the offline plans, exactly the offline plans fed each
         forecast a sample late)."""
         self.forecasts = self.forecasts_refused = 0
+        self._held: list[tuple[int, np.ndarray, np.ndarray]] = []
         self.create_subscription(MultiDOFJointTrajectory,
                                  self.get_parameter('forecast_topic').value,
                                  self._on_forecast, CHAIN_QOS)
+
+    def _on_accel(self, msg) -> None:
+        """The forecasts held for this sample (stamped at or before it) first."""
+        self._use_held(stamp_ns(msg))
+        super()._on_accel(msg)
 
     def start_default(self, spec) -> float:
         """An earlier name given for several axes (mpc_params.ALIASES: a file of before the
@@ -127,7 +137,9 @@ class MpcNode(CueingNode):
         """The latest forecast, put on the filter's time base through the last input's
         stamp; refused (and warned about once a second) when malformed, non-finite (but
         for an axis NaN at every point: one it does not forecast), not increasing in time
-        or beyond the input limits."""
+        or beyond the input limits.  One stamped after the last input handled, by up to
+        HOLD_AHEAD_NS, is held until its own sample comes (_on_accel): taken before the
+        sample ahead of it, it would have replaced that sample's forecast in its plan."""
         m, last = self.sup.filter, self.sup.clock.last_ns
         if m.params.preview <= 0.0 or last is None:
             return
@@ -137,13 +149,30 @@ class MpcNode(CueingNode):
             bad = self.sup.check_input(np.where(forecast_axes(accel)[None, :], accel, 0.0))
             if bad is not None:
                 raise ValueError(str(bad))
-            m.use_forecast(m.now + (stamp - last) * 1e-9 + times, accel)
+            if 0 < stamp - last <= HOLD_AHEAD_NS:
+                self._held.append((stamp, times, accel))
+                del self._held[:-MAX_HELD]          # bounded: a newer one supersedes them
+            else:
+                m.use_forecast(m.now + (stamp - last) * 1e-9 + times, accel)
         except ValueError as exc:
             self.forecasts_refused += 1
             self.get_logger().warn(f'forecast refused: {exc} ({self.forecasts_refused} so '
                                    'far)', throttle_duration_sec=1.0)
             return
         self.forecasts += 1
+
+    def _use_held(self, sample_ns: int) -> None:
+        """Hand the MPC, in the order sent, the held forecasts stamped at or before the
+        sample about to be planned; the later ones wait for theirs."""
+        m, last = self.sup.filter, self.sup.clock.last_ns
+        if last is not None and sample_ns <= last:   # time went back: a bag played again
+            self._held.clear()
+            return
+        due = [h for h in self._held if h[0] <= sample_ns]
+        self._held = [h for h in self._held if h[0] > sample_ns]
+        for stamp, times, accel in due:
+            if last is not None and m.params.preview > 0.0:
+                m.use_forecast(m.now + (stamp - last) * 1e-9 + times, accel)
 
     def _diagnose(self) -> None:
         if not self.context.ok():
