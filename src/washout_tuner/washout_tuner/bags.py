@@ -64,6 +64,15 @@ def read_scenario(path: str | Path, topic: str | None = None,
 
     head_offset (3,) m: from an Imu's or an Odometry's frame to the driver's head (body
     frame); an AccelStamped is at the head already (the topic contract)."""
+    t, u, _, what = read_driven(path, topic, head_offset)
+    return t, u, what
+
+
+def read_driven(path: str | Path, topic: str | None = None,
+                head_offset: np.ndarray = np.zeros(3)
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, str]:
+    """As read_scenario, with the forward speed at the head (T,) m/s where the bag
+    records it (an Odometry's v + ω × r, as vehicle_input computes it live), else None."""
     path = Path(path)
     if not path.exists():
         raise BagError(f'{path}: no such bag')
@@ -104,11 +113,21 @@ def read_scenario(path: str | Path, topic: str | None = None,
     stamps_a = stamps_a[keep]
     rows = [r for r, k in zip(rows, keep) if k]
     t = (stamps_a - stamps_a[0]) * 1e-9
-    u = _to_accel(conn.msgtype, rows, t, np.asarray(head_offset, dtype=float))
-    if not np.all(np.isfinite(u)):
-        bad = int(np.sum(~np.all(np.isfinite(u), axis=1)))
+    offset = np.asarray(head_offset, dtype=float)
+    u = _to_accel(conn.msgtype, rows, t, offset)
+    speed = _forward_speed(rows, offset) if conn.msgtype == ODOM else None
+    finite = np.all(np.isfinite(u), axis=1) & (True if speed is None else np.isfinite(speed))
+    if not finite.all():
+        bad = int(np.sum(~finite))
         raise BagError(f'{path}: {conn.topic} has {bad} samples with NaN or infinity')
-    return t, u, f'{path.name}:{conn.topic} [{conn.msgtype}]'
+    return t, u, speed, f'{path.name}:{conn.topic} [{conn.msgtype}]'
+
+
+def _forward_speed(rows: list, head_offset: np.ndarray) -> np.ndarray:
+    """(T,) m/s the forward speed at the head from Odometry messages: (v + ω × r)_x."""
+    v = np.array([xyz(m.twist.twist.linear) for m in rows])
+    w = np.array([xyz(m.twist.twist.angular) for m in rows])
+    return (v + np.cross(w, head_offset))[:, 0]
 
 
 def _to_accel(msgtype: str, rows: list, t: np.ndarray, head_offset: np.ndarray
@@ -134,12 +153,12 @@ def _to_accel(msgtype: str, rows: list, t: np.ndarray, head_offset: np.ndarray
 
 def uniform(t: np.ndarray, u: np.ndarray, dt: float | None = None
             ) -> tuple[np.ndarray, np.ndarray]:
-    """The series on a uniform grid (the median step, rounded to 1 µs), by linear
-    interpolation; unchanged when already uniform."""
+    """The series (u (T, n), any n columns) on a uniform grid (the median step, rounded to
+    1 µs), by linear interpolation; unchanged when already uniform."""
     steps = np.diff(t)
     if dt is None:
         dt = round(float(np.median(steps)) * 1e6) / 1e6
     if np.allclose(steps, dt, rtol=0, atol=1e-7):
         return np.arange(t.size) * dt, u
     grid = np.arange(int(np.floor(t[-1] / dt)) + 1) * dt
-    return grid, np.stack([np.interp(grid, t, u[:, i]) for i in range(6)], axis=1)
+    return grid, np.stack([np.interp(grid, t, u[:, i]) for i in range(u.shape[1])], axis=1)

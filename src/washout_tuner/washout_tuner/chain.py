@@ -43,7 +43,7 @@ from platform_sim.head import head_signals_series
 from platform_sim.tiers import LinearActuator, Platform, linear_batch
 
 from .driver import driver_fitness
-from .forecast_error import ForecastError
+from .forecast_error import ForecastError, FromSpeed
 
 TIERS = ('ideal', 'linear', 'hydraulic')
 
@@ -139,12 +139,13 @@ def candidate(batch: Candidates, i: int) -> WashoutParams | MpcParams:
 
 
 def run_cueing(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
-               future: bool = False, forecast_error: ForecastError | None = None
+               future: bool = False,
+               forecast_error: ForecastError | FromSpeed | None = None
                ) -> WashoutOutput:
     """The cueing algorithm's output (N, T, ...) for N candidates: the classical washout
     (batched) or the MPC (one after the other; ``future``: with the series' future; with
     a preview, the series stands for the forecast, or with ``forecast_error`` an
-    imperfect vehicle model's forecast made from it)."""
+    imperfect vehicle model's forecast made from it, or what the speed tells)."""
     if isinstance(params, WashoutParams):
         return run_batch(params, t, u)
     sets = list(params)
@@ -159,7 +160,8 @@ def evaluate_batch(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: He
                    keep_series: bool = False,
                    actuator: LinearActuator = LinearActuator(),
                    reference: WashoutParams | MpcParams | None = None,
-                   future: bool = False, forecast_error: ForecastError | None = None
+                   future: bool = False,
+                   forecast_error: ForecastError | FromSpeed | None = None
                    ) -> BatchResult:
     """Run N candidates (a washout batch (N,) or N MPC sets) over one uniformly sampled
     scenario; the desired acceleration is scaled with ``reference``'s a_max (else each

@@ -21,8 +21,9 @@ from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file
 
 from . import reporting
-from .bags import read_scenario, uniform, write_accel_bag
+from .bags import write_accel_bag
 from .chain import FITNESSES, RETURN_CUES, TIERS, Weights, candidate
+from .driven_bags import add_speed_arguments, check_speed_use, load_scenarios
 from .errors import ToolError, UsageError
 from .ga import GaSettings, run
 from .genes import decode, encode, mpc_genes, washout_genes
@@ -59,23 +60,17 @@ def _common(ap: argparse.ArgumentParser) -> None:
                     'defaults)')
     ap.add_argument('--algorithm', choices=('classical', 'mpc'), default='classical',
                     help='the paper\'s washout, or model predictive cueing')
+    add_speed_arguments(ap)
 
 
-def _scenarios(bags: list[str], topic: str | None) -> list[Scenario]:
-    out = []
-    for b in bags:
-        t, u, _ = read_scenario(b, topic)
-        t, u = uniform(t, u)
-        out.append(Scenario(Path(b).name, t, u))
-    return out
-
-
-def _load(args) -> tuple[list[Scenario], HexapodGeometry, Weights]:
+def _load(args) -> tuple[list[Scenario], list[Scenario], HexapodGeometry, Weights]:
+    """(the bags, the validation bags, the geometry, the weights) the arguments name."""
     geometry = HexapodGeometry.from_yaml(args.geometry) if args.geometry else truck_cab_hexapod()
     w = Weights(args.q1, args.q2, args.q3, args.return_cue, args.fitness)
     if min(w.q1, w.q2, w.q3) < 0 or not all(map(math.isfinite, (w.q1, w.q2, w.q3))):
         raise UsageError('weights q1, q2, q3 must be finite and non-negative')
-    return _scenarios(args.bag, args.topic), geometry, w
+    bags, validation = load_scenarios(args, args.bag, getattr(args, 'validate_bag', []))
+    return bags, validation, geometry, w
 
 
 def _load_reference(path: str) -> WashoutParams | MpcParams:
@@ -107,8 +102,9 @@ def _evaluate(argv) -> int:
     if args.future and (args.live or args.algorithm != 'mpc'):
         raise UsageError('--future is for --algorithm mpc offline')
     params = _load_params(args.params_file, args.algorithm)
+    check_speed_use(args, params)
     reference = _load_reference(args.reference_params) if args.reference_params else None
-    scenarios, geometry, weights = _load(args)
+    scenarios, _, geometry, weights = _load(args)
     hx = Hexapod(geometry)
     if args.live:
         return _evaluate_live(args, params, reference, scenarios, hx, weights)
@@ -126,6 +122,7 @@ def _evaluate(argv) -> int:
                  'feasible': all(r['feasible'] for r in reports.values()),
                  'platform': args.platform, 'params_file': args.params_file,
                  'algorithm': args.algorithm, 'future': args.future,
+                 'forecast_from_speed': args.forecast_from_speed,
                  'reference_params': args.reference_params,
                  'weights': vars(weights), 'bags': reports}
         out.write_json('metrics.json', total)
@@ -151,13 +148,15 @@ def _evaluate_live(args, params: WashoutParams, reference: WashoutParams | None,
             graph.wait_for_graph()
             reports = {}
             for sc in scenarios:
-                run_ = evaluate_live(graph, params, sc.t, sc.u, hx, weights, reference)
+                run_ = evaluate_live(graph, params, sc.t, sc.u, hx, weights, reference,
+                                     forecast=sc.forecast)
                 offline, _ = reporting.scenario_report(params, sc, hx, args.platform,
                                                        weights, reference)
                 reports[sc.name] = reporting.live_bag_report(run_, offline)
             out.write_json('metrics.json', {
                 'live': True, 'offline_platform_tier': args.platform,
                 'J': sum(r['J'] for r in reports.values()), 'params_file': args.params_file,
+                'forecast_from_speed': args.forecast_from_speed,
                 'weights': vars(weights), 'bags': reports})
     finally:
         graph.destroy_node()
@@ -217,8 +216,8 @@ def _tune(argv) -> int:
                           elite=args.elite, seed=args.seed)
     settings.validate()
     base_params = _load_params(args.params_file, args.algorithm)
-    scenarios, geometry, weights = _load(args)
-    validation = _scenarios(args.validate_bag, args.topic)
+    check_speed_use(args, base_params)
+    scenarios, validation, geometry, weights = _load(args)
     genes = mpc_genes() if args.algorithm == 'mpc' else washout_genes(args.tune_cor)
     problem = Problem(scenarios, geometry, args.platform, weights, base_params)
     Path(args.out).mkdir(parents=True, exist_ok=True)
@@ -229,6 +228,8 @@ def _tune(argv) -> int:
     config = {'bags': [s.name for s in scenarios], 'tier': args.platform,
               'genes': [g.name for g in genes], 'weights': vars(weights),
               'live': bool(args.live), 'algorithm': args.algorithm}
+    if args.forecast_from_speed:        # only then: a checkpoint of before still resumes
+        config['forecast_from_speed'] = True
     seed = [encode(genes, base_params, geometry.centre_of_rotation[2]
                    if args.tune_cor else None)]
     evaluator = _scorer(args, problem, genes)

@@ -12,7 +12,7 @@ import numpy as np
 
 from motion_common.ros.messages import forecast_message  # noqa: F401  (the tools send it)
 
-from .forecast_error import MARGIN, ForecastError  # noqa: F401  (MARGIN: how far beyond)
+from .forecast_error import MARGIN, ForecastError, FromSpeed  # noqa: F401  (MARGIN: how far beyond)
 
 TOPIC = '/vehicle/accel_forecast'
 
@@ -24,11 +24,11 @@ def ahead(stamps_ns: np.ndarray, k: int, seconds: float) -> slice:
 
 
 def sent_forecasts(stamps_ns: np.ndarray, u: np.ndarray, seconds: float,
-                   error: ForecastError | None = None):
+                   error: ForecastError | FromSpeed | None = None):
     """k → (times s after sample k, u (M, 6)): the forecast to send before sample k of a
     series (stamps (T,) ns, u (T, 6)): its next ``seconds`` as recorded (the samples from
-    k to the first at or beyond), or with ``error`` as an imperfect vehicle model would
-    send them (forecast_error.py, reaching ``seconds``)."""
+    k to the first at or beyond), or with ``error`` as an imperfect vehicle model, or one
+    that knows only its speed, would send them (forecast_error.py, reaching ``seconds``)."""
     st = np.asarray(stamps_ns, dtype=np.int64)
     if error is None or error.exact:
         def exact(k: int) -> tuple[np.ndarray, np.ndarray]:

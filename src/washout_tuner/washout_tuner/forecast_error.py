@@ -22,7 +22,7 @@ measures anyway): a forecast with gain 0 holds the present for the preview.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -33,6 +33,7 @@ MARGIN = 0.1   # s of forecast sent beyond the preview: one that overtakes its s
 GAIN_RANGE = (0.0, 3.0)
 STRETCH_RANGE = (0.25, 4.0)
 REACH_RANGE = (0.01, 10.0)
+MAX_SPEED = 100.0   # m/s: an initial speed beyond this is a typo, not a truck
 
 
 @dataclass(frozen=True)
@@ -91,17 +92,37 @@ class ForecastError:
 class FromSpeed:
     """The forecast of a vehicle model that knows no more ahead than its speed tells
     (motion_cueing.standstill): a braking held to standstill, x only, reaching the preview
-    and MARGIN beyond; nothing known otherwise.  ``v0`` (m/s): the manoeuvre's speed at
-    its start (scenarios.initial_speed), the speed after it from its a_x; None: a series
-    with no vehicle speed, of which nothing is known ahead."""
+    and MARGIN beyond (or ``reach`` s); nothing known otherwise.  ``v0`` (m/s): the
+    manoeuvre's speed at its start (scenarios.initial_speed), the speed after it from its
+    a_x; None: a series with no vehicle speed, of which nothing is known ahead.
+    ``measured`` (T,) m/s: the forward speed at the head at every sample (an Odometry
+    bag's, bags.read_driven), used instead of v0 and the integral."""
 
-    v0: float | None
+    v0: float | None = None
+    measured: np.ndarray | None = field(default=None, compare=False, repr=False)
+    reach: float | None = None
 
     exact = False
+
+    def __post_init__(self) -> None:
+        if self.v0 is not None and not (np.isfinite(self.v0) and 0.0 <= self.v0 <= MAX_SPEED):
+            raise ValueError(f'initial speed {self.v0!r} m/s outside [0, {MAX_SPEED:g}]')
+        if self.v0 is not None and self.measured is not None:
+            raise ValueError('a speed measured at every sample and an initial speed: one of them')
+
+    def speed(self, t: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """(T,) the forward speed the forecast is made from (NaN: not known)."""
+        if self.measured is not None:
+            v = np.asarray(self.measured, float)
+            if v.shape != (np.asarray(t).size,):
+                raise ValueError(f'{v.size} speeds for {np.asarray(t).size} samples')
+            return v
+        if self.v0 is None:
+            return np.full(np.asarray(t).size, np.nan)
+        return speed_series(np.asarray(t, float), np.asarray(u, float)[:, 0], self.v0)
 
     def forecasts(self, t: np.ndarray, u: np.ndarray, preview: float) -> Forecasts:
         t = np.asarray(t, float)
         u = np.asarray(u, float)
-        speed = np.full(t.size, np.nan) if self.v0 is None else \
-            speed_series(t, u[:, 0], self.v0)
-        return standstill_forecasts(t, u, speed, preview + MARGIN)
+        span = preview + MARGIN if self.reach is None else self.reach
+        return standstill_forecasts(t, u, self.speed(t, u), span)

@@ -53,7 +53,7 @@ from .driver import driver_fitness
 from .errors import LiveError
 from .forecast import MARGIN as FORECAST_MARGIN
 from .forecast import TOPIC as FORECAST_TOPIC
-from .forecast import ahead, forecast_message
+from .forecast import ForecastError, FromSpeed, forecast_message, sent_forecasts
 from .genes import Gene, decode
 from .problem import Problem
 
@@ -180,22 +180,23 @@ class LiveGraph(Node):
         self.spin_until(rest, timeout, 'the platform to come to rest at neutral')
 
     def replay(self, t: np.ndarray, u: np.ndarray, window: int = 16, timeout: float = 10.0,
-               forecast: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+               forecast: float = 0.0, error: ForecastError | FromSpeed | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
         """(head a_out (T, 3), pose_cmd (T, 6)) by stamp, every sample accounted for;
-        ``forecast`` s of the scenario ahead sent before each sample (0: none)."""
+        ``forecast`` s of the scenario ahead sent before each sample (0: none), as
+        recorded or as ``error`` makes it (forecast.sent_forecasts)."""
         self.head.clear()       # bounded memory over a long live tuning run
         self.cmd.clear()
         base = max(time.time_ns(), self.last_stamp + 1_000_000_000)
         stamps = base + np.rint(t * 1e9).astype(np.int64)
+        sent = sent_forecasts(stamps, u, forecast, error) if forecast > 0.0 else None
         for k, (s, uk) in enumerate(zip(stamps, u)):
             if k >= window:
                 need = int(stamps[k - window])
                 self.spin_until(lambda: need in self.head, timeout,
                                 f'/platform/head_accel of sample {k - window}')
-            if forecast > 0.0 and k + 1 < t.size:     # the last sample has nothing ahead
-                nxt = ahead(stamps, k, forecast)
-                self.pub_forecast.publish(forecast_message(int(s), (stamps[nxt] - s) * 1e-9,
-                                                           u[nxt]))
+            if sent is not None and k + 1 < t.size:     # the last sample has nothing ahead
+                self.pub_forecast.publish(forecast_message(int(s), *sent(k)))
             msg = AccelStamped()
             set_stamp(msg.header, int(s))
             msg.header.frame_id = 'cab'
@@ -243,24 +244,27 @@ class LiveRun:
 def evaluate_live(graph: LiveGraph, params: WashoutParams | MpcParams, t: np.ndarray,
                   u: np.ndarray, hexapod: Hexapod, weights: Weights = Weights(),
                   reference: WashoutParams | MpcParams | None = None,
-                  count_fallbacks: bool = True) -> LiveRun:
+                  count_fallbacks: bool = True,
+                  forecast: ForecastError | FromSpeed | None = None) -> LiveRun:
     """One candidate through the graph, scored by the offline chain's own formula;
     ``count_fallbacks`` (mpc_cueing): wait for the node's next report of its fallbacks
     after the run (it reports once a second; at most 3 s), which ``tune --live`` does not
-    (up to a second per candidate)."""
+    (up to a second per candidate); ``forecast``: what is sent ahead with a preview
+    (None: the series' own next P s), offline the same."""
     graph.set_parameters(params)
     graph.wait_at_rest()
     before = graph.fallback_report[1] if graph.fallback_report and count_fallbacks else None
     t0 = time.monotonic()
     preview = params.preview if isinstance(params, MpcParams) else 0.0
-    head, cmd = graph.replay(t, u, forecast=preview + FORECAST_MARGIN if preview > 0 else 0.0)
+    head, cmd = graph.replay(t, u, forecast=preview + FORECAST_MARGIN if preview > 0 else 0.0,
+                             error=forecast)
     wall = time.monotonic() - t0
     fallbacks = graph.fallbacks_since(before, time.time_ns())
     a_out = np.vstack([head[1:], head[-1:]])          # the sensor's one-sample lag
     dt = float(t[1] - t[0])
     a = tanh_scale(u[:, :3], (params if reference is None else reference).a_max)
     off = evaluate_batch(candidates(params), t, u, hexapod, 'ideal', weights,
-                         keep_series=True, reference=reference)
+                         keep_series=True, reference=reference, forecast_error=forecast)
     s = off.series
     scores = score_series(a, a_out, s['tilt'][0], s['platform_accel'][0], dt, weights)
     j_driver = float(driver_fitness(u, a_out, dt)) if weights.fitness == 'driver' else math.nan
@@ -294,7 +298,7 @@ class LiveScorer:
             for k, sc in enumerate(self.problem.scenarios):
                 run = evaluate_live(self.graph, cand, sc.t, sc.u, self.hexapod,
                                     self.problem.weights, self.problem.base,
-                                    count_fallbacks=False)
+                                    count_fallbacks=False, forecast=sc.forecast)
                 violation[i] = max(violation[i], run.violation)
                 per[i, k] = run.fitness(self.problem.weights)
         return violation, per.sum(axis=1), per

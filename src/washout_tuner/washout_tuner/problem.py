@@ -19,6 +19,7 @@ from motion_cueing.mpc_params import MpcParams
 from motion_cueing.params import WashoutParams
 
 from .chain import Weights, candidate, candidates, evaluate_batch
+from .forecast_error import ForecastError, FromSpeed
 from .genes import Gene, decode
 
 
@@ -27,6 +28,9 @@ class Scenario:
     name: str
     t: np.ndarray
     u: np.ndarray
+    forecast: ForecastError | FromSpeed | None = None
+    """What the vehicle model sends ahead to an MPC with prediction_preview (None: the
+    bag's own next P s, exact; FromSpeed: what its speed tells of a braking's stop)."""
 
 
 @dataclass
@@ -53,7 +57,7 @@ class Problem:
             sub = params if cor is None else candidates(candidate(params, int(idx[0])))
             for s, sc in enumerate(self.scenarios):
                 r = evaluate_batch(sub, sc.t, sc.u, hx, self.tier, self.weights,
-                                   reference=self.base)
+                                   reference=self.base, forecast_error=sc.forecast)
                 per[idx, s] = r.fitness(self.weights)
                 violation[idx] = np.maximum(violation[idx], r.violation)
         return violation, per.sum(axis=1), per

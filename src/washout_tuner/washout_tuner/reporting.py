@@ -19,7 +19,7 @@ from vestibular_monitor.perception import perceive_series
 
 from .chain import Weights, candidates, evaluate_batch
 from .driver import MAX_DELAY, axis_fitness, counted, driver_view, rotation_felt
-from .forecast_error import ForecastError
+from .forecast_error import ForecastError, FromSpeed
 from .ga import GaSettings
 from .problem import Scenario
 
@@ -60,11 +60,12 @@ class Output:
 
 def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod, tier: str,
                     weights: Weights, reference: WashoutParams | MpcParams | None = None,
-                    future: bool = False, forecast_error: ForecastError | None = None
+                    future: bool = False,
+                    forecast_error: ForecastError | FromSpeed | None = None
                     ) -> tuple[dict, dict]:
     r = evaluate_batch(candidates(params), sc.t, sc.u, hx, tier, weights,
                        keep_series=True, reference=reference, future=future,
-                       forecast_error=forecast_error)
+                       forecast_error=sc.forecast if forecast_error is None else forecast_error)
     s = {k: (v[0] if isinstance(v, np.ndarray) and v.ndim >= 2 and k != 'a_in' else v)
          for k, v in r.series.items()}
     dt = float(sc.t[1] - sc.t[0])

@@ -1,0 +1,165 @@
+"""``evaluate``/``tune --forecast-from-speed``: the speed a bag records (Odometry) or is
+given (``--initial-speed``), what it tells the MPC of a braking's stop, and bad input."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rosbags.rosbag2 import Writer
+
+from washout_tuner.bags import ODOM, TYPESTORE, read_driven, write_accel_bag
+from washout_tuner.cli import evaluate_main
+from washout_tuner.driven_bags import initial_speeds
+from washout_tuner.errors import UsageError
+from washout_tuner.forecast_error import FromSpeed
+from washout_tuner.scenarios import SCENARIOS, initial_speed
+
+PRESET = Path(__file__).parents[2] / 'motion_cueing' / 'config' / 'mpc_standstill.yaml'
+V0, A, DT = 12.0, 3.0, 0.01          # a braking from 12 m/s at 3 m/s², to rest after 4 s
+
+
+def _odometry_braking(path, yaw_rate=0.0, jitter=False):
+    """An Odometry bag: 1 s cruising at V0, braking at A to rest, 3 s at rest."""
+    T = TYPESTORE.types
+    time_t, header_t = T['builtin_interfaces/msg/Time'], T['std_msgs/msg/Header']
+    V = T['geometry_msgs/msg/Vector3']
+    t = np.arange(0.0, 8.0 + DT / 2, DT)
+    if jitter:                                        # stamps off the grid by up to 2 ms
+        t[1:-1] += 0.002 * np.sin(np.arange(1, t.size - 1))
+    v = np.clip(V0 - A * np.clip(t - 1.0, 0.0, None), 0.0, None)
+    msgs = []
+    for tk, vk in zip(t, v):
+        ns = 10**18 + int(round(tk * 1e9))
+        twist = T['geometry_msgs/msg/TwistWithCovariance'](
+            twist=T['geometry_msgs/msg/Twist'](linear=V(float(vk), 0.0, 0.0),
+                                               angular=V(0.0, 0.0, yaw_rate)),
+            covariance=np.zeros(36))
+        pose = T['geometry_msgs/msg/PoseWithCovariance'](
+            pose=T['geometry_msgs/msg/Pose'](position=T['geometry_msgs/msg/Point'](0, 0, 0),
+                                             orientation=T['geometry_msgs/msg/Quaternion'](
+                                                 0, 0, 0, 1)), covariance=np.zeros(36))
+        header = header_t(stamp=time_t(sec=ns // 10**9, nanosec=ns % 10**9),
+                          frame_id='odom')
+        msgs.append((ns, T[ODOM](header=header, child_frame_id='base_link', pose=pose,
+                                 twist=twist)))
+    with Writer(path, version=8) as w:
+        c = w.add_connection('/odom', ODOM, typestore=TYPESTORE)
+        for ns, m in msgs:
+            w.write(c, ns, TYPESTORE.serialize_cdr(m, ODOM))
+    return t, v
+
+
+def test_an_odometry_bag_gives_its_speed_at_the_head(tmp_path):
+    """(v + ω × r)_x: yawing at 0.2 rad/s with the head 0.5 m to the left of the sensor,
+    the head moves 0.1 m/s slower than the sensor (its side of the turn is the inner)."""
+    t, v = _odometry_braking(tmp_path / 'odom', yaw_rate=0.2)
+    _, _, speed, _ = read_driven(tmp_path / 'odom', head_offset=np.array([0.0, 0.5, 1.0]))
+    np.testing.assert_allclose(speed, v - 0.2 * 0.5, atol=1e-12)
+    write_accel_bag(tmp_path / 'accel', t, np.zeros((t.size, 6)))
+    assert read_driven(tmp_path / 'accel')[2] is None
+
+
+def test_the_measured_and_the_integrated_speed_forecast_the_same_stop(tmp_path):
+    """The stop of the bag's braking, 4 s after its onset at 1 s: forecast from the
+    Odometry's own speed and from its initial speed plus the integral of a_x (the
+    acceleration differentiated from that speed), at every sample of the braking the
+    release centre within a sample of the true stop, 5 s."""
+    _odometry_braking(tmp_path / 'odom')
+    t, u, speed, _ = read_driven(tmp_path / 'odom')
+    for fs in (FromSpeed(measured=speed), FromSpeed(V0)):
+        at = fs.forecasts(t, u, 2.0)
+        for k in range(int(3.2 / DT), int(4.9 / DT)):      # stop within the 2.1 s reach
+            times, f = at(k)
+            assert np.isfinite(f[:, 0]).all()
+            after = int(np.argmax(f[:, 0] > -A / 2))       # the release's middle:
+            assert after > 0, k                            # held, then released
+            mid = np.interp(-A / 2, f[after - 1:after + 1, 0], times[after - 1:after + 1])
+            assert abs(mid - 5.0) <= 2 * DT, (k, mid)
+        assert np.isnan(at(int(0.5 / DT))[1]).all()        # cruising: nothing known
+
+
+def _metrics(tmp_path, name, *extra):
+    out = tmp_path / name
+    assert evaluate_main(['--algorithm', 'mpc', '--params-file', str(PRESET),
+                          '--out', str(out), *extra]) == 0
+    return json.loads((out / 'metrics.json').read_text())
+
+
+def test_evaluate_from_speed_cues_a_braking_in_time(tmp_path):
+    """The shipped braking, given its true initial speed: the stop is known, and the
+    cue's release comes in time (|delay| ≤ 0.05 s); told it has no vehicle (``none``),
+    the same preset plans on its live prediction and is late (> 0.05 s), as the defaults
+    are; from an Odometry bag of a braking the same as from its acceleration and speed."""
+    t, u = SCENARIOS['braking']()
+    write_accel_bag(tmp_path / 'braking', t, u)
+    bag = ['--bag', str(tmp_path / 'braking'), '--forecast-from-speed']
+    known = _metrics(tmp_path, 'known', *bag, '--initial-speed',
+                     f'braking={initial_speed(SCENARIOS["braking"]())}')
+    unknown = _metrics(tmp_path, 'unknown', *bag, '--initial-speed', 'braking=none')
+    assert known['forecast_from_speed'] is True
+    d_known = known['bags']['braking']['axes']['x']['vehicle_delay']
+    d_unknown = unknown['bags']['braking']['axes']['x']['vehicle_delay']
+    assert abs(d_known) <= 0.05 < d_unknown, (d_known, d_unknown)
+    _odometry_braking(tmp_path / 'odom')
+    tv = np.arange(0.0, 8.0 + DT / 2, DT)
+    a_x = -A * ((tv > 1.0) & (tv <= 5.0))
+    write_accel_bag(tmp_path / 'accel', tv, np.column_stack([a_x, np.zeros((tv.size, 5))]))
+    odom = _metrics(tmp_path, 'odom', '--bag', str(tmp_path / 'odom'), '--forecast-from-speed')
+    accel = _metrics(tmp_path, 'accel', '--bag', str(tmp_path / 'accel'),
+                     '--forecast-from-speed', '--initial-speed', f'accel={V0}')
+    xo, xa = (m['bags'][n]['axes']['x'] for m, n in ((odom, 'odom'), (accel, 'accel')))
+    assert abs(xo['vehicle_delay'] - xa['vehicle_delay']) <= 0.02
+    assert abs(xo['vehicle_rms_error'] - xa['vehicle_rms_error']) <= 0.02 * xa['vehicle_rms_error']
+
+
+def test_a_jittered_odometry_bag_keeps_its_speed_on_the_grid(tmp_path):
+    """Stamps off the 10 ms grid: the speed is resampled with the acceleration, so the
+    stop forecast still finds the stop near 5 s."""
+    _odometry_braking(tmp_path / 'odom', jitter=True)
+    m = _metrics(tmp_path, 'out', '--bag', str(tmp_path / 'odom'), '--forecast-from-speed')
+    assert abs(m['bags']['odom']['axes']['x']['vehicle_delay']) <= 0.05
+
+
+@pytest.mark.parametrize('items, match', [
+    (['braking'], 'NAME=V'), (['=3'], 'NAME=V'), (['braking='], 'NAME=V'),
+    (['braking=fast'], 'not a speed'), (['braking=-1'], 'within'),
+    (['braking=nan'], 'within'), (['braking=1e9'], 'within'),
+    (['braking=3', 'braking=4'], 'twice')])
+def test_bad_initial_speeds_are_refused(items, match):
+    with pytest.raises(UsageError, match=match):
+        initial_speeds(items)
+    assert initial_speeds(['a=3.5', 'b=None']) == {'a': 3.5, 'b': None}
+
+
+def test_forecast_from_speed_refuses_what_would_not_do_what_it_says(tmp_path, capsys):
+    t, u = SCENARIOS['braking']()
+    write_accel_bag(tmp_path / 'braking', t, u)
+    _odometry_braking(tmp_path / 'odom')
+    b, o = str(tmp_path / 'braking'), str(tmp_path / 'odom')
+    mpc = ['--algorithm', 'mpc', '--params-file', str(PRESET)]
+    cases = [
+        (['--bag', b, '--initial-speed', 'braking=20'] + mpc, 'is for --forecast-from-speed'),
+        (['--bag', b, '--forecast-from-speed', '--initial-speed', 'braking=20'],
+         'for --algorithm mpc'),
+        (['--bag', b, '--algorithm', 'mpc', '--forecast-from-speed', '--initial-speed',
+          'braking=20'], 'prediction_preview 0'),
+        (['--bag', b, '--forecast-from-speed'] + mpc, 'records no speed'),
+        (['--bag', o, '--forecast-from-speed', '--initial-speed', 'odom=3'] + mpc,
+         'records its speed'),
+        (['--bag', b, '--forecast-from-speed', '--initial-speed', 'braking=20',
+          '--initial-speed', 'brakin=20'] + mpc, 'for no bag given: brakin'),
+        (['--bag', b, '--forecast-from-speed', '--future', '--initial-speed',
+          'braking=20'] + mpc, 'exclude each other')]
+    for argv, match in cases:
+        out = tmp_path / 'out'
+        assert evaluate_main(argv + ['--out', str(out)]) == 2, argv
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and match in err[0], (argv, err)
+        assert not out.exists() or not any(out.iterdir())
+
+
+def test_from_speed_refuses_a_speed_twice_and_a_wrong_length():
+    with pytest.raises(ValueError, match='one of them'):
+        FromSpeed(3.0, measured=np.zeros(3))
+    with pytest.raises(ValueError, match='2 speeds for 3 samples'):
+        FromSpeed(measured=np.zeros(2)).speed(np.arange(3.0), np.zeros((3, 6)))
