@@ -5,10 +5,13 @@ one overtaking its sample changes nothing), for every sample but a leading run t
 listener connected too late for (common.late_listener_prefix).
 
   check_forecast_play.py PLAYED.json BAG PARAMS.yaml TOLERANCE_M [GAIN F [AXES]]
+  check_forecast_play.py PLAYED.json BAG PARAMS.yaml TOLERANCE_M speed V0 F
 
 With GAIN and F (``play --forecast F --forecast-gain GAIN [--forecast-axes AXES]``): the
 offline MPC fed, sample by sample, the imperfect forecast forecast_error.py makes of the
-bag, reaching F s (of the linear axes AXES only, the others NaN).
+bag, reaching F s (of the linear axes AXES only, the others NaN).  With ``speed V0 F``
+(``play --forecast F --initial-speed V0``): fed what the speed tells of a braking's stop
+(forecast_error.FromSpeed), reaching F s.
 """
 import json
 import sys
@@ -21,7 +24,7 @@ from hexapod_kinematics.kinematics import Hexapod
 from motion_cueing.mpc import run_mpc
 from motion_cueing.mpc_params import load_mpc_params_file
 from washout_tuner.bags import read_scenario
-from washout_tuner.forecast_error import ForecastError
+from washout_tuner.forecast_error import ForecastError, FromSpeed
 
 
 def main() -> int:
@@ -30,10 +33,15 @@ def main() -> int:
     t, u, _ = read_scenario(bag)
     params = load_mpc_params_file(params_file)
     forecasts = None
-    if len(sys.argv) > 6:
+    if len(sys.argv) > 7 and sys.argv[5] == 'speed':
+        v0, reach = float(sys.argv[6]), float(sys.argv[7])
+        forecasts = FromSpeed(v0, reach=reach).forecasts(t, u, reach)
+        label = f'from the speed, {v0:g} m/s at the start'
+    elif len(sys.argv) > 6:
         gain, reach = float(sys.argv[5]), float(sys.argv[6])
         axes = sys.argv[7] if len(sys.argv) > 7 else 'xyz'
         forecasts = ForecastError(gain, 1.0, reach, axes).forecasts(t, u, reach)
+        label = f'gain {gain:g}'
     off = run_mpc(params, t, u, Hexapod(truck_cab_hexapod()), forecasts=forecasts)
     pose_off = np.concatenate([off.position, off.rpy], axis=1)
     poses = g['poses']            # [stamp ns (int: exact), x, y, z, roll, pitch, yaw]
@@ -49,7 +57,7 @@ def main() -> int:
     diff = per_sample.max()
     moved = np.abs(pose_off[:, 0]).max()
     print(f'{len(rows)} pose commands against the offline MPC with a '
-          f'{params.preview:g} s preview' + (f' (forecast gain {gain:g})' if forecasts else '')
+          f'{params.preview:g} s preview' + (f' (forecast {label})' if forecasts else '')
           + f': largest difference {diff:.2e} (x up to {moved:.3f} m)'
           + (f'; the first {late} samples commanded before the listener was connected'
              if late else ''))

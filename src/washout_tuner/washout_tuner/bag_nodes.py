@@ -1,7 +1,8 @@
 """ROS 2 nodes ``play`` and ``record``: bags to topics and topics to bags, without ros2cli.
 
 ``play BAG [--rate R] [--loop] [--loop-pause P] [--start-offset S] [--topic T …]
-[--forecast F [--forecast-gain G] [--forecast-stretch S] [--forecast-axes A]]``
+[--forecast F [--forecast-gain G] [--forecast-stretch S] [--forecast-axes A]
+| [--initial-speed V]]``
 (as ``ros2 bag play``; or ``--ros-args -p bag:=DIR -p rate:=1.0 …``)
 publishes every message of
 the bag (or of the chosen topics) as it was recorded (the serialized CDR bytes, so any
@@ -10,7 +11,9 @@ the rate, first waiting up to ``wait_timeout`` s for ``wait_for_subscribers`` su
 on each topic; with ``forecast`` F > 0 also, before each /vehicle/accel sample
 (AccelStamped), the bag's next F s of it on /vehicle/accel_forecast (forecast.py: what a
 vehicle model that knows ahead would send, for mpc_cueing's prediction_preview; with G
-or S ≠ 1 as an imperfect one would, forecast_error.py).  Exits
+or S ≠ 1 as an imperfect one would, forecast_error.py; with ``initial_speed`` V m/s what
+a vehicle model knowing only its speed sends: a braking's stop, forecast_error.FromSpeed,
+reaching F s).  Exits
 when done unless looping; each pass of a loop starts after
 ``loop_pause`` s of silence, so that the graph takes its stamps as a new time base.  A
 bag without a vehicle acceleration topic, or with nothing left to play, is one error line.
@@ -45,7 +48,8 @@ from motion_common.ros.runner import run_nodes
 
 from .bags import SUPPORTED, TYPESTORE
 from .forecast import TOPIC as FORECAST_TOPIC
-from .forecast import ForecastError, forecast_message, sent_forecasts
+from .forecast import ForecastError, FromSpeed, forecast_message, sent_forecasts
+from .forecast_error import MAX_SPEED
 
 ACCEL_TOPIC = '/vehicle/accel'
 
@@ -87,6 +91,12 @@ class Player(Node):
                 'the linear axes the forecast gives (x, y, z; one it does not give is '
                 'sent NaN at every point: the cueing plans it on its live prediction)')
             ).value)
+        self.initial_speed = declare_float(
+            self, 'initial_speed', -1.0, 'send instead what the vehicle\'s speed tells of a '
+            'braking\'s stop (as vehicle_input from odometry), from this forward speed at '
+            'the first sample played and the surge after it (forecast_error.FromSpeed); '
+            '−1: not, the bag\'s own next forecast s', -1.0, MAX_SPEED, 'm/s')
+        self._check_forecast_source()
         self.declare_parameter('wait_for_subscribers', 1, described(
             'subscribers to wait for on each topic before playing'))
         self.wait_timeout = declare_float(self, 'wait_timeout', 20.0, 'longest wait for '
@@ -110,6 +120,19 @@ class Player(Node):
             self._prepare_forecasts(Path(bag))
         self.get_logger().info(f'play: {len(self.messages)} messages on '
                                f'{", ".join(sorted(self.pubs))} at rate {self.rate:g}')
+
+    def _check_forecast_source(self) -> None:
+        """initial_speed only with a forecast, and not with an imperfect one's numbers."""
+        if self.initial_speed < 0.0:
+            return
+        if self.forecast <= 0.0:
+            raise ValueError('initial_speed is for a forecast: give forecast (--forecast F, '
+                             'the reach: 2.1 s with config/mpc_standstill.yaml)')
+        if not self.forecast_error.exact:
+            raise ValueError('initial_speed (the forecast from the speed) and '
+                             'forecast_gain, forecast_stretch or forecast_axes exclude '
+                             'each other')
+        self.forecast_error = FromSpeed(self.initial_speed)
 
     def _read(self, bag: Path, topics: list[str], offset_ns: int) -> None:
         with AnyReader([bag], default_typestore=TYPESTORE) as reader:
@@ -281,6 +304,8 @@ def _play_arguments(argv: list[str]) -> tuple[list[Parameter], list[str]]:
                     'the bag has at S·τ (default 1; > 1: early)')
     ap.add_argument('--forecast-axes', help='... giving these linear axes only (of xyz; '
                     'default all)')
+    ap.add_argument('--initial-speed', type=float, help='... or what the speed tells of a '
+                    'braking\'s stop, from this forward speed at the first sample, m/s')
     args = ap.parse_args(own)
     overrides = []
     for name, value in (('bag', args.bag), ('rate', args.rate), ('loop_pause',
@@ -288,7 +313,8 @@ def _play_arguments(argv: list[str]) -> tuple[list[Parameter], list[str]]:
                         ('topics', args.topic), ('loop', True if args.loop else None),
                         ('forecast', args.forecast), ('forecast_gain', args.forecast_gain),
                         ('forecast_stretch', args.forecast_stretch),
-                        ('forecast_axes', args.forecast_axes)):
+                        ('forecast_axes', args.forecast_axes),
+                        ('initial_speed', args.initial_speed)):
         if value is not None:
             overrides.append(Parameter(name, value=value))
     return overrides, [argv[0]] + ros_args
