@@ -105,6 +105,13 @@ bad=(
   "play|washout_tuner play $bag --forecast -1"
   "play|washout_tuner play $bag --forecast 0.5 --forecast-gain -1"
   "play|washout_tuner play $bag --forecast 0.5 --forecast-axes xx"
+  "play|washout_tuner play $bag --initial-speed 20"
+  "play|washout_tuner play $bag --forecast 2.1 --initial-speed -5"
+  "play|washout_tuner play $bag --forecast 2.1 --initial-speed 20 --forecast-gain 0.5"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --params-file $MC_ROOT/src/motion_cueing/config/mpc_standstill.yaml --forecast-from-speed"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --params-file $MC_ROOT/src/motion_cueing/config/mpc_standstill.yaml --forecast-from-speed --initial-speed step=fast"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --forecast-from-speed --initial-speed step=none"
+  "tune|washout_tuner tune --bag $bag --out tu --initial-speed step=3"
 )
 printf '%-18s %-4s %s\n' "executable" "exit" "what it said" > table.txt
 for row in "${bad[@]}"; do
