@@ -163,3 +163,31 @@ def test_from_speed_refuses_a_speed_twice_and_a_wrong_length():
         FromSpeed(3.0, measured=np.zeros(3))
     with pytest.raises(ValueError, match='2 speeds for 3 samples'):
         FromSpeed(measured=np.zeros(2)).speed(np.arange(3.0), np.zeros((3, 6)))
+
+
+def test_the_tuner_scores_with_each_bags_forecast():
+    """The GA's fitness (Problem.score) of a candidate is the J that evaluate reports with
+    the same forecast, and it changes with the forecast: the stop known, nothing known,
+    or the bag's own future (no FromSpeed)."""
+    from motion_cueing.mpc_params import load_mpc_params_file
+    from hexapod_kinematics.geometry import truck_cab_hexapod
+    from hexapod_kinematics.kinematics import Hexapod
+    from washout_tuner.chain import Weights, candidate
+    from washout_tuner.genes import decode, encode, mpc_genes
+    from washout_tuner.problem import Problem, Scenario
+    from washout_tuner.reporting import scenario_report
+    base = load_mpc_params_file(PRESET)
+    t, u = SCENARIOS['braking']()
+    t, u = t[:800], u[:800]                    # the braking's onset and most of its level
+    genes = mpc_genes()
+    pop = np.array([encode(genes, base, None)])
+    params = candidate(decode(genes, pop, base)[0], 0)
+    js = []
+    for fc in (FromSpeed(initial_speed(SCENARIOS['braking']())), FromSpeed(None), None):
+        sc = Scenario('braking', t, u, fc)
+        _, j, _ = Problem([sc], truck_cab_hexapod(), 'linear', Weights(), base).score(genes, pop)
+        rep, _ = scenario_report(params, sc, Hexapod(truck_cab_hexapod()), 'linear', Weights(),
+                                 reference=base)
+        assert np.isclose(j[0], rep['J'], rtol=1e-9), (fc, j[0], rep['J'])
+        js.append(float(j[0]))
+    assert min(abs(js[0] - js[1]), abs(js[0] - js[2]), abs(js[1] - js[2])) > 1e-3 * js[0], js

@@ -249,6 +249,7 @@ def _tune(argv) -> int:
     report.update({'generations': settings.generations, 'population': settings.population,
                    'evaluations': int(sum(log.evaluations for log in logs)),
                    'seconds': wall, 'workers': evaluator.workers,
+                   'forecast_from_speed': args.forecast_from_speed,
                    'best_violation': float(hof[0].fitness.values[0]),
                    'centre_of_rotation': tuned_geometry.centre_of_rotation.tolist()})
     written = reporting.write_tuned(args.out, tuned, report, logs, settings, config, cor)
