@@ -1,5 +1,5 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
-[--set variants|holdout|holdout2|holdout3|holdout4|holdout5|holdout6|shipped] [--forecast-gain G]
+[--set variants|holdout|holdout2|holdout3|holdout4|holdout5|holdout6|holdout7|shipped] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
@@ -37,7 +37,10 @@ from the scenario generators, never written as bags.  Seven sets:
   (2026-12-14), so no longer quite unseen;
 - ``holdout6``: the same kinds with numbers no earlier set uses, defined in a commit of its
   own (2026-12-14) before any cueing ran on it, for the next choice.  Never to be used
-  for a choice.
+  for a choice;
+- ``holdout7``: the same kinds again with new numbers, defined in a commit of its own
+  (2026-12-14) before holdout6 was run as the check of the standstill preset as shipped,
+  for the choice after that.  Never to be used for a choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -263,9 +266,33 @@ def holdout6() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout7() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a seventh held-out set, defined (2026-12-14) before any cueing ran
+    on it, when holdout6 was to be run as the check of the standstill preset as shipped:
+    for the choice after that.  The same kinds with numbers no earlier set uses.  Never
+    to be used for a choice."""
+    return {
+        'emergency braking from 18 m/s at 5 m/s²':
+            pm.emergency_braking(duration=10.0, speed=18.0, decel=5.0),
+        'slowing from 20 to 10 m/s at 1.8 m/s²':
+            pm.slowing_down(duration=13.0, speed=20.0, to=10.0, decel=1.8),
+        'slowing from 30 to 24 m/s at 1 m/s²':
+            pm.slowing_down(duration=14.0, speed=30.0, to=24.0, decel=1.0),
+        'stop_and_go, a brisk and a gentle cycle':
+            pm.stop_and_go(((1.7, 2.5, 2.6), (0.7, 5.5, 1.0)), cruise=3.0, stand=3.0),
+        'long curve left, 90 m at 14 m/s':
+            pm.long_curve(duration=20.0, speed=14.0, radius=90.0, entry=3.0, hold=9.0),
+        'braking at 2.4 m/s² in a 200 m curve from 21 m/s':
+            pm.braking_in_curve(speed=21.0, radius=200.0, decel=2.4),
+        'roundabout from 13 m/s, 22 m of ring': pm.roundabout(speed=13.0, ring=22.0),
+        'weave swept 0.15-0.6 Hz at 1.4 m/s²':
+            pm.weave_sweep(duration=26.0, speed=19.0, f0=0.15, f1=0.6, peak=1.4),
+    }
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
-        'holdout6': holdout6, 'shipped': shipped}
+        'holdout6': holdout6, 'holdout7': holdout7, 'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -326,8 +353,8 @@ def main(argv: list[str] | None = None) -> int:
                     'alone (only their yaw), never used for a choice; holdout4: kinds of '
                     'manoeuvre no earlier set has, a check since; holdout5: those with other '
                     'numbers and brakings released at speed, looked at; holdout6: the same '
-                    'kinds again, never used for a choice; '
-                    'shipped: the shipped '
+                    'kinds again, never used for a choice; holdout7: again, for the choice '
+                    'after that; shipped: the shipped '
                     'bags\' series (default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
