@@ -308,13 +308,12 @@ def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexap
     lines = []
     for name, series in SETS[which]().items():
         t, u = series
-        scen = Scenario(name, t, u)
-        fed = FromSpeed(sc.initial_speed(series)) if from_speed else forecast_error
+        scen = Scenario(name, t, u, FromSpeed(sc.initial_speed(series)) if from_speed
+                        else forecast_error)
         base, _ = scenario_report(classical, scen, hexapod, TIER, weights, reference=reference)
         cells = []
         for label, params in mpcs.items():
-            r, _ = scenario_report(params, scen, hexapod, TIER, weights, reference=reference,
-                                   forecast_error=fed)
+            r, _ = scenario_report(params, scen, hexapod, TIER, weights, reference=reference)
             for ax, a in counted(r['axes']).items():
                 ok = meets(a)
                 ca = base['axes'][ax]
