@@ -31,7 +31,7 @@ from collections.abc import Callable
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import AccelStamped, PoseStamped
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
@@ -78,7 +78,7 @@ class MpcNode(CueingNode):
                                  self.get_parameter('forecast_topic').value,
                                  self._on_forecast, CHAIN_QOS)
 
-    def _on_accel(self, msg) -> None:
+    def _on_accel(self, msg: AccelStamped) -> None:
         """The forecasts held for this sample (stamped at or before it) first."""
         self._use_held(stamp_ns(msg))
         super()._on_accel(msg)

@@ -177,8 +177,8 @@ class Player(Node):
         """Before the next /vehicle/accel sample: the bag's next ``forecast`` s from it."""
         k, st = self._sample % self.accel_stamps.size, self.accel_stamps
         self._sample += 1
-        if k + 1 >= st.size:
-            return                              # the last sample has nothing ahead
+        if k + 1 >= st.size and self.forecast_error.exact:
+            return                              # the last sample has nothing recorded ahead
         self.pub_forecast.publish(forecast_message(int(st[k]), *self._forecasts(k)))
 
     def wait(self) -> None:

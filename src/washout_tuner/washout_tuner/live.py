@@ -190,12 +190,13 @@ class LiveGraph(Node):
         base = max(time.time_ns(), self.last_stamp + 1_000_000_000)
         stamps = base + np.rint(t * 1e9).astype(np.int64)
         sent = sent_forecasts(stamps, u, forecast, error) if forecast > 0.0 else None
+        made = error is not None and not error.exact    # made at every sample, as offline
         for k, (s, uk) in enumerate(zip(stamps, u)):
             if k >= window:
                 need = int(stamps[k - window])
                 self.spin_until(lambda: need in self.head, timeout,
                                 f'/platform/head_accel of sample {k - window}')
-            if sent is not None and k + 1 < t.size:     # the last sample has nothing ahead
+            if sent is not None and (k + 1 < t.size or made):  # recorded: nothing ahead
                 self.pub_forecast.publish(forecast_message(int(s), *sent(k)))
             msg = AccelStamped()
             set_stamp(msg.header, int(s))
