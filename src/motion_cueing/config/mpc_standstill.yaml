@@ -10,13 +10,17 @@
 # 1.0 (the defaults': the lateral axis and a braking's onset have no forecast, so the pose
 # is commanded ahead of the actuators' lag); on y prediction_persistence 0, decay 0.8 and
 # trend 0.5, the defaults' (the preview preset's 0.355, 0.71 and 0.783 there, without a
-# forecast of y, cued the corners' ends 0.20-0.25 s late and slow curves 0.19-0.23 s early).
+# forecast of y, cued the corners' ends 0.20-0.25 s late and slow curves 0.19-0.23 s early);
+# weight.jerk_forecast.x 0.2 (weight.jerk.x is 0.02): while the stop is known, a smooth
+# cue costs its timing nothing, and the plan no longer eases the braking when the stop
+# comes within reach to deepen it after (felt while the vehicle's was not: 3-4 % -> 0.5-1 %).
 # Chosen (2026-12-14) among 18 candidates (8 under the first rule) on the shipped bags,
 # variants and holdout to holdout4 (104 axes): 99 meet the criteria, 78 with the lower
 # RMS error (the defaults without a forecast: 97 / 64; the preview preset fed an exact
-# 0.4 s forecast of every axis: 101 / 98).  On holdout5, not chosen on (but looked at with an earlier candidate,
-# README): 9 of 10, 7 with the lower RMS error (defaults 8 / 2; the preview preset fed an
-# exact 0.4 s forecast 8 / 7).  README, "When a braking ends, from the speed".
+# 0.4 s forecast of every axis: 101 / 98); with weight.jerk_forecast.x (0.1, 0.2, 0.3 and
+# 0.5 tried: 100 / 78, 100 / 78, 100 / 78, 100 / 76) 100 / 78.  Checked on holdout7,
+# unseen until then: 9 of 10, 8 with the lower RMS error (8 / 7 without the jerk weight).
+# README, "When a braking ends, from the speed".
 mpc_cueing:
   ros__parameters:
     actuator.lag_compensation: 1.0
@@ -38,6 +42,7 @@ mpc_cueing:
     weight.specific_force.y: 0.779
     weight.false_cue: 3.86
     weight.velocity.x: 1.4
+    weight.jerk_forecast.x: 0.2
     weight.specific_force_rate: 0.02
     tilt.x.max_angle: 0.105
     tilt.y.max_angle: 0.105

@@ -59,6 +59,7 @@ HOLD_BAND = 0.05      # m/s²: the input stays within this (+ HOLD_SHARE of the 
 HOLD_SHARE = 0.05     # level for it to count as held (prediction_persistence)
 FORECAST_MAX_AGE = 0.5   # s: a forecast that began longer ago is stale (its sender stopped)
 BOTH = (True, True)   # a forecast that gives x and y (the rate term on both)
+NONE_KNOWN = (False, False, False)   # the axes x, y, z of no forecast
 
 
 def forecast_axes(u: np.ndarray) -> np.ndarray:
@@ -138,15 +139,22 @@ class MpcCueing:
                                for k, q in self._reach_problems.items()}
         self._solver = self._reach_solvers[(self._problem.rate_intervals, BOTH)]
 
-    def _qp_for(self, k: int, axes: tuple[bool, bool]) -> tuple[CueingQP, object]:
+    def _qp_for(self, k: int, axes: tuple[bool, bool],
+                known: tuple[bool, bool, bool] = NONE_KNOWN) -> tuple[CueingQP, object]:
         """The problem and its solver for a plan whose forecast reaches k of the rate
         term's intervals and gives the axes ``axes`` (x, y): the rate term runs where the
-        forecast gives the reference, on those axes only.  A forecast of some axes only
-        gets a problem of its own, built at its first use (1.5 ms) and kept."""
+        forecast gives the reference, on those axes only; and, with weight.jerk_forecast
+        set, gives ``known`` (x, y, z), whose jerk weighs that instead.  A forecast of
+        some axes only gets a problem of its own, built at its first use (1.5 ms) and
+        kept."""
         key = (k, axes) if k and any(axes) else (0, BOTH)
+        if any(known) and np.any(self.params.w_jerk_forecast > 0.0):
+            key = (*key, known)
         if key not in self._reach_problems:
-            base = self._reach_problems[(k, BOTH)]
-            self._reach_problems[key] = CueingQP(base.params, rate_axes=axes)
+            base = self._reach_problems[key[:2] if key[:2] in self._reach_problems
+                                        else (k, BOTH)]
+            self._reach_problems[key] = CueingQP(base.params, rate_axes=key[1],
+                                                 known=key[2] if len(key) > 2 else NONE_KNOWN)
             self._reach_solvers[key] = SOLVERS[self._solver_name](self._reach_problems[key])
         return self._reach_problems[key], self._reach_solvers[key]
 
@@ -419,7 +427,8 @@ class MpcCueing:
         elif reach < self.params.preview - 1e-9:
             self.forecast_short += 1           # with one that reached less far
         k = self._problem.rate_intervals_within(reach)
-        prob, solver = self._qp_for(k, self._rate_axes if reach > 0.0 else BOTH)
+        known = tuple(bool(a) for a in self._forecast_axes) if reach > 0.0 else NONE_KNOWN
+        prob, solver = self._qp_for(k, self._rate_axes if reach > 0.0 else BOTH, known)
         ref = self._reference(reach)
         f = prob.gain @ prob.offsets(s, ref, self._felt) + prob.linear
         a, upper, lower = prob.constraints(s, self.workspace, pose, ref, self._tilt_felt)

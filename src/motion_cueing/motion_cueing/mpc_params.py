@@ -53,6 +53,11 @@ def _mpc_specs() -> list[ParamSpec]:
         for i, ax in enumerate(AXES):
             s.append(ParamSpec(f'{name}.{ax}', attr, i, default[i], low, high, unit,
                                f'{desc} ({ax})'))
+    for i, ax in enumerate(AXES):   # not a gene: the GA's genome and its results unchanged
+        s.append(ParamSpec(f'weight.jerk_forecast.{ax}', 'w_jerk_forecast', i, 0.0, 0.0, 1e2,
+                           's^3/m^2', 'weight.jerk of a plan whose forecast gives this '
+                           f'axis ({ax}; 0: weight.jerk\'s): where the level ahead is known '
+                           'a smooth cue costs its timing nothing', tunable=False))
     for name, attr, default, low, high, unit, desc in (
             ('weight.tilt_rate', 'w_tilt_rate', 20.0, 1e-3, 1e5, 's/rad^2',
              'weight of the tilt rate against the vehicle\'s roll and pitch rate (a false '
@@ -195,7 +200,7 @@ def _limit_specs() -> list[ParamSpec]:
 SPECS: tuple[ParamSpec, ...] = tuple(_mpc_specs())
 SPEC_BY_NAME: dict[str, ParamSpec] = {p.name: p for p in SPECS}
 VECTOR_FIELDS = {'a_max': 3, 'w_force': 3, 'w_position': 3, 'w_velocity': 3, 'w_jerk': 3,
-                 'lead': 3, 'decay': 3, 'trend': 3, 'persistence': 3, 'tilt_max_angle': 2}
+                 'w_jerk_forecast': 3, 'lead': 3, 'decay': 3, 'trend': 3, 'persistence': 3, 'tilt_max_angle': 2}
 # Names of earlier files standing for several of today's: a file written before the lead
 # and the tilt limit were split per axis sets them all (an axis's own name, given as
 # well, wins); tune's tuned.yaml and the presets of that time load unchanged.
@@ -224,6 +229,7 @@ class MpcParams:
     w_position: np.ndarray
     w_velocity: np.ndarray
     w_jerk: np.ndarray
+    w_jerk_forecast: np.ndarray     # (3,) w_jerk where a forecast gives the axis; 0: w_jerk
     w_tilt_rate: float
     w_tilt: float
     w_yaw_rate: float

@@ -106,12 +106,17 @@ class MpcState:
 class CueingQP:
     """The QP of one parameter set: cost rows M (m × n), weights, constraints."""
 
-    def __init__(self, p: MpcParams, rate_axes: tuple[bool, bool] = (True, True)) -> None:
+    def __init__(self, p: MpcParams, rate_axes: tuple[bool, bool] = (True, True),
+                 known: tuple[bool, bool, bool] = (False, False, False)) -> None:
         """``rate_axes``: on which of x and y the specific-force rate term runs (where a
         forecast gives that axis's reference: one that forecasts x only leaves y's term
-        out, as a plan without a forecast leaves both)."""
+        out, as a plan without a forecast leaves both); ``known``: the axes x, y, z a
+        forecast gives, whose jerk weighs ``weight.jerk_forecast`` where that is set."""
         self.params = p
         self.rate_axes = (bool(rate_axes[0]), bool(rate_axes[1]))
+        self.known = tuple(bool(k) for k in known)
+        self.w_jerk = np.where(np.array(self.known) & (p.w_jerk_forecast > 0.0),
+                               p.w_jerk_forecast, p.w_jerk)
         self.grid = Integrators(p.intervals)
         n = self.grid.h.size
         self.n = n
@@ -157,7 +162,7 @@ class CueingQP:
             term({c: g.sv}, p.w_velocity[c] * h)
             term({c: eye}, p.w_effort * h)
             diff = eye - np.eye(n, k=-1)                     # a_k − a_{k−1}; a_{−1} held
-            term({c: diff}, p.w_jerk[c] / h)
+            term({c: diff}, self.w_jerk[c] / h)
         for r in (RX, RY):
             term({r: g.sv}, p.w_tilt * h)
         term({YAW: g.sp}, p.w_yaw * h)

@@ -221,6 +221,60 @@ def test_the_specific_force_rate_term_is_the_error_s_change_where_the_forecast_k
     assert plain.m.shape[0] == CueingQP(MpcParams.defaults()).m.shape[0]
 
 
+def test_the_jerk_of_an_axis_a_forecast_gives_weighs_weight_jerk_forecast():
+    """The jerk rows, for random inputs, against Σ w/h_k (a_k − a_{k−1})² summed by hand
+    (a_{−1} the held input, 0 here): w is weight.jerk_forecast on the axes the forecast
+    gives (x here) and weight.jerk elsewhere, and weight.jerk everywhere without a
+    forecast; with weight.jerk_forecast 0 (the default) the forecast changes nothing."""
+    from motion_cueing.mpc_qp import MpcState
+    p = MpcParams.defaults().with_values({'weight.jerk_forecast.x': 0.7,
+                                          'weight.jerk_forecast.z': 0.4})
+    rng = np.random.default_rng(5)
+    s = MpcState.neutral()
+    for known, want in (((True, False, False), (0.7, p.w_jerk[1], p.w_jerk[2])),
+                        ((False, False, False), tuple(p.w_jerk))):
+        prob = CueingQP(p, known=known)
+        n, h = prob.n, prob.grid.h
+        x = rng.normal(size=prob.nv)
+        r = prob.m @ x + prob.offsets(s, np.zeros((n, 6)))
+        for c in range(3):
+            a = x[c * n:(c + 1) * n]
+            by_hand = float(np.sum(want[c] / h * np.diff(a, prepend=0.0) ** 2))
+            # the jerk rows of axis c: the last of its four blocks (position, velocity,
+            # effort, jerk) after the six of sf x, y, z, the tilt rates and the yaw rate
+            start = (6 + 4 * c + 3) * n
+            rows = slice(start, start + n)
+            assert float(np.sum(prob.w[rows] * r[rows] ** 2)) == pytest.approx(by_hand,
+                                                                                rel=1e-12)
+    plain = CueingQP(MpcParams.defaults(), known=(True, True, True))
+    np.testing.assert_array_equal(plain.hessian, CueingQP(MpcParams.defaults()).hessian)
+
+
+def test_a_plan_with_no_forecast_ignores_weight_jerk_forecast():
+    """The standstill preset fed "nothing known" at every sample (NaN on every axis)
+    plans as the same preset without weight.jerk_forecast, to 1e-12; fed the braking's
+    stop it plans otherwise (the weight acts only where the forecast gives the axis)."""
+    from pathlib import Path
+
+    from motion_cueing.mpc_params import load_mpc_params_file
+    from motion_cueing.standstill import speed_series, standstill_forecasts
+    preset = Path(__file__).resolve().parents[1] / 'config' / 'mpc_standstill.yaml'
+    base = load_mpc_params_file(str(preset))
+    assert base.w_jerk_forecast[0] > 0.0
+    plain = base.with_values({'weight.jerk_forecast.x': 0.0})
+    t = np.arange(901) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 0] = np.interp(t, [0.0, 1.0, 1.3, 5.9, 6.1, 9.0], [0, 0, -3.0, -3.0, 0, 0])
+    nothing = lambda k: (np.array([t[k], t[k] + 2.1]), np.full((2, 6), np.nan))  # noqa: E731
+    stop = standstill_forecasts(t, u, speed_series(t, u[:, 0], 14.25), 2.1)
+
+    def poses(params, fed):
+        out = run_mpc(params, t, u, HX, forecasts=fed)
+        return np.concatenate([out.position, out.rpy], axis=1)
+    np.testing.assert_allclose(poses(base, nothing), poses(plain, nothing), atol=1e-12)
+    assert np.abs(poses(base, stop) - poses(plain, stop)).max() > 1e-3
+
+
 def test_with_the_specific_force_rate_term_a_cue_out_of_reach_falls_with_the_vehicle():
     """The vehicle's surge ramps to 3.5 m/s² in 4 s and back to −1 in 4 s; the preview
     preset (a 0.4 s forecast, the tilt within 6°) holds about 1 m/s².  Without the term

@@ -15,18 +15,27 @@ from washout_tuner.forecast_error import FromSpeed
 from washout_tuner.scenarios import SCENARIOS, initial_speed
 
 PRESET = Path(__file__).parents[2] / 'motion_cueing' / 'config' / 'mpc_standstill.yaml'
-V0, A, DT = 12.0, 3.0, 0.01          # a braking from 12 m/s at 3 m/s², to rest after 4 s
+V0, A, DT = 12.0, 3.0, 0.01          # a braking from 12 m/s at 3 m/s²
+STOP = 1.15 + V0 / A                 # its stop: the 0.3 s onset ramp costs 0.15 s of level
+
+
+def _braking_surge(t):
+    """a_x (T,) of the braking: built over 0.3 s from 1 s, held, released over 0.2 s
+    about the stop (as a truck's brakes act, not a step)."""
+    return -A * np.clip((t - 1.0) / 0.3, 0, 1) * np.clip((STOP + 0.1 - t) / 0.2, 0, 1)
 
 
 def _odometry_braking(path, yaw_rate=0.0, jitter=False):
     """An Odometry bag: 1 s cruising at V0, braking at A to rest, 3 s at rest."""
+    from motion_cueing.standstill import speed_series
     T = TYPESTORE.types
     time_t, header_t = T['builtin_interfaces/msg/Time'], T['std_msgs/msg/Header']
     V = T['geometry_msgs/msg/Vector3']
     t = np.arange(0.0, 8.0 + DT / 2, DT)
     if jitter:                                        # stamps off the grid by up to 2 ms
         t[1:-1] += 0.002 * np.sin(np.arange(1, t.size - 1))
-    v = np.clip(V0 - A * np.clip(t - 1.0, 0.0, None), 0.0, None)
+    grid = np.arange(0.0, 8.0 + DT / 2, DT)
+    v = np.interp(t, grid, speed_series(grid, _braking_surge(grid), V0))
     msgs = []
     for tk, vk in zip(t, v):
         ns = 10**18 + int(round(tk * 1e9))
@@ -60,21 +69,21 @@ def test_an_odometry_bag_gives_its_speed_at_the_head(tmp_path):
 
 
 def test_the_measured_and_the_integrated_speed_forecast_the_same_stop(tmp_path):
-    """The stop of the bag's braking, 4 s after its onset at 1 s: forecast from the
+    """The stop of the bag's braking, V0/A after its level began: forecast from the
     Odometry's own speed and from its initial speed plus the integral of a_x (the
     acceleration differentiated from that speed), at every sample of the braking the
-    release centre within a sample of the true stop, 5 s."""
+    release centre within two samples of the true stop."""
     _odometry_braking(tmp_path / 'odom')
     t, u, speed, _ = read_driven(tmp_path / 'odom')
     for fs in (FromSpeed(measured=speed), FromSpeed(V0)):
         at = fs.forecasts(t, u, 2.0)
-        for k in range(int(3.2 / DT), int(4.9 / DT)):      # stop within the 2.1 s reach
+        for k in range(int((STOP - 1.9) / DT), int((STOP - 0.2) / DT)):   # within reach
             times, f = at(k)
             assert np.isfinite(f[:, 0]).all()
             after = int(np.argmax(f[:, 0] > -A / 2))       # the release's middle:
             assert after > 0, k                            # held, then released
             mid = np.interp(-A / 2, f[after - 1:after + 1, 0], times[after - 1:after + 1])
-            assert abs(mid - 5.0) <= 2 * DT, (k, mid)
+            assert abs(mid - STOP) <= 2 * DT, (k, mid)
         assert np.isnan(at(int(0.5 / DT))[1]).all()        # cruising: nothing known
 
 
@@ -102,7 +111,7 @@ def test_evaluate_from_speed_cues_a_braking_in_time(tmp_path):
     assert abs(d_known) <= 0.05 < d_unknown, (d_known, d_unknown)
     _odometry_braking(tmp_path / 'odom')
     tv = np.arange(0.0, 8.0 + DT / 2, DT)
-    a_x = -A * ((tv > 1.0) & (tv <= 5.0))
+    a_x = _braking_surge(tv)
     write_accel_bag(tmp_path / 'accel', tv, np.column_stack([a_x, np.zeros((tv.size, 5))]))
     odom = _metrics(tmp_path, 'odom', '--bag', str(tmp_path / 'odom'), '--forecast-from-speed')
     accel = _metrics(tmp_path, 'accel', '--bag', str(tmp_path / 'accel'),
@@ -114,7 +123,7 @@ def test_evaluate_from_speed_cues_a_braking_in_time(tmp_path):
 
 def test_a_jittered_odometry_bag_keeps_its_speed_on_the_grid(tmp_path):
     """Stamps off the 10 ms grid: the speed is resampled with the acceleration, so the
-    stop forecast still finds the stop near 5 s."""
+    stop forecast still finds the stop and the release is cued in time."""
     _odometry_braking(tmp_path / 'odom', jitter=True)
     m = _metrics(tmp_path, 'out', '--bag', str(tmp_path / 'odom'), '--forecast-from-speed')
     assert abs(m['bags']['odom']['axes']['x']['vehicle_delay']) <= 0.05
