@@ -12,8 +12,9 @@
 # trend 0.5, the defaults' (the preview preset's 0.355, 0.71 and 0.783 there, without a
 # forecast of y, cued the corners' ends 0.20-0.25 s late and slow curves 0.19-0.23 s early);
 # weight.jerk_forecast.x 0.2 (weight.jerk.x is 0.02): while the stop is known, a smooth
-# cue costs its timing nothing, and the plan no longer eases the braking when the stop
-# comes within reach to deepen it after (felt while the vehicle's was not: 3-4 % -> 0.5-1 %).
+# cue costs its timing nothing, and the plan eases the braking less when the stop comes
+# within reach to deepen it after (the shipped braking: 0.41 -> 0.25 m/s²; felt while the
+# vehicle's was not: 3-4 % -> 0.5-1.7 %).
 # Chosen (2026-12-14) among 18 candidates (8 under the first rule) on the shipped bags,
 # variants and holdout to holdout4 (104 axes): 99 meet the criteria, 78 with the lower
 # RMS error (the defaults without a forecast: 97 / 64; the preview preset fed an exact
