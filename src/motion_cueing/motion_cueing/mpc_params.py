@@ -200,7 +200,8 @@ def _limit_specs() -> list[ParamSpec]:
 SPECS: tuple[ParamSpec, ...] = tuple(_mpc_specs())
 SPEC_BY_NAME: dict[str, ParamSpec] = {p.name: p for p in SPECS}
 VECTOR_FIELDS = {'a_max': 3, 'w_force': 3, 'w_position': 3, 'w_velocity': 3, 'w_jerk': 3,
-                 'w_jerk_forecast': 3, 'lead': 3, 'decay': 3, 'trend': 3, 'persistence': 3, 'tilt_max_angle': 2}
+                 'w_jerk_forecast': 3, 'lead': 3, 'decay': 3, 'trend': 3, 'persistence': 3,
+                 'tilt_max_angle': 2}
 # Names of earlier files standing for several of today's: a file written before the lead
 # and the tilt limit were split per axis sets them all (an axis's own name, given as
 # well, wins); tune's tuned.yaml and the presets of that time load unchanged.
