@@ -28,7 +28,7 @@ from .errors import ToolError, UsageError
 from .ga import GaSettings, run
 from .genes import decode, encode, mpc_genes, washout_genes
 from .problem import DaskEvaluator, Evaluator, PopulationScorer, Problem, Scenario
-from .scenarios import SCENARIOS
+from .scenarios import SCENARIOS, initial_speed
 
 
 def _main(fn, prog: str, argv) -> int:
@@ -274,7 +274,8 @@ def _make_bags(argv) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     for name in args.only or sorted(SCENARIOS):
-        t, u = SCENARIOS[name]()
+        t, u = series = SCENARIOS[name]()
+        v0 = initial_speed(series)
         path = out / name
         if path.exists():
             if not args.force:
@@ -282,7 +283,8 @@ def _make_bags(argv) -> int:
                 continue
             shutil.rmtree(path)
         write_accel_bag(path, t, u)
-        print(f'{path}: {t.size} samples, {t[-1]:.1f} s')
+        print(f'{path}: {t.size} samples, {t[-1]:.1f} s; --initial-speed '
+              f'{name}={"none" if v0 is None else f"{v0:.4g}"}')
     return 0
 
 
