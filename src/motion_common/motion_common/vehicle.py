@@ -53,6 +53,15 @@ def at_head(accel: np.ndarray, angular_velocity: np.ndarray, angular_accel: np.n
             + np.cross(w, np.cross(w, r)))
 
 
+def forward_speed_at(velocity: np.ndarray, angular_velocity: np.ndarray,
+                     offset: np.ndarray) -> np.ndarray:
+    """The forward speed (m/s, (...,)) of the point ``offset`` (3,) m from a sensor moving
+    at ``velocity`` and ``angular_velocity`` (..., 3), body frame: (v + ω × r)_x.  What a
+    braking's stop is forecast from (motion_cueing.standstill)."""
+    return (np.asarray(velocity, float)
+            + np.cross(np.asarray(angular_velocity, float), np.asarray(offset, float)))[..., 0]
+
+
 def series_rate(t: np.ndarray, x: np.ndarray) -> np.ndarray:
     """dx/dt of a series x (T, ...) at times t (T,): central differences (offline)."""
     return np.gradient(x, t, axis=0)

@@ -42,7 +42,7 @@ from motion_common.ros.qos import CHAIN_QOS
 from motion_common.ros.runner import run_nodes
 from motion_common.timebase import Arrival, StreamClock
 from motion_common.vehicle import (Differentiator, accel_from_imu, accel_from_odometry,
-                                   at_head)
+                                   at_head, forward_speed_at)
 
 from .standstill import standstill_forecast
 
@@ -93,7 +93,7 @@ class VehicleInput:
                       ) -> tuple[np.ndarray, np.ndarray]:
         """(τ s ahead, u (M, 6)): what the speed at the head tells of the braking now
         (standstill.py), from the head's surge u[0] and the sensor's velocity and ω."""
-        forward = (np.asarray(velocity, float) + np.cross(w, self.offset))[0]
+        forward = forward_speed_at(velocity, w, self.offset)
         return standstill_forecast(float(u[0]), float(forward), self.stop_reach)
 
 

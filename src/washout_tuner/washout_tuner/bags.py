@@ -22,7 +22,8 @@ from rosbags.typesys import Stores, get_typestore
 
 from motion_common.constants import G  # noqa: F401  (re-exported for the tests)
 from motion_common.ros.messages import NS_PER_S, accel_of, quaternion_of, stamp_ns, xyz
-from motion_common.vehicle import accel_from_imu, accel_from_odometry, at_head, series_rate
+from motion_common.vehicle import (accel_from_imu, accel_from_odometry, at_head,
+                                   forward_speed_at, series_rate)
 
 from .errors import BagError  # readers raise it; re-exported
 
@@ -125,9 +126,8 @@ def read_driven(path: str | Path, topic: str | None = None,
 
 def _forward_speed(rows: list, head_offset: np.ndarray) -> np.ndarray:
     """(T,) m/s the forward speed at the head from Odometry messages: (v + ω × r)_x."""
-    v = np.array([xyz(m.twist.twist.linear) for m in rows])
-    w = np.array([xyz(m.twist.twist.angular) for m in rows])
-    return (v + np.cross(w, head_offset))[:, 0]
+    return forward_speed_at(np.array([xyz(m.twist.twist.linear) for m in rows]),
+                            np.array([xyz(m.twist.twist.angular) for m in rows]), head_offset)
 
 
 def _to_accel(msgtype: str, rows: list, t: np.ndarray, head_offset: np.ndarray
