@@ -112,11 +112,12 @@ class MpcCueing:
         # guessed shape (without any forecast it cost the preview preset 3 of the shipped
         # axes' lower RMS, README): a plan whose forecast reaches k of the intervals the
         # term covers is made by the same problem with the term on those k only (k = 0:
-        # none), each built here (1.5 ms apiece) with a solver of its own; keyed by k and
-        # the axes (x, y) the forecast gives (one of some axes only: _qp_for)
-        self._reach_problems = {(self._problem.rate_intervals, BOTH): self._problem}
+        # none), each built here (1.5 ms apiece) with a solver of its own; keyed by k, the
+        # axes (x, y) the forecast gives and those (x, y, z) whose jerk weighs
+        # weight.jerk_forecast (the others at their first use: _qp_for)
+        self._reach_problems = {(self._problem.rate_intervals, BOTH, NONE_KNOWN): self._problem}
         for k in range(self._problem.rate_intervals):
-            self._reach_problems[(k, BOTH)] = CueingQP(params.with_values(
+            self._reach_problems[(k, BOTH, NONE_KNOWN)] = CueingQP(params.with_values(
                 {'prediction_preview': float(self._problem.grid.t_mid[k])} if k else
                 {'weight.specific_force_rate': 0.0}))
         self._new_solvers()
@@ -137,7 +138,7 @@ class MpcCueing:
         """Cold solvers for the problem and those for a forecast reaching less far."""
         self._reach_solvers = {k: SOLVERS[self._solver_name](q)
                                for k, q in self._reach_problems.items()}
-        self._solver = self._reach_solvers[(self._problem.rate_intervals, BOTH)]
+        self._solver = self._reach_solvers[(self._problem.rate_intervals, BOTH, NONE_KNOWN)]
 
     def _qp_for(self, k: int, axes: tuple[bool, bool],
                 known: tuple[bool, bool, bool] = NONE_KNOWN) -> tuple[CueingQP, object]:
@@ -147,14 +148,13 @@ class MpcCueing:
         set, gives ``known`` (x, y, z), whose jerk weighs that instead.  A forecast of
         some axes only gets a problem of its own, built at its first use (1.5 ms) and
         kept."""
-        key = (k, axes) if k and any(axes) else (0, BOTH)
-        if any(known) and np.any(self.params.w_jerk_forecast > 0.0):
-            key = (*key, known)
+        k, axes = (k, axes) if k and any(axes) else (0, BOTH)
+        if not np.any(self.params.w_jerk_forecast > 0.0):
+            known = NONE_KNOWN                  # the jerk weighs the same either way
+        key = (k, axes, known)
         if key not in self._reach_problems:
-            base = self._reach_problems[key[:2] if key[:2] in self._reach_problems
-                                        else (k, BOTH)]
-            self._reach_problems[key] = CueingQP(base.params, rate_axes=key[1],
-                                                 known=key[2] if len(key) > 2 else NONE_KNOWN)
+            base = self._reach_problems[(k, BOTH, NONE_KNOWN)]
+            self._reach_problems[key] = CueingQP(base.params, rate_axes=axes, known=known)
             self._reach_solvers[key] = SOLVERS[self._solver_name](self._reach_problems[key])
         return self._reach_problems[key], self._reach_solvers[key]
 
