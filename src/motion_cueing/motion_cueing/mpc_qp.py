@@ -259,6 +259,10 @@ class CueingQP:
         self.yaw_row0 = self.nv + self.ns + 5 * n
         self.fixed_rows = np.vstack(tilt + vel + yaw_rate + felt)   # θ_end, v_end, ψ̇_end,
         #                                                  (θ_x, φ rates felt at mid-interval)
+        # the rows of the workspace (6 legs per interval end, linearised at each plan's pose):
+        # the only rows of A that change from plan to plan (qp_solvers.DaqpSolver)
+        top = self.fixed_rows.shape[0]
+        self.workspace_rows = slice(top, top + 6 * n)
         # pose at each interval end: (x, y, z, roll = φ, pitch = −θ_x, yaw)
         q = np.zeros((n, 6, self.nv))
         for c in range(3):

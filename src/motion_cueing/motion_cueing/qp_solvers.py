@@ -1,6 +1,6 @@
-"""Solvers of the cueing QP (mpc_qp.CueingQP): DAQP on the condensed dense form (the one
-used, chosen by scripts/benchmark mpc: README) and OSQP on the same problem in sparse form
-(the benchmark's comparison).  Each keeps its workspace between solves (warm start) and
+"""Solvers of the cueing QP (mpc_qp.CueingQP): DAQP on the condensed dense form, handed as
+the least-distance problem (the one used, chosen by scripts/benchmark mpc: README), and
+OSQP on the same problem in sparse form (the benchmark's comparison).  Each keeps its workspace between solves (warm start) and
 returns None where it finds no solution: the caller falls back."""
 from __future__ import annotations
 
@@ -10,25 +10,62 @@ from .mpc_qp import CueingQP
 
 
 class DaqpSolver:
-    """DAQP on the condensed QP, one workspace kept across solves (warm start)."""
+    """DAQP on the condensed QP, one workspace kept across solves (warm start), handed the
+    least-distance problem it solves internally, formed here.
+
+    With H = RᵀR (R upper, factored once per problem), x = R⁻¹(z − v) and v = R⁻ᵀf, the
+    QP  min ½xᵀHx + fᵀx,  lower ≤ [I; A] x ≤ upper  is  min ½‖z‖² (less a constant),
+    lower + M v ≤ M z ≤ upper + M v  with  M = [R⁻¹; A R⁻¹], which DAQP gets with an
+    identity Hessian.  Why: DAQP forms A R⁻¹ itself on every update of A, in plain loops,
+    and that was 0.34 of a 0.35 ms warm solve of the default problem (README, "The
+    solver"); with BLAS, and only for the rows that change from plan to plan (the
+    workspace's, linearised at each pose: CueingQP.workspace_rows), the same plan takes
+    about a third of that.  The solution is DAQP's own to rounding (test_qp_solvers)."""
 
     name = 'daqp'
 
     def __init__(self, problem: CueingQP) -> None:
         import daqp
+        from scipy.linalg import solve_triangular
         self._daqp = daqp
         self._model: object | None = None
         self._problem = problem
+        r = np.linalg.cholesky(problem.hessian).T             # H = RᵀR
+        self._rinv = solve_triangular(r, np.eye(r.shape[0]), lower=False)
+        self._m: np.ndarray | None = None                    # [R⁻¹ (simple bounds); A R⁻¹]
+        self._a_kept: tuple[np.ndarray, np.ndarray] | None = None   # A's unchanging rows
+        self._zero = np.zeros(r.shape[0])
+
+    def _ldp_rows(self, a: np.ndarray, bounds: int) -> np.ndarray:
+        """M for ``a``: the rows of A R⁻¹ that the problem says change (and all of them
+        whenever another row differs from the last call's, or the shape does)."""
+        nx, rows = self._rinv.shape[0], self._problem.workspace_rows
+        simple = bounds - a.shape[0]
+        top, bottom = a[:rows.start], a[rows.stop:]
+        kept = self._a_kept
+        if (self._m is None or self._m.shape[0] != bounds or not np.array_equal(top, kept[0])
+                or not np.array_equal(bottom, kept[1])):
+            self._m = np.empty((bounds, nx))
+            self._m[:simple] = self._rinv[:simple]
+            np.matmul(a, self._rinv, out=self._m[simple:])
+            self._a_kept = (top.copy(), bottom.copy())
+        else:
+            np.matmul(a[rows], self._rinv, out=self._m[simple + rows.start:simple + rows.stop])
+        return self._m
 
     def solve(self, f: np.ndarray, a: np.ndarray, upper: np.ndarray, lower: np.ndarray
               ) -> np.ndarray | None:
+        v = self._rinv.T @ f
+        m = self._ldp_rows(a, upper.shape[0])
+        shift = m @ v
+        up, lo = upper + shift, lower + shift
         if self._model is None:
             self._model = self._daqp.Model()
-            self._model.setup(self._problem.hessian, f, a, upper, lower)
+            self._model.setup(np.eye(self._zero.size), self._zero, m, up, lo)
         else:
-            self._model.update(f=f, A=a, bupper=upper, blower=lower)
-        x, _, flag, _ = self._model.solve()
-        return np.asarray(x) if flag > 0 else None
+            self._model.update(A=m, bupper=up, blower=lo)
+        z, _, flag, _ = self._model.solve()
+        return self._rinv @ (np.asarray(z) - v) if flag > 0 else None
 
 
 class OsqpSolver:

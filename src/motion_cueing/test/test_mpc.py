@@ -1,5 +1,6 @@
 """Model predictive cueing: its prediction model against step-by-step integration, its
 constraints against the exact kinematics, its cue against the vehicle's, and its safety."""
+import dataclasses
 import math
 
 import numpy as np
@@ -353,6 +354,52 @@ def test_daqp_and_osqp_find_the_same_plan():
     np.testing.assert_allclose(x_o[first], x_d[first], atol=2e-3 * np.abs(x_d).max())
     nb = prob.nx
     assert np.all(x_d <= upper[:nb] + 1e-9) and np.all(a @ x_d <= upper[nb:] + 1e-6)
+
+
+def _qp_at(mpc: MpcCueing) -> tuple[CueingQP, np.ndarray, tuple]:
+    prob, s = mpc._problem, mpc.state
+    ref = mpc._reference()
+    f = prob.gain @ prob.offsets(s, ref) + prob.linear
+    return prob, f, prob.constraints(s, HX, mpc._pose(), ref)
+
+
+def _daqp_direct(prob: CueingQP, f: np.ndarray, a: np.ndarray, upper: np.ndarray,
+                 lower: np.ndarray) -> np.ndarray:
+    """DAQP given the QP itself (its own Cholesky and A R⁻¹), no workspace kept."""
+    import daqp
+    x, _, flag, _ = daqp.solve(prob.hessian, f, a, upper, lower)
+    assert flag > 0
+    return np.asarray(x)
+
+
+@pytest.mark.parametrize('false_cue', [0.0, 3.0])
+def test_the_least_distance_form_gives_daqp_s_own_plan(false_cue):
+    """DaqpSolver forms the least-distance problem itself (M = [R⁻¹; A R⁻¹], the
+    workspace's rows only when just they change): along an aggressive run (constraints
+    active), with and without the false-cue slacks, every plan equals DAQP's given the QP
+    as it is, and the rows kept are not reused once another row changes."""
+    t, u = _vehicle('aggressive', 3.0)
+    p = dataclasses.replace(MpcParams.defaults(), w_false=false_cue)
+    mpc = MpcCueing(p, workspace=HX, solver='daqp')
+    checked = 0
+    for k in range(t.size):
+        mpc.step(0.0 if k == 0 else 0.01, u[k])
+        if k % 25 == 24:
+            prob, f, (a, upper, lower) = _qp_at(mpc)
+            x = mpc._solver.solve(f, a, upper, lower)
+            direct = _daqp_direct(prob, f, a, upper, lower)
+            np.testing.assert_allclose(x, direct, atol=1e-8 * max(1.0, np.abs(direct).max()))
+            checked += 1
+    assert checked == 12
+    # a row outside the workspace's made to bind: the first input 0.1 below the plan's
+    other, up2, lo2 = a.copy(), upper.copy(), lower.copy()
+    other[0] = 0.0
+    other[0, 0] = 1.0
+    row = upper.size - a.shape[0]
+    up2[row], lo2[row] = direct[0] - 0.1, -1e30
+    bound = mpc._solver.solve(f, other, up2, lo2)
+    np.testing.assert_allclose(bound, _daqp_direct(prob, f, other, up2, lo2), atol=1e-8)
+    assert bound[0] == pytest.approx(direct[0] - 0.1, abs=1e-9)
 
 
 def test_a_failed_solve_never_reaches_the_platform():
