@@ -55,10 +55,15 @@ class Hexapod:
     def legs(self, pose: np.ndarray) -> np.ndarray:
         """Leg vectors X_i − p_d,i (..., 6, 3) in the lower frame (m)."""
         pose = np.asarray(pose, dtype=float)
+        return self._legs_and_arms(pose)[0]
+
+    def _legs_and_arms(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(legs, the platform's joint arms R·a_i turned into the lower frame), (..., 6, 3)
+        each, from one rotation matrix."""
         r = rotation_matrix(pose[..., 3:])
         # (R @ armᵀ)ᵀ: matmul is several times faster than einsum on long batches
-        top = np.swapaxes(r @ self._arm.T, -1, -2) + (pose[..., None, :3] + self._offset)
-        return top - self._base
+        arms = np.swapaxes(r @ self._arm.T, -1, -2)
+        return arms + (pose[..., None, :3] + self._offset) - self._base, arms
 
     def lengths(self, pose: np.ndarray) -> np.ndarray:
         return np.linalg.norm(self.legs(pose), axis=-1)
@@ -69,13 +74,22 @@ class Hexapod:
 
     def jacobian(self, pose: np.ndarray) -> np.ndarray:
         """∂L/∂(x, y, z, roll, pitch, yaw) (..., 6, 6); rows are legs."""
+        return self.extensions_and_jacobian(pose)[1]
+
+    def extensions_and_jacobian(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(extensions (..., 6), ∂L/∂pose (..., 6, 6)) from one computation of the legs:
+        the linearisation of the strokes about a pose, which the MPC makes at every plan."""
         pose = np.asarray(pose, dtype=float)
-        legs = self.legs(pose)
-        u = legs / np.linalg.norm(legs, axis=-1, keepdims=True)
-        r = np.swapaxes(rotation_matrix(pose[..., 3:]) @ self._arm.T, -1, -2)
-        ang = np.cross(r, u)                                              # (..., 6, 3)
+        legs, arms = self._legs_and_arms(pose)
+        length = np.sqrt(np.sum(legs * legs, axis=-1))
+        u = legs / length[..., None]
+        # R·a_i × u_i, written out (np.cross costs more than the rest on one pose)
+        ang = np.empty_like(u)
+        ang[..., 0] = arms[..., 1] * u[..., 2] - arms[..., 2] * u[..., 1]
+        ang[..., 1] = arms[..., 2] * u[..., 0] - arms[..., 0] * u[..., 2]
+        ang[..., 2] = arms[..., 0] * u[..., 1] - arms[..., 1] * u[..., 0]
         e = euler_rate_matrix(pose[..., 3:])
-        return np.concatenate([u, ang @ e], axis=-1)
+        return length - self._h0, np.concatenate([u, ang @ e], axis=-1)
 
     # -- limits ---------------------------------------------------------------------------
     @property

@@ -53,9 +53,9 @@ class Workspace(Protocol):
     low: np.ndarray       # (6,) m: the smallest allowed extension of each actuator
     high: np.ndarray      # (6,) m: the largest
 
-    def extensions(self, pose: np.ndarray) -> np.ndarray: ...
-
-    def jacobian(self, pose: np.ndarray) -> np.ndarray: ...
+    def extensions_and_jacobian(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(6,) m and (6, 6) ∂h/∂pose at a pose."""
+        ...
 
 
 class Integrators:
@@ -125,6 +125,7 @@ class CueingQP:
         self.nx = self.nv + self.ns                   # the QP's unknowns
         self._build_cost(p)
         self._build_constraints(p)
+        self._template = self._rows_template()
 
     def block(self, i: int) -> slice:
         return slice(i * self.n, (i + 1) * self.n)
@@ -281,8 +282,7 @@ class CueingQP:
         should have; with tilt.felt_rate_limit, ``canal_states`` the two tilt canals'
         states now (zero if not given)."""
         p, g, n = self.params, self.grid, self.n
-        jac = ws.jacobian(pose)                                # (6, 6) ∂h/∂q at the pose
-        h0 = ws.extensions(pose)
+        h0, jac = ws.extensions_and_jacobian(pose)             # (6, 6) ∂h/∂q at the pose
         free = np.empty((n, 6))
         free[:, :3] = s.p + np.outer(g.t_end, s.v)
         free[:, 3] = s.tilt[1]
@@ -304,10 +304,18 @@ class CueingQP:
                                 -p.velocity_limit - vv, yaw_lo, felt_lo, lo_ws])
         if p.tilt_return_rate_limit > p.tilt_rate_limit:
             self._faster_back(s, upper, lower)
-        a = np.vstack([self.fixed_rows, a_ws])
+        a = self._template.copy()
+        a[self.workspace_rows, :self.nv] = a_ws
         if not self.ns:
             return a, upper, lower
         return self._with_false_cue_rows(s, a, upper, lower, ref)
+
+    def _rows_template(self) -> np.ndarray:
+        """A with the workspace's rows zero: the rows that do not change from plan to plan
+        (the fixed rows, then the false-cue rows with their slacks)."""
+        a = np.zeros((self.workspace_rows.stop, self.nx))
+        a[:self.workspace_rows.start, :self.nv] = self.fixed_rows
+        return np.vstack([a, self.false_cue_rows]) if self.ns else a
 
     def _yaw_rate_bounds(self, s: MpcState, ref: np.ndarray | None, towards_zero: bool = False
                          ) -> tuple[np.ndarray, np.ndarray]:
@@ -375,7 +383,7 @@ class CueingQP:
     def _with_false_cue_rows(self, s: MpcState, a: np.ndarray, upper: np.ndarray,
                              lower: np.ndarray, ref: np.ndarray
                              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Soft rows on the felt specific force (x, y), per interval, both ways:
+        """The bounds of the soft rows (``a`` has them, after the others: _rows_template) on the felt specific force (x, y), per interval, both ways:
 
             sf + σ ≥ −thr − k·max(0, −ref)   and   −sf + σ ≥ −thr − k·max(0, ref)
 
@@ -391,7 +399,6 @@ class CueingQP:
         lows = [-FALSE_CUE_THRESHOLD - side * G * s.tilt[c]
                 - FELT_ALLOWANCE * np.maximum(0.0, -side * ref[:, c])
                 for c in range(2) for side in (1.0, -1.0)]     # as false_cue_rows
-        a = np.vstack([np.hstack([a, np.zeros((a.shape[0], ns))]), self.false_cue_rows])
         nb = nv
         upper = np.concatenate([upper[:nb], np.full(ns, INFINITE), upper[nb:],
                                 np.full(4 * n, INFINITE)])
