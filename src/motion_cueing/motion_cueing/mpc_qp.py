@@ -383,7 +383,8 @@ class CueingQP:
     def _with_false_cue_rows(self, s: MpcState, a: np.ndarray, upper: np.ndarray,
                              lower: np.ndarray, ref: np.ndarray
                              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The bounds of the soft rows (``a`` has them, after the others: _rows_template) on the felt specific force (x, y), per interval, both ways:
+        """The bounds of the soft rows (``a`` has them, after the others: _rows_template)
+        on the felt specific force (x, y), per interval, both ways:
 
             sf + σ ≥ −thr − k·max(0, −ref)   and   −sf + σ ≥ −thr − k·max(0, ref)
 

@@ -1,7 +1,8 @@
 """Solvers of the cueing QP (mpc_qp.CueingQP): DAQP on the condensed dense form, handed as
 the least-distance problem (the one used, chosen by scripts/benchmark mpc: README), and
-OSQP on the same problem in sparse form (the benchmark's comparison).  Each keeps its workspace between solves (warm start) and
-returns None where it finds no solution: the caller falls back."""
+OSQP on the same problem in sparse form (the benchmark's comparison).  Each keeps its
+workspace between solves (warm start) and returns None where it finds no solution: the
+caller falls back."""
 from __future__ import annotations
 
 import numpy as np
@@ -17,10 +18,10 @@ class DaqpSolver:
     QP  min ½xᵀHx + fᵀx,  lower ≤ [I; A] x ≤ upper  is  min ½‖z‖² (less a constant),
     lower + M v ≤ M z ≤ upper + M v  with  M = [R⁻¹; A R⁻¹], which DAQP gets with an
     identity Hessian.  Why: DAQP forms A R⁻¹ itself on every update of A, in plain loops,
-    and that was 0.34 of a 0.35 ms warm solve of the default problem (README, "The
-    solver"); with BLAS, and only for the rows that change from plan to plan (the
-    workspace's, linearised at each pose: CueingQP.workspace_rows), the same plan takes
-    about a third of that.  The solution is DAQP's own to rounding (test_qp_solvers)."""
+    and that was 0.34 ms of a 0.35 ms warm solve of the default problem; numpy forms it
+    with BLAS, and only for the rows that change from plan to plan (the workspace's,
+    linearised at each pose: CueingQP.workspace_rows): the whole solve p50 0.36 → 0.20 ms
+    (README, "Solver").  The solution is DAQP's own to rounding (test_mpc.py)."""
 
     name = 'daqp'
 
