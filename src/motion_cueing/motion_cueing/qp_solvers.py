@@ -31,11 +31,15 @@ class DaqpSolver:
         self._daqp = daqp
         self._model: object | None = None
         self._problem = problem
-        r = np.linalg.cholesky(problem.hessian).T             # H = RᵀR
-        self._rinv = solve_triangular(r, np.eye(r.shape[0]), lower=False)
+        nx = problem.hessian.shape[0]
+        try:
+            r = np.linalg.cholesky(problem.hessian).T         # H = RᵀR
+            self._rinv: np.ndarray | None = solve_triangular(r, np.eye(nx), lower=False)
+        except np.linalg.LinAlgError:   # not positive definite: every solve fails, as
+            self._rinv = None           # DAQP's own setup would (the caller falls back)
         self._m: np.ndarray | None = None                    # [R⁻¹ (simple bounds); A R⁻¹]
         self._a_kept: tuple[np.ndarray, np.ndarray] | None = None   # A's unchanging rows
-        self._zero = np.zeros(r.shape[0])
+        self._zero = np.zeros(nx)
 
     def _ldp_rows(self, a: np.ndarray, bounds: int) -> np.ndarray:
         """M for ``a``: the rows of A R⁻¹ that the problem says change (and all of them
@@ -56,6 +60,8 @@ class DaqpSolver:
 
     def solve(self, f: np.ndarray, a: np.ndarray, upper: np.ndarray, lower: np.ndarray
               ) -> np.ndarray | None:
+        if self._rinv is None:
+            return None
         v = self._rinv.T @ f
         m = self._ldp_rows(a, upper.shape[0])
         shift = m @ v

@@ -1,5 +1,6 @@
 """Model predictive cueing: its prediction model against step-by-step integration, its
 constraints against the exact kinematics, its cue against the vehicle's, and its safety."""
+import copy
 import dataclasses
 import math
 
@@ -11,7 +12,7 @@ from hexapod_kinematics.kinematics import Hexapod
 from motion_common.constants import G
 from motion_cueing.mpc import MpcCueing, run_mpc
 from motion_cueing.mpc_qp import CueingQP, Integrators
-from motion_cueing.qp_solvers import OsqpSolver
+from motion_cueing.qp_solvers import DaqpSolver, OsqpSolver
 from motion_cueing.mpc_params import MpcParams, horizon_grid, validate
 from motion_cueing.supervisor import CueingSupervisor, Mode
 
@@ -400,6 +401,19 @@ def test_the_least_distance_form_gives_daqp_s_own_plan(false_cue):
     bound = mpc._solver.solve(f, other, up2, lo2)
     np.testing.assert_allclose(bound, _daqp_direct(prob, f, other, up2, lo2), atol=1e-8)
     assert bound[0] == pytest.approx(direct[0] - 0.1, abs=1e-9)
+
+
+def test_a_hessian_that_cannot_be_factored_fails_each_solve_and_raises_nothing():
+    """The least-distance form factors H itself: where it cannot (not positive definite),
+    every solve fails as DAQP's own setup would, and the caller falls back."""
+    mpc = MpcCueing(workspace=HX)
+    for k in range(20):
+        mpc.step(0.0 if k == 0 else 0.01, np.array([1.0, 0.5, 0.0, 0.0, 0.0, 0.0]))
+    prob, f, (a, upper, lower) = _qp_at(mpc)
+    bad = copy.copy(prob)
+    bad.hessian = np.zeros_like(prob.hessian)
+    assert DaqpSolver(bad).solve(f, a, upper, lower) is None
+    assert DaqpSolver(prob).solve(f, a, upper, lower) is not None
 
 
 def test_a_failed_solve_never_reaches_the_platform():
