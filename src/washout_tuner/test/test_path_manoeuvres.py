@@ -129,6 +129,14 @@ def test_the_seventh_holdout_set_is_new_in_every_series():
                                              holdout4(), holdout5(), holdout6()]) == 10
 
 
+def test_the_eighth_holdout_set_is_new_in_every_series():
+    from washout_tuner.variants import (holdout, holdout2, holdout3, holdout4, holdout5,
+                                        holdout6, holdout7, holdout8, shipped, variants)
+    assert _new_in_every_series(holdout8(), [shipped(), variants(), holdout(), holdout2(),
+                                             holdout3(), holdout4(), holdout5(), holdout6(),
+                                             holdout7()]) == 20
+
+
 def test_slowing_down_ends_its_braking_at_the_speed_asked_for():
     t, u = pm.slowing_down(speed=22.0, to=8.0, decel=2.0)
     v = _speed(t, u[:, 0], 22.0)

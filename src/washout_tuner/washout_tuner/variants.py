@@ -1,5 +1,5 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
-[--set variants|holdout|holdout2|holdout3|holdout4|holdout5|holdout6|holdout7|shipped] [--forecast-gain G]
+[--set variants|holdout|holdout2|holdout3|holdout4|holdout5|holdout6|holdout7|holdout8|shipped] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
@@ -40,7 +40,11 @@ from the scenario generators, never written as bags.  Seven sets:
   for a choice;
 - ``holdout7``: the same kinds again with new numbers, defined in a commit of its own
   (2026-12-14) before holdout6 was run as the check of the standstill preset as shipped,
-  for the choice after that.  Never to be used for a choice.
+  for the choice after that.  Never to be used for a choice;
+- ``holdout8``: the shipped kinds (brakings to rest and steps among them, which holdout5
+  to holdout7 lack) and the path manoeuvres, with new numbers, defined in a commit of its
+  own (2026-12-15) before any cueing ran on it, for a choice of the pitch held.  Never to
+  be used for a choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -290,9 +294,41 @@ def holdout7() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout8() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): an eighth held-out set, defined (2026-12-15) before any cueing ran on
+    it, for a choice of the pitch the standstill preset may hold (tilt.x.max_angle), which
+    acts on brakings to rest and on steps, kinds holdout5 to holdout7 do not have: the
+    shipped kinds (random_linear, brakings, steps, lane change, slalom) and the path
+    manoeuvres, with numbers no earlier set uses.  Never to be used for a choice."""
+    return {
+        'random_linear seed 13': sc.random_linear(seed=13),
+        'random_linear seed 14 within 3 m/s²': sc.random_linear(seed=14, limit=3.0),
+        'braking at 1.7 m/s²': _scaled(sc.braking(), 1.7 / 3.0),
+        'braking at 2.7 m/s²': _scaled(sc.braking(), 2.7 / 3.0),
+        'braking at 3.4 m/s²': _scaled(sc.braking(), 3.4 / 3.0),
+        'step of 1.8 m/s²': _scaled(sc.unit_step(), 1.8),
+        'step of -0.9 m/s²': _scaled(sc.unit_step(), -0.9),
+        'step of -1.3 m/s²': _scaled(sc.unit_step(), -1.3),
+        'lane_change over its road at 20 m/s': sc.lane_change(speed=20.0, over_ground=True),
+        'slalom through its cones at 14 m/s': sc.slalom(speed=14.0, over_ground=True),
+        'emergency braking from 22 m/s at 4 m/s²':
+            pm.emergency_braking(duration=11.0, speed=22.0, decel=4.0),
+        'slowing from 26 to 12 m/s at 2.2 m/s²':
+            pm.slowing_down(duration=13.0, speed=26.0, to=12.0, decel=2.2),
+        'stop_and_go, a middling and a brisk cycle':
+            pm.stop_and_go(((1.2, 4.0, 1.8), (1.6, 2.8, 2.4)), cruise=2.8, stand=2.6),
+        'long curve right, 180 m at 22 m/s':
+            pm.long_curve(duration=20.0, speed=22.0, radius=-180.0, entry=3.2, hold=8.5),
+        'braking at 2.8 m/s² in a 160 m curve from 18 m/s':
+            pm.braking_in_curve(speed=18.0, radius=160.0, decel=2.8),
+        'roundabout from 15 m/s, 20 m of ring': pm.roundabout(speed=15.0, ring=20.0),
+    }
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
-        'holdout6': holdout6, 'holdout7': holdout7, 'shipped': shipped}
+        'holdout6': holdout6, 'holdout7': holdout7, 'holdout8': holdout8,
+        'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -353,7 +389,8 @@ def main(argv: list[str] | None = None) -> int:
                     'manoeuvre no earlier set has, a check since; holdout5: those with other '
                     'numbers and brakings released at speed, looked at; holdout6: the same '
                     'kinds again, never used for a choice; holdout7: again, for the choice '
-                    'after that; shipped: the shipped '
+                    'after that; holdout8: the shipped kinds and those, for a choice of the '
+                    'pitch held; shipped: the shipped '
                     'bags\' series (default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
