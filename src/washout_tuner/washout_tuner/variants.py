@@ -43,8 +43,9 @@ from the scenario generators, never written as bags.  Seven sets:
   for the choice after that.  Never to be used for a choice;
 - ``holdout8``: the shipped kinds (brakings to rest and steps among them, which holdout5
   to holdout7 lack) and the path manoeuvres, with new numbers, defined in a commit of its
-  own (2026-12-15) before any cueing ran on it, for a choice of the pitch held.  Never to
-  be used for a choice.
+  own (2026-12-15) before any cueing ran on it, for a choice of the pitch held.  Run once
+  (2026-12-15) as the check of that choice, which was not kept (README): a check set
+  since.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -389,8 +390,8 @@ def main(argv: list[str] | None = None) -> int:
                     'manoeuvre no earlier set has, a check since; holdout5: those with other '
                     'numbers and brakings released at speed, looked at; holdout6: the same '
                     'kinds again, never used for a choice; holdout7: again, for the choice '
-                    'after that; holdout8: the shipped kinds and those, for a choice of the '
-                    'pitch held; shipped: the shipped '
+                    'after that; holdout8: the shipped kinds and those, run once as the '
+                    'check of a choice not kept; shipped: the shipped '
                     'bags\' series (default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
