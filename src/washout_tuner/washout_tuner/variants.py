@@ -1,5 +1,5 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
-[--set variants|holdout|holdout2|holdout3|holdout4|holdout5|holdout6|holdout7|holdout8|shipped] [--forecast-gain G]
+[--set variants|holdout|holdout2|…|holdout9|shipped] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
@@ -45,7 +45,10 @@ from the scenario generators, never written as bags.  Seven sets:
   to holdout7 lack) and the path manoeuvres, with new numbers, defined in a commit of its
   own (2026-12-15) before any cueing ran on it, for a choice of the pitch held.  Run once
   (2026-12-15) as the check of that choice, which was not kept (README): a check set
-  since.
+  since;
+- ``holdout9``: holdout8's kinds with new numbers, defined in a commit of its own
+  (2026-12-15) before any cueing ran on it, for the next choice.  Never to be used for a
+  choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -326,10 +329,41 @@ def holdout8() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout9() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a ninth held-out set, defined (2026-12-15) before any cueing ran on
+    it, when holdout8 had been run as the check of a choice: the kinds of holdout8 with
+    numbers no earlier set uses, three stop-and-go cycles among them, for the next
+    choice.  Never to be used for a choice."""
+    return {
+        'random_linear seed 15': sc.random_linear(seed=15),
+        'random_linear seed 16 within 2.5 m/s²': sc.random_linear(seed=16, limit=2.5),
+        'braking at 1.9 m/s²': _scaled(sc.braking(), 1.9 / 3.0),
+        'braking at 2.9 m/s²': _scaled(sc.braking(), 2.9 / 3.0),
+        'braking at 3.6 m/s²': _scaled(sc.braking(), 3.6 / 3.0),
+        'step of 1.4 m/s²': _scaled(sc.unit_step(), 1.4),
+        'step of -1.1 m/s²': _scaled(sc.unit_step(), -1.1),
+        'step of -1.7 m/s²': _scaled(sc.unit_step(), -1.7),
+        'lane_change over its road at 24 m/s': sc.lane_change(speed=24.0, over_ground=True),
+        'slalom through its cones at 17.5 m/s': sc.slalom(speed=17.5, over_ground=True),
+        'emergency braking from 16 m/s at 4.8 m/s²':
+            pm.emergency_braking(duration=10.0, speed=16.0, decel=4.8),
+        'slowing from 24 to 14 m/s at 1.7 m/s²':
+            pm.slowing_down(duration=13.0, speed=24.0, to=14.0, decel=1.7),
+        'stop_and_go, three middling cycles':
+            pm.stop_and_go(((1.4, 3.5, 2.0), (0.8, 5.0, 1.4), (1.5, 3.0, 2.6)),
+                           cruise=2.4, stand=2.2),
+        'long curve left, 130 m at 17 m/s':
+            pm.long_curve(duration=20.0, speed=17.0, radius=130.0, entry=2.8, hold=8.0),
+        'braking at 2.1 m/s² in a 220 m curve from 20 m/s':
+            pm.braking_in_curve(speed=20.0, radius=220.0, decel=2.1),
+        'roundabout from 11 m/s, 24 m of ring': pm.roundabout(speed=11.0, ring=24.0),
+    }
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
         'holdout6': holdout6, 'holdout7': holdout7, 'holdout8': holdout8,
-        'shipped': shipped}
+        'holdout9': holdout9, 'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -391,7 +425,8 @@ def main(argv: list[str] | None = None) -> int:
                     'numbers and brakings released at speed, looked at; holdout6: the same '
                     'kinds again, never used for a choice; holdout7: again, for the choice '
                     'after that; holdout8: the shipped kinds and those, run once as the '
-                    'check of a choice not kept; shipped: the shipped '
+                    'check of a choice not kept; holdout9: the same kinds again, for the next '
+                    'choice; shipped: the shipped '
                     'bags\' series (default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
