@@ -350,9 +350,12 @@ class MpcCueing:
         fade = np.exp(-t_mid / decay[COLUMN_AXIS][None, :])
         ref = fade * now[None, :]
         sf = t_mid[:, :3]
-        if np.any(self.params.persistence > 0.0):    # a level held long lasts longer
+        persistence = self.params.persistence
+        if now[0] > 0.0 and self.params.persistence_speeding_up != 1.0:   # x only
+            persistence = persistence * np.array([self.params.persistence_speeding_up, 1, 1])
+        if np.any(persistence > 0.0):    # a level held long lasts longer
             over = np.maximum(self.state.held_for - self.params.hold_after, 0.0)
-            tau = decay + self.params.persistence * over
+            tau = decay + persistence * over
             ref[:, :3] = np.exp(-sf / tau[None, :]) * now[None, :3]
         if self.params.reference == 'trend' and np.any(self.params.trend > 0.0):
             ref[:, :3] += fade[:, :3] * self._carried(sf) * self.state.slope[None, :]

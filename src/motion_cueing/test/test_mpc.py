@@ -522,6 +522,35 @@ def test_persistence_per_axis_acts_on_its_own_axis_only():
     assert np.abs(plans['both'] - plans['none']).max() > 0.2 * np.abs(plans['none']).max()
 
 
+@pytest.mark.parametrize('level', [1.0, -1.0])
+def test_a_level_held_while_speeding_up_is_expected_to_last_less_long(level):
+    """prediction_persistence_speeding_up k: a held surge level fades over the horizon as
+    exp(−τ/(decay + k·persistence·(held − hold_after))) while it is positive, and with k = 1
+    while it is negative (a braking), as the closed form says; the sway's is untouched."""
+    base = {'prediction_persistence': 1.0, 'prediction_trend': 0.0}
+    u = np.array([level, 0.5, 0.0, 0.0, 0.0, 0.0])
+    refs = {}
+    for k in (1.0, 0.4):
+        p = MpcParams.defaults().with_values({**base, 'prediction_persistence_speeding_up': k})
+        mpc = MpcCueing(p, HX)
+        for i in range(301):                      # held 3 s
+            mpc.step(0.0 if i == 0 else 0.01, u)
+        t_mid = mpc._problem.grid.t_mid[:, None] + p.lead[[0, 1, 2, 0, 1, 1]][None, :]
+        now = np.array([mpc._u[0], mpc._u[1], mpc._u[2], 0.0, 0.0, 0.0])
+        refs[k] = mpc._live_reference(t_mid, now)
+        held = mpc.state.held_for
+        share = np.array([k if level > 0.0 else 1.0, 1.0, 1.0])
+        tau = p.decay + share * p.persistence * np.maximum(held - p.hold_after, 0.0)
+        np.testing.assert_allclose(refs[k][:, :3], np.exp(-t_mid[:, :3] / tau) * now[:3],
+                                   rtol=1e-12)
+    assert held[0] > 2.0
+    np.testing.assert_allclose(refs[0.4][:, 1], refs[1.0][:, 1], rtol=1e-12)
+    if level > 0.0:
+        assert refs[0.4][-1, 0] < 0.9 * refs[1.0][-1, 0]
+    else:
+        np.testing.assert_allclose(refs[0.4], refs[1.0], rtol=1e-12)
+
+
 def test_a_level_counts_as_held_only_while_the_input_stays_near_it():
     mpc = MpcCueing(MpcParams.defaults().with_values({'prediction_persistence': 1.0}), HX)
     for k in range(200):
