@@ -21,6 +21,13 @@
 # 0.4 s forecast of every axis: 101 / 98); with weight.jerk_forecast.x (0.1, 0.2, 0.3 and
 # 0.5 tried: 100 / 78, 100 / 78, 100 / 78, 100 / 76) 100 / 78.  Checked on holdout7,
 # unseen until then: 9 of 10, 8 with the lower RMS error (8 / 7 without the jerk weight).
+# prediction_persistence_speeding_up 0.6 (2026-12-15; 0, 0.25, 0.5, 0.6, 0.7 tried: 101 / 74,
+# 101 / 75, 102 / 77, 102 / 78, 100 / 77 on the 104 axes): while the truck speeds up, x's
+# level is expected to last 0.6 times as long as a braking's (a pull-away is power-limited
+# and ends at the speed wanted): 102 / 78 (the stop-and-go cycles' false cues 2.4 -> 1.8 %,
+# the +2 m/s² step in time; the 0.8 m/s² step's RMS error above the classical filter's).
+# Checked on holdout9, unseen until then: 16 / 11 of 20, as without it (its stop-and-go's
+# false cues 3.6 -> 3.2 %, still out); holdout5 to holdout8 62 / 44 of 60, against 61 / 44.
 # README, "When a braking ends, from the speed".
 mpc_cueing:
   ros__parameters:
@@ -29,6 +36,7 @@ mpc_cueing:
     prediction_persistence.x: 0.355
     prediction_persistence.y: 0.0
     prediction_persistence.z: 0.355
+    prediction_persistence_speeding_up: 0.6
     prediction_hold_after: 0.836
     prediction_decay.x: 0.71
     prediction_decay.y: 0.8
