@@ -88,6 +88,7 @@ bad=(
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p tilt.max_angle:=level"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p weight.specific_force_rate:=-0.5"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p weight.jerk_forecast.x:=-1.0"
+  "mpc_cueing|motion_cueing mpc_cueing --ros-args -p prediction_persistence_speeding_up:=1.5"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --params-file typo.yaml"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
   "variants|washout_tuner variants missing.yaml"
