@@ -21,7 +21,7 @@
 # 0.4 s forecast of every axis: 101 / 98); with weight.jerk_forecast.x (0.1, 0.2, 0.3 and
 # 0.5 tried: 100 / 78, 100 / 78, 100 / 78, 100 / 76) 100 / 78.  Checked on holdout7,
 # unseen until then: 9 of 10, 8 with the lower RMS error (8 / 7 without the jerk weight).
-# prediction_persistence_speeding_up 0.6 (2026-12-15; 0, 0.25, 0.5, 0.6, 0.7 tried: 101 / 74,
+# prediction_persistence_speeding_up 0.6 (2026-12-15; 0, 0.25, 0.5, 0.6, 0.7 tried: 102 / 74,
 # 101 / 75, 102 / 77, 102 / 78, 100 / 77 on the 104 axes): while the truck speeds up, x's
 # level is expected to last 0.6 times as long as a braking's (a pull-away is power-limited
 # and ends at the speed wanted): 102 / 78 (the stop-and-go cycles' false cues 2.4 -> 1.8 %,

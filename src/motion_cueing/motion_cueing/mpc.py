@@ -23,8 +23,10 @@ know ahead of its acceleration (air brakes: up to 0.45 s from the pedal to the b
 chambers' pressure, FMVSS 121 S5.3.3), not the driver's intentions.  With
 ``prediction_persistence`` a level the input has held for a while is expected
 to last the longer the longer it has been held (off by default: it sustains a level but
-cues its end late; README).  ``compare:=perceived`` puts the otolith and canal models on
-the error (mpc_perception.py); by default the cost compares the raw signals.
+cues its end late; README), on x while the vehicle speeds up only
+``prediction_persistence_speeding_up`` of it (a pull-away is power-limited).
+``compare:=perceived`` puts the otolith and canal models on the error
+(mpc_perception.py); by default the cost compares the raw signals.
 
 The QP is solved with DAQP, a dual active-set solver for
 small dense QPs, warm-started from the last working set (cold at a reset); it was

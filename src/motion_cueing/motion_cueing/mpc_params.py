@@ -92,8 +92,9 @@ def _mpc_specs() -> list[ParamSpec]:
     s += _prediction_specs()
     s.append(ParamSpec('prediction_persistence_speeding_up', 'persistence_speeding_up', None,
                        1.0, 0.0, 1.0, '1', 'share of prediction_persistence.x that holds while '
-                       'the vehicle speeds up (x input > 0): a truck\'s pull-away is '
-                       'power-limited (a = P/(m·v) falls as it gathers speed) and ends where '
+                       'the vehicle speeds up (x input > 0, driving forward): a truck\'s '
+                       'pull-away is power-limited (a = P/(m·v) falls as it gathers speed) and '
+                       'ends where '
                        'the driver has the speed wanted, where a braking\'s level is held to '
                        'the stop; 1: the same both ways', tunable=False))
     s.append(ParamSpec('weight.false_cue', 'w_false', None, 3.0, 0.0, 1e5, '1/(m^2 s^3)',
