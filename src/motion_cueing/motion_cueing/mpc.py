@@ -57,6 +57,8 @@ from .washout import WashoutOutput, tanh_scale
 
 OMEGA_LEAK = 2.0      # s: the vehicle's angular velocity, from its α, forgets its drift
 RATE_FILTER = 0.1     # s: low-pass of the input's rate of change (reference:=trend)
+HEAVE_ONLY = np.array([0.0, 0.0, 1.0])     # the heave feedthrough's share of x, y, z
+HEAVE_ONLY.flags.writeable = False
 HOLD_BAND = 0.05      # m/s²: the input stays within this (+ HOLD_SHARE of the level) of a
 HOLD_SHARE = 0.05     # level for it to count as held (prediction_persistence)
 FORECAST_MAX_AGE = 0.5   # s: a forecast that began longer ago is stale (its sender stopped)
@@ -177,6 +179,7 @@ class MpcCueing:
         self.state = MpcState.neutral()
         self._heave.reset()
         self._lead_share = 0.0
+        self._slope_dt, self._slope_keep = 0.0, 1.0     # dt and e^(−dt/RATE_FILTER)
         self._last_rate = np.zeros(2)     # the tilt rate of the last output (rad/s)
         self._dt = 0.0                    # the last step's length (s)
         self._u = np.zeros(6)
@@ -271,14 +274,17 @@ class MpcCueing:
         p = self.params
         u = np.asarray(u_in, dtype=float)
         self._desired = np.concatenate([tanh_scale(u[:3], p.a_max), u[3:]])
-        planned = u[:3].copy()       # the heave's low band (all of it with the split off)
-        planned[2] = self._heave.step(dt if self._started else 0.0, u[2])
-        scaled = np.concatenate([tanh_scale(planned, p.a_max), u[3:]])
+        low = self._heave.step(dt if self._started else 0.0, u[2])  # the heave's low band
+        if low == u[2]:              # all of it (the split off): scaled as desired
+            scaled = self._desired.copy()
+        else:
+            planned = u[:3].copy()
+            planned[2] = low
+            scaled = np.concatenate([tanh_scale(planned, p.a_max), u[3:]])
         if self._started and dt > 0.0:
             self._advance(dt, scaled)
-            step = dt / LEAD_RAMP
-            self._lead_share += float(np.clip(p.lag_compensation - self._lead_share,
-                                              -step, step))
+            step = dt / LEAD_RAMP    # (floats: np.clip on a scalar costs 5 µs a sample)
+            self._lead_share += min(max(p.lag_compensation - self._lead_share, -step), step)
         self._started = True
         self._dt = dt
         self._u = scaled
@@ -308,7 +314,9 @@ class MpcCueing:
         s.omega = s.omega + (scaled[3:] - s.omega / OMEGA_LEAK) * dt
         # the input's rate of change, low-passed over RATE_FILTER (a noisy input's slope)
         rate = (scaled[:3] - self._u[:3]) / dt
-        s.slope = rate + (s.slope - rate) * np.exp(-dt / RATE_FILTER)
+        if dt != self._slope_dt:     # the same factor while the samples come regularly
+            self._slope_dt, self._slope_keep = dt, np.exp(-dt / RATE_FILTER)
+        s.slope = rate + (s.slope - rate) * self._slope_keep
         held = np.abs(scaled[:3] - s.level) <= HOLD_BAND + HOLD_SHARE * np.abs(s.level)
         s.held_for = np.where(held, s.held_for + dt, 0.0)
         s.level = np.where(held, s.level, scaled[:3])
@@ -496,7 +504,7 @@ class MpcCueing:
         p, s, hv = self.params, self.state, self._heave
         a = s.held
         tilt = np.array([s.tilt[1], -s.tilt[0], 0.0])
-        feed = np.array([0.0, 0.0, 1.0])
+        feed = HEAVE_ONLY
         rpy_rate = np.array([a[RY], -a[RX], s.yaw_rate])
         # the tilt's rate steps at a replan: its acceleration as one step's impulse
         rpy_accel = np.array([0.0, 0.0, a[YAW]])
@@ -505,7 +513,8 @@ class MpcCueing:
         self._last_rate = rpy_rate[:2].copy()
         k, w, z = self._lead_share, p.actuator_omega, p.actuator_zeta
         position = s.p + k * actuator_lead(s.v, a[:3], w, z) + hv.offset * feed
-        rpy = self._pose()[3:] + k * actuator_lead(rpy_rate, rpy_accel, w, z)
+        rpy = np.array([s.tilt[1], -s.tilt[0], s.yaw]) + k * actuator_lead(rpy_rate,
+                                                                            rpy_accel, w, z)
         return WashoutOutput(desired=self._desired.copy(), position=position,
                              velocity=s.v + hv.velocity * feed,
                              accel=a[:3] + hv.accel * feed, rpy=rpy,
