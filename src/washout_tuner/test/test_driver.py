@@ -1,6 +1,7 @@
 """The driver's view of a cue, and the driver fitness, against independent, hand-made
 signals with closed-form RMS errors."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -289,3 +290,29 @@ def test_a_panel_where_nothing_is_felt_is_drawn_at_the_threshold_s_scale():
     noise = 1e-15 * np.sin(37.0 * t)
     assert quiet_limits([np.zeros_like(t), noise]) == (-0.5, 0.5)
     assert quiet_limits([np.zeros_like(t), 0.3 * np.sin(t)]) is None
+
+
+def test_variants_over_several_sets_sums_their_tallies(capsys, monkeypatch):
+    """--set A,B prints each set's lines and tallies under its name, then their sum, which
+    equals the two tallies added; "choice" names the six sets the presets were chosen on;
+    an unknown name among them is refused by argparse (exit 2)."""
+    from washout_tuner import variants as v
+    from washout_tuner.scenarios import braking, unit_step
+    short = {'a': lambda: {'step': unit_step(duration=4.0)},
+             'b': lambda: {'step': unit_step(duration=4.0),
+                           'braking': braking(duration=6.0)}}
+    monkeypatch.setattr(v, 'SETS', {**v.SETS, **short})
+    washout = str(Path(__file__).resolve().parents[2] / 'motion_cueing' / 'config'
+                  / 'washout.yaml')
+    assert v.main([washout, 'default', '--set', 'a,b']) == 0
+    out = capsys.readouterr().out.splitlines()
+    tallies = [line for line in out if line.startswith('default: ')]
+    assert out[0] == '[a]' and '[b]' in out and out[-2] == '[a,b]'
+    counts = [tuple(int(w) for w in line.split() if w.isdigit()) for line in tallies]
+    assert len(counts) == 3 and counts[0][0] == 1 and counts[1][0] == 2   # axes counted
+    assert counts[2] == tuple(a + b for a, b in zip(counts[0], counts[1]))
+    assert v.set_names('choice') == list(v.CHOICE) and v.set_names('holdout9,shipped') == [
+        'holdout9', 'shipped']
+    with pytest.raises(SystemExit) as exc:
+        v.main([washout, '--set', 'a,unseen'])
+    assert exc.value.code == 2

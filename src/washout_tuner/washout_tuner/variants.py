@@ -1,5 +1,5 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
-[--set variants|holdout|holdout2|…|holdout9|shipped] [--forecast-gain G]
+[--set SET[,SET…]|choice] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
@@ -401,6 +401,48 @@ def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexap
     return lines, {k: tuple(v) for k, v in tally.items()}
 
 
+# the sets the presets have been chosen on (README, "When a braking ends, from the speed")
+CHOICE = ('shipped', 'variants', 'holdout', 'holdout2', 'holdout3', 'holdout4')
+
+
+def set_names(text: str) -> list[str]:
+    """--set's value: one set, several joined by commas, or ``choice`` (CHOICE)."""
+    names = [n for part in text.split(',') for n in
+             (CHOICE if part.strip() == 'choice' else (part.strip(),))]
+    unknown = [n for n in names if n not in SETS]
+    if not names or unknown:
+        raise argparse.ArgumentTypeError(
+            f'unknown set {", ".join(unknown) or repr(text)} (sets: {", ".join(SETS)}, '
+            'or choice: ' + ','.join(CHOICE) + ')')
+    return names
+
+
+def _report(classical: WashoutParams, mpcs: dict[str, MpcParams], sets: list[str],
+            error: ForecastError, from_speed: bool) -> None:
+    """Each set's lines and tallies; with more than one set, each under its name and the
+    tallies summed at the end."""
+    total = {label: [0, 0, 0] for label in mpcs}
+    hexapod = Hexapod(truck_cab_hexapod())
+    for which in sets:
+        lines, tally = compare(classical, mpcs, hexapod, which, error, from_speed)
+        if len(sets) > 1:
+            print(f'[{which}]')
+        print('\n'.join(lines))
+        for label, counts in tally.items():
+            _tally_line(label, counts)
+            total[label] = [a + b for a, b in zip(total[label], counts)]
+    if len(sets) > 1:
+        print(f'[{",".join(sets)}]')
+        for label, counts in total.items():
+            _tally_line(label, counts)
+
+
+def _tally_line(label: str, counts: tuple[int, int, int] | list[int]) -> None:
+    n, ok, both = counts
+    print(f'{label}: {ok} of {n} axes meet the criteria, {both} of them with an RMS '
+          'error below the classical filter\'s')
+
+
 def _mpcs(specs: list[str]) -> dict[str, MpcParams]:
     out = {}
     for spec in specs or ['default']:
@@ -415,8 +457,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('classical', help='the tuned classical washout (tuned.yaml of tune)')
     ap.add_argument('mpc', nargs='*', help='LABEL=PARAMS.yaml of an MPC, or "default" '
                     '(default: the MPC defaults)')
-    ap.add_argument('--set', dest='which', choices=tuple(SETS), default='variants',
-                    help='variants: a check set (one number was chosen on it); holdout: '
+    ap.add_argument('--set', dest='which', type=set_names, default=['variants'],
+                    metavar='SET[,SET…]|choice',
+                    help='one set, several joined by commas (each set\'s tallies, then their '
+                    'sum), or choice: the six the presets were chosen on (shipped to '
+                    'holdout4). variants: a check set (one number was chosen on it); holdout: '
                     'the first held-out set; holdout2: defined before a change made for '
                     'what holdout showed, never used for a choice; holdout3: defined '
                     'when the earlier sets were found to vary lateral manoeuvres by speed '
@@ -453,12 +498,7 @@ def main(argv: list[str] | None = None) -> int:
                              '--forecast-gain, -stretch, -reach or -axes')
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
-    lines, tally = compare(classical, mpcs, Hexapod(truck_cab_hexapod()), args.which, error,
-                           args.forecast_from_speed)
-    print('\n'.join(lines))
-    for label, (n, ok, both) in tally.items():
-        print(f'{label}: {ok} of {n} axes meet the criteria, {both} of them with an RMS '
-              'error below the classical filter\'s')
+    _report(classical, mpcs, args.which, error, args.forecast_from_speed)
     return 0
 
 
