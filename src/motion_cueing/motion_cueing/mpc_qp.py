@@ -32,6 +32,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
+from scipy.linalg import solve_triangular
 
 from motion_common.constants import G, TRANSLATIONAL_ACCELERATION_THRESHOLD
 from motion_common.vestibular import PARAMETER_SETS
@@ -126,6 +127,20 @@ class CueingQP:
         self._build_cost(p)
         self._build_constraints(p)
         self._template = self._rows_template()
+        self._factor: tuple[np.ndarray | None] | None = None     # (R⁻¹,) once made
+
+    def hessian_factor(self) -> np.ndarray | None:
+        """R⁻¹ with H = RᵀR (R upper), what the least-distance form needs
+        (qp_solvers.DaqpSolver); made at the first call and kept with the problem, so that
+        the solvers made anew at every reset do not factor it again (12 problems of the
+        standstill preset: 2.1 ms a reset); None where H is not positive definite."""
+        if self._factor is None:
+            try:
+                r = np.linalg.cholesky(self.hessian).T
+                self._factor = (solve_triangular(r, np.eye(self.nx), lower=False),)
+            except np.linalg.LinAlgError:
+                self._factor = (None,)
+        return self._factor[0]
 
     def block(self, i: int) -> slice:
         return slice(i * self.n, (i + 1) * self.n)
@@ -308,7 +323,7 @@ class CueingQP:
         a[self.workspace_rows, :self.nv] = a_ws
         if not self.ns:
             return a, upper, lower
-        return self._with_false_cue_rows(s, a, upper, lower, ref)
+        return self._with_false_cue_bounds(s, a, upper, lower, ref)
 
     def _rows_template(self) -> np.ndarray:
         """A with the workspace's rows zero: the rows that do not change from plan to plan
@@ -380,9 +395,9 @@ class CueingQP:
             else:
                 upper[rows] = rate
 
-    def _with_false_cue_rows(self, s: MpcState, a: np.ndarray, upper: np.ndarray,
-                             lower: np.ndarray, ref: np.ndarray
-                             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _with_false_cue_bounds(self, s: MpcState, a: np.ndarray, upper: np.ndarray,
+                               lower: np.ndarray, ref: np.ndarray
+                               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The bounds of the soft rows (``a`` has them, after the others: _rows_template)
         on the felt specific force (x, y), per interval, both ways:
 

@@ -27,19 +27,15 @@ class DaqpSolver:
 
     def __init__(self, problem: CueingQP) -> None:
         import daqp
-        from scipy.linalg import solve_triangular
         self._daqp = daqp
         self._model: object | None = None
         self._problem = problem
-        nx = problem.hessian.shape[0]
-        try:
-            r = np.linalg.cholesky(problem.hessian).T         # H = RᵀR
-            self._rinv: np.ndarray | None = solve_triangular(r, np.eye(nx), lower=False)
-        except np.linalg.LinAlgError:   # not positive definite: every solve fails, as
-            self._rinv = None           # DAQP's own setup would (the caller falls back)
+        # None where H is not positive definite: every solve fails, as DAQP's own setup
+        # would (the caller falls back)
+        self._rinv = problem.hessian_factor()
         self._m: np.ndarray | None = None                    # [R⁻¹ (simple bounds); A R⁻¹]
         self._a_kept: tuple[np.ndarray, np.ndarray] | None = None   # A's unchanging rows
-        self._zero = np.zeros(nx)
+        self._zero = np.zeros(problem.nx)
 
     def _ldp_rows(self, a: np.ndarray, bounds: int) -> np.ndarray:
         """M for ``a``: the rows of A R⁻¹ that the problem says change (and all of them

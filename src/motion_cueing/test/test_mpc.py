@@ -1,6 +1,5 @@
 """Model predictive cueing: its prediction model against step-by-step integration, its
 constraints against the exact kinematics, its cue against the vehicle's, and its safety."""
-import copy
 import dataclasses
 import math
 
@@ -410,7 +409,7 @@ def test_a_hessian_that_cannot_be_factored_fails_each_solve_and_raises_nothing()
     for k in range(20):
         mpc.step(0.0 if k == 0 else 0.01, np.array([1.0, 0.5, 0.0, 0.0, 0.0, 0.0]))
     prob, f, (a, upper, lower) = _qp_at(mpc)
-    bad = copy.copy(prob)
+    bad = CueingQP(prob.params)                 # the same problem, before it is factored
     bad.hessian = np.zeros_like(prob.hessian)
     assert DaqpSolver(bad).solve(f, a, upper, lower) is None
     assert DaqpSolver(prob).solve(f, a, upper, lower) is not None
