@@ -27,7 +27,7 @@
 # and ends at the speed wanted): 102 / 78 (the stop-and-go cycles' false cues 2.4 -> 1.8 %,
 # the +2 m/s² step in time; the 0.8 m/s² step's RMS error above the classical filter's).
 # Checked on holdout9, unseen until then: 16 / 11 of 20, as without it (its stop-and-go's
-# false cues 3.6 -> 3.2 %, still out); holdout5 to holdout8 62 / 44 of 60, against 61 / 44.
+# false cues 3.6 -> 3.2 %, still out); holdout5 to holdout8 46 / 33 of 50, against 45 / 33.
 # README, "When a braking ends, from the speed".
 mpc_cueing:
   ros__parameters:
