@@ -47,6 +47,9 @@ from the scenario generators, never written as bags.  Seven sets:
   (2026-12-15) as the check of that choice, which was not kept (README): a check set
   since;
 - ``holdout9``: holdout8's kinds with new numbers, defined in a commit of its own
+  (2026-12-15) before any cueing ran on it, for the next choice.  Run once (2026-12-15)
+  as the check of the pull-away share (README): a check set since;
+- ``holdout10``: the same kinds again with new numbers, defined in a commit of its own
   (2026-12-15) before any cueing ran on it, for the next choice.  Never to be used for a
   choice.
 
@@ -360,10 +363,40 @@ def holdout9() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout10() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a tenth held-out set, defined (2026-12-15) before any cueing ran on
+    it, once holdout9 had been run as the check of the pull-away share: the kinds of
+    holdout8 with numbers no earlier set uses, for the next choice.  Never to be used for
+    a choice."""
+    return {
+        'random_linear seed 17': sc.random_linear(seed=17),
+        'random_linear seed 18 within 2.8 m/s²': sc.random_linear(seed=18, limit=2.8),
+        'braking at 1.6 m/s²': _scaled(sc.braking(), 1.6 / 3.0),
+        'braking at 2.6 m/s²': _scaled(sc.braking(), 2.6 / 3.0),
+        'braking at 3.3 m/s²': _scaled(sc.braking(), 3.3 / 3.0),
+        'step of 1.6 m/s²': _scaled(sc.unit_step(), 1.6),
+        'step of -0.7 m/s²': _scaled(sc.unit_step(), -0.7),
+        'step of -1.9 m/s²': _scaled(sc.unit_step(), -1.9),
+        'lane_change over its road at 21 m/s': sc.lane_change(speed=21.0, over_ground=True),
+        'slalom through its cones at 18.5 m/s': sc.slalom(speed=18.5, over_ground=True),
+        'emergency braking from 19 m/s at 5.2 m/s²':
+            pm.emergency_braking(duration=10.0, speed=19.0, decel=5.2),
+        'slowing from 25 to 10 m/s at 1.9 m/s²':
+            pm.slowing_down(duration=14.0, speed=25.0, to=10.0, decel=1.9),
+        'stop_and_go, a gentle and a middling cycle':
+            pm.stop_and_go(((0.9, 4.5, 1.6), (1.3, 3.2, 2.2)), cruise=2.6, stand=2.4),
+        'long curve right, 110 m at 15 m/s':
+            pm.long_curve(duration=20.0, speed=15.0, radius=-110.0, entry=2.6, hold=7.5),
+        'braking at 2.5 m/s² in a 180 m curve from 19 m/s':
+            pm.braking_in_curve(speed=19.0, radius=180.0, decel=2.5),
+        'roundabout from 12 m/s, 26 m of ring': pm.roundabout(speed=12.0, ring=26.0),
+    }
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
         'holdout6': holdout6, 'holdout7': holdout7, 'holdout8': holdout8,
-        'holdout9': holdout9, 'shipped': shipped}
+        'holdout9': holdout9, 'holdout10': holdout10, 'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -470,8 +503,9 @@ def main(argv: list[str] | None = None) -> int:
                     'numbers and brakings released at speed, looked at; holdout6: the same '
                     'kinds again, never used for a choice; holdout7: again, for the choice '
                     'after that; holdout8: the shipped kinds and those, run once as the '
-                    'check of a choice not kept; holdout9: the same kinds again, for the next '
-                    'choice; shipped: the shipped '
+                    'check of a choice not kept; holdout9: the same kinds again, run once as '
+                    'the check of a choice; holdout10: again, for the next choice; shipped: '
+                    'the shipped '
                     'bags\' series (default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
