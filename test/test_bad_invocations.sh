@@ -95,6 +95,7 @@ bad=(
   "variants|washout_tuner variants typo.yaml"
   "variants|washout_tuner variants typo.yaml --set unseen"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --set choice,typo"
+  "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml default default"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-gain -1"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-stretch nan"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-axes q"

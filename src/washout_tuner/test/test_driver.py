@@ -141,7 +141,9 @@ def test_the_comparison_refuses_bad_folders_with_one_line(tmp_path, capsys):
     (tmp_path / 'broken').mkdir()
     (tmp_path / 'broken' / 'metrics.json').write_text('{', encoding='utf-8')
     for args in ([str(tmp_path / 'out'), f'a={tmp_path / "missing"}'],
-                 [str(tmp_path / 'out'), f'a={tmp_path / "broken"}'], [str(tmp_path)]):
+                 [str(tmp_path / 'out'), f'a={tmp_path / "broken"}'], [str(tmp_path)],
+                 [str(tmp_path / 'out'), f'={tmp_path / "broken"}'],
+                 [str(tmp_path / 'out'), f'a={tmp_path}', f'a={tmp_path / "broken"}']):
         assert main(args) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and err[0].startswith('comparison: error: ')
@@ -316,3 +318,15 @@ def test_variants_over_several_sets_sums_their_tallies(capsys, monkeypatch):
     with pytest.raises(SystemExit) as exc:
         v.main([washout, '--set', 'a,unseen'])
     assert exc.value.code == 2
+
+
+def test_variants_refuses_an_mpc_without_a_label_or_a_label_given_twice(capsys):
+    """A second MPC under the same label would replace the first's lines unseen."""
+    from washout_tuner import variants as v
+    config = Path(__file__).resolve().parents[2] / 'motion_cueing' / 'config'
+    washout, preview = str(config / 'washout.yaml'), str(config / 'mpc_preview.yaml')
+    for mpcs in ([f'={preview}'], ['a='], [f'a={preview}', f'a={preview}'],
+                 ['default', 'default']):
+        assert v.main([washout, *mpcs, '--set', 'shipped']) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith('variants: error: ')

@@ -166,10 +166,15 @@ def _load(folder: str) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    if len(argv) < 2 or any('=' not in a for a in argv[1:]):
+    pairs = [a.split('=', 1) for a in argv[1:]]
+    if len(argv) < 2 or any(len(p) < 2 or not p[0] or not p[1] for p in pairs):
         return fail('comparison', 'usage: comparison OUT LABEL=EVALUATION_DIR ...')
     out = Path(argv[0])
-    dirs = dict(a.split('=', 1) for a in argv[1:])
+    dirs = dict(pairs)
+    if len(dirs) < len(pairs):     # a second would silently replace the first's rows
+        labels = [k for k, _ in pairs]
+        twice = sorted({k for k in labels if labels.count(k) > 1})
+        return fail('comparison', 'each LABEL once: ' + ', '.join(twice) + ' given twice')
     try:
         runs = {k: _load(v) for k, v in dirs.items()}
         bags = [set(m.get('bags', {})) for m in runs.values()]

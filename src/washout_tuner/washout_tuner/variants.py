@@ -442,7 +442,7 @@ def set_names(text: str) -> list[str]:
     """--set's value: one set, several joined by commas, or ``choice`` (CHOICE)."""
     names = [n for part in text.split(',') for n in
              (CHOICE if part.strip() == 'choice' else (part.strip(),))]
-    unknown = [n for n in names if n not in SETS]
+    unknown = [repr(n) if not n else n for n in names if n not in SETS]
     if not names or unknown:
         raise argparse.ArgumentTypeError(
             f'unknown set {", ".join(unknown) or repr(text)} (sets: {", ".join(SETS)}, '
@@ -477,9 +477,15 @@ def _tally_line(label: str, counts: tuple[int, int, int] | list[int]) -> None:
 
 
 def _mpcs(specs: list[str]) -> dict[str, MpcParams]:
+    """LABEL=PARAMS.yaml, PARAMS.yaml (its path the label) or "default", each label once
+    (a second would silently replace the first's lines)."""
     out = {}
     for spec in specs or ['default']:
-        label, _, path = spec.partition('=')
+        label, eq, path = spec.partition('=')
+        if not label.strip() or (eq and not path):
+            raise ValueError(f'"{spec}": an MPC is LABEL=PARAMS.yaml, PARAMS.yaml or default')
+        if label in out:
+            raise ValueError(f'the label "{label}" is given twice')
         out[label] = MpcParams.defaults() if not path and label == 'default' else \
             load_mpc_params_file(path or label)
     return out
