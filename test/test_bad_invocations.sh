@@ -59,6 +59,7 @@ bad=(
   "evaluate|washout_tuner evaluate --bag $bag --out ev --params-file inconsistent.yaml"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --params-file typo.yaml"
   "evaluate|washout_tuner evaluate --bag truncated --out ev"
+  "tune|washout_tuner tune --bag $bag --validate-bag $bag --out tu"
   "evaluate|washout_tuner evaluate --bag no_accel --out ev"
   "tune|washout_tuner tune --bag $bag --out tu --population 0"
   "play|washout_tuner play"

@@ -167,6 +167,24 @@ def test_forecast_from_speed_refuses_what_would_not_do_what_it_says(tmp_path, ca
         assert not out.exists() or not any(out.iterdir())
 
 
+def test_a_bag_named_twice_is_refused_before_any_result_is_written(tmp_path, capsys):
+    """Each bag is reported under its folder's name (metrics.json, NAME.png): a second bag
+    of that name, or one tuned on and validated on too, would replace the first's."""
+    t, u = SCENARIOS['step']()
+    write_accel_bag(tmp_path / 'step', t, u)
+    write_accel_bag(tmp_path / 'other' / 'step', t, 0.5 * u)
+    a, b = str(tmp_path / 'step'), str(tmp_path / 'other' / 'step')
+    from washout_tuner.cli import tune_main
+    for main, argv in ((evaluate_main, ['--bag', a, '--bag', b]),
+                       (evaluate_main, ['--bag', a, '--bag', a]),
+                       (tune_main, ['--bag', a, '--validate-bag', a])):
+        out = tmp_path / 'out'
+        assert main(argv + ['--out', str(out)]) == 2, argv
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and 'a bag named twice' in err[0] and 'step' in err[0], err
+        assert not out.exists() or not any(out.iterdir())
+
+
 def test_from_speed_refuses_a_speed_twice_and_a_wrong_length():
     with pytest.raises(ValueError, match='one of them'):
         FromSpeed(3.0, measured=np.zeros(3))

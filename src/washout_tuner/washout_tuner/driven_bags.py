@@ -84,7 +84,14 @@ def load_scenarios(args: argparse.Namespace, *bag_lists: list[str]
                    ) -> list[list[Scenario]]:
     """The Scenarios of each list of bags (``--bag``, ``--validate-bag``) with
     ``args.topic``, and with ``args.forecast_from_speed`` each one's forecast from its
-    speed; an ``--initial-speed`` naming none of the bags is refused (a typo)."""
+    speed; an ``--initial-speed`` naming none of the bags is refused (a typo), and so is a
+    folder name given twice."""
+    names = [Path(b).name for bags in bag_lists for b in bags]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:   # each bag's results are filed under its name: a second would replace them
+        raise UsageError('a bag named twice (among --bag and --validate-bag): '
+                         + ', '.join(twice) + ' (each bag is reported under its folder\'s '
+                         'name, and one tuned on is not validated on)')
     speeds = initial_speeds(args.initial_speed)
     used: set[str] = set()
     out = [[_scenario(b, args.topic, args.forecast_from_speed, speeds, used) for b in bags]
