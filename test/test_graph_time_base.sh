@@ -3,9 +3,18 @@
 # 1. a bag played twice, and with --loop;  2. a bag after live input;
 # 3. the washout restarted alone;  4. a 0.4 s stall while the cab is rolled: cueing
 # resumes with the first sample back, without a jump.
+# CUEING=mpc_cueing runs the same with the MPC in the washout's place
+# (test_graph_time_base_mpc.sh); its log is still washout.log.
 source "$(dirname "$0")/lib.sh"
 bag="$MC_ROOT/bags/lane_change"
-start washout ros2 run motion_cueing washout; w=$LAST_PID
+cueing=${CUEING:-washout}
+case "$cueing" in
+  washout) restart_params="$MC_ROOT/src/motion_cueing/config/washout.yaml" ;;
+  mpc_cueing) restart_params="$MC_ROOT/src/motion_cueing/config/mpc_sustained.yaml" ;;
+  *) fail "CUEING=$cueing: washout or mpc_cueing" ;;
+esac
+log "cueing: $cueing"
+start washout ros2 run motion_cueing "$cueing"; w=$LAST_PID
 start ik ros2 run hexapod_kinematics inverse_kinematics; k=$LAST_PID
 start platform ros2 run platform_sim platform; p=$LAST_PID
 start monitor ros2 run vestibular_monitor monitor; m=$LAST_PID
@@ -35,7 +44,7 @@ ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 --ros-args -p wait_
   || fail "play 2"
 wait "$l1" || fail "listener"
 python3 "$HELPERS/check_time_base.py" passes "$WORK/twice.json" 2 || fail "bag played twice"
-grep -q "new time base" "$WORK/washout.log" || fail "the washout logged no new time base"
+grep -q "new time base" "$WORK/washout.log" || fail "$cueing logged no new time base"
 grep -q "new time base" "$WORK/platform.log" || fail "the platform logged no new time base"
 start listen2 python3 "$HELPERS/time_base_probe.py" listen "$WORK/loop.json" --seconds 16
 l2=$LAST_PID
@@ -52,18 +61,17 @@ python3 "$HELPERS/time_base_probe.py" live "$WORK/live.json" --seconds 2 > "$WOR
   || { cat "$WORK/live.log"; fail "live stream"; }
 played after_live "a bag after live input"
 
-log "3. the washout restarted alone (a tuned file, say), then the bag again"
-stop "$w" || fail "washout did not stop cleanly"
-start washout2 ros2 run motion_cueing washout --ros-args \
-  --params-file "$MC_ROOT/src/motion_cueing/config/washout.yaml"
+log "3. the cueing node restarted alone (a tuned file, say), then the bag again"
+stop "$w" || fail "$cueing did not stop cleanly"
+start washout2 ros2 run motion_cueing "$cueing" --ros-args --params-file "$restart_params"
 w=$LAST_PID
 wait_log washout2 ready
-played restart "after a washout restart"
+played restart "after a $cueing restart"
 
 log "4. a 0.4 s stall in /vehicle/accel while the cab is rolled"
 python3 "$HELPERS/time_base_probe.py" stall "$WORK/stall.json" --before 5 --pause 0.4 --after 3 \
   > "$WORK/stall.log" 2>&1 || { cat "$WORK/stall.log"; fail "stall stream"; }
 python3 "$HELPERS/check_time_base.py" stall "$WORK/stall.json" || fail "the stall cost motion"
-grep -q "returning → active" "$WORK/washout2.log" || fail "the washout did not resume from its return"
+grep -q "returning → active" "$WORK/washout2.log" || fail "$cueing did not resume from its return"
 for pid in $w $k $p $m; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
 log "PASS"
