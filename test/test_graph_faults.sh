@@ -4,9 +4,18 @@
 # 2. NaN, infinity, absurd values and stamps going backwards on the input → warnings, no
 #    crash, no NaN on any topic, no jump in the commands;
 # 3. inverse_kinematics restarted mid-run → the graph recovers.
+# CUEING=mpc_cueing runs the same with the MPC in the washout's place
+# (test_graph_faults_mpc.sh); its log is still washout.log.
 source "$(dirname "$0")/lib.sh"
 geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
-start washout ros2 run motion_cueing washout; w=$LAST_PID
+cueing=${CUEING:-washout}
+case "$cueing" in
+  washout) cueing_args=() ;;
+  mpc_cueing) cueing_args=(--ros-args -p geometry_file:="$geometry") ;;   # its workspace
+  *) fail "CUEING=$cueing: washout or mpc_cueing" ;;
+esac
+log "cueing: $cueing"
+start washout ros2 run motion_cueing "$cueing" "${cueing_args[@]}"; w=$LAST_PID
 start ik ros2 run hexapod_kinematics inverse_kinematics --ros-args -p geometry_file:="$geometry"; k=$LAST_PID
 start platform ros2 run platform_sim platform --ros-args -p tier:=linear -p geometry_file:="$geometry"; p=$LAST_PID
 start monitor ros2 run vestibular_monitor monitor; m=$LAST_PID
