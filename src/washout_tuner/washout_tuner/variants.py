@@ -6,7 +6,8 @@ the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags.  Seven sets:
+from the scenario generators, never written as bags.  Eleven sets (and ``shipped``, the
+shipped bags' own series):
 
 - ``variants`` (the default): looked at over several sessions, and one number was chosen
   on them (mpc_preview.yaml's weight.velocity.x, 2026-12-14): a check, no longer unseen;
