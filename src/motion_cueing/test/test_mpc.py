@@ -183,6 +183,37 @@ def test_switching_the_felt_and_yaw_rate_bounds_live_moves_the_pose_without_a_ju
     assert m.fallbacks == 0
 
 
+def test_loading_a_preset_or_another_horizon_live_moves_the_pose_without_a_jump():
+    """What a tuned file or a preset does to a running node (set_params; the horizon, the
+    weights, the prediction all change at once): on a surge and sway of 0.25 and 0.4 Hz,
+    each switched in at 7 s and back to the defaults at 12 s; the state is kept, so no
+    pose step is larger than the motion's own before the switch plus 1 mm (0.001 rad)."""
+    from pathlib import Path
+    from motion_cueing.mpc_params import load_mpc_params_file
+    config = Path(__file__).resolve().parents[1] / 'config'
+    t = np.arange(0.0, 16.0, 0.01)
+    u = np.zeros((t.size, 6))
+    u[:, 0] = 1.5 * np.sin(2 * np.pi * 0.25 * t) * (t > 1.0)
+    u[:, 1] = 2.0 * np.sin(2 * np.pi * 0.4 * t) * (t > 1.0)
+    others = [load_mpc_params_file(str(config / 'mpc_sustained.yaml')),
+              load_mpc_params_file(str(config / 'mpc_preview.yaml')),   # no forecast sent
+              MpcParams.defaults().with_values({'horizon': 3.5}),
+              MpcParams.defaults().with_values({'horizon': 1.0})]
+    for other in others:
+        m = MpcCueing(MpcParams.defaults(), HX)
+        poses = []
+        for k in range(t.size):
+            if k in (700, 1200):
+                m.set_params(other if k == 700 else MpcParams.defaults())
+            out = m.step(0.01 if k else 0.0, u[k])
+            poses.append(np.r_[out.position, out.rpy])
+        steps = np.abs(np.diff(np.array(poses), axis=0)).max(axis=1)
+        before = steps[300:698].max()
+        for k in (700, 1200):
+            assert steps[k - 2:k + 60].max() < before + 1e-3, (other.horizon, k)
+        assert m.fallbacks == 0
+
+
 def test_the_specific_force_rate_term_is_the_error_s_change_where_the_forecast_knows():
     """The rows of weight.specific_force_rate, for random inputs, tilt and reference,
     against the sf error integrated by hand per interval (a + g·θ at mid-interval − ref):
