@@ -490,9 +490,13 @@ class MpcCueing:
         held[RX], held[RY] = -ret.velocity[4], ret.velocity[3]
         return held
 
-    def _pose(self) -> np.ndarray:
+    def _rpy(self) -> np.ndarray:
+        """The plan's roll, pitch, yaw now (rad): φ, −θ_x, ψ."""
         s = self.state
-        return np.array([s.p[0], s.p[1], s.p[2], s.tilt[1], -s.tilt[0], s.yaw])
+        return np.array([s.tilt[1], -s.tilt[0], s.yaw])
+
+    def _pose(self) -> np.ndarray:
+        return np.concatenate([self.state.p, self._rpy()])
 
     def _output(self) -> WashoutOutput:
         """The plan's pose now, commanded ahead of the actuators' lag (a share k of it,
@@ -513,8 +517,7 @@ class MpcCueing:
         self._last_rate = rpy_rate[:2].copy()
         k, w, z = self._lead_share, p.actuator_omega, p.actuator_zeta
         position = s.p + k * actuator_lead(s.v, a[:3], w, z) + hv.offset * feed
-        rpy = np.array([s.tilt[1], -s.tilt[0], s.yaw]) + k * actuator_lead(rpy_rate,
-                                                                            rpy_accel, w, z)
+        rpy = self._rpy() + k * actuator_lead(rpy_rate, rpy_accel, w, z)
         return WashoutOutput(desired=self._desired.copy(), position=position,
                              velocity=s.v + hv.velocity * feed,
                              accel=a[:3] + hv.accel * feed, rpy=rpy,

@@ -29,6 +29,7 @@ interval with weight.false_cue > 0; solved by qp_solvers.py.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol
 
 import numpy as np
@@ -127,20 +128,18 @@ class CueingQP:
         self._build_cost(p)
         self._build_constraints(p)
         self._template = self._rows_template()
-        self._factor: tuple[np.ndarray | None] | None = None     # (R⁻¹,) once made
 
+    @cached_property
     def hessian_factor(self) -> np.ndarray | None:
         """R⁻¹ with H = RᵀR (R upper), what the least-distance form needs
-        (qp_solvers.DaqpSolver); made at the first call and kept with the problem, so that
+        (qp_solvers.DaqpSolver); made at the first use and kept with the problem, so that
         the solvers made anew at every reset do not factor it again (12 problems of the
         standstill preset: 2.1 ms a reset); None where H is not positive definite."""
-        if self._factor is None:
-            try:
-                r = np.linalg.cholesky(self.hessian).T
-                self._factor = (solve_triangular(r, np.eye(self.nx), lower=False),)
-            except np.linalg.LinAlgError:
-                self._factor = (None,)
-        return self._factor[0]
+        try:
+            r = np.linalg.cholesky(self.hessian).T
+        except np.linalg.LinAlgError:
+            return None
+        return solve_triangular(r, np.eye(self.nx), lower=False)
 
     def block(self, i: int) -> slice:
         return slice(i * self.n, (i + 1) * self.n)

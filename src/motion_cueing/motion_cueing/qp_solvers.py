@@ -32,7 +32,7 @@ class DaqpSolver:
         self._problem = problem
         # None where H is not positive definite: every solve fails, as DAQP's own setup
         # would (the caller falls back)
-        self._rinv = problem.hessian_factor()
+        self._rinv = problem.hessian_factor
         self._m: np.ndarray | None = None                    # [R⁻¹ (simple bounds); A R⁻¹]
         self._a_kept: tuple[np.ndarray, np.ndarray] | None = None   # A's unchanging rows
         self._zero = np.zeros(problem.nx)
