@@ -102,6 +102,7 @@ bad=(
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-axes q"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-reach 0"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-from-speed --forecast-axes x"
+  "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-from-road --forecast-gain 0.5"
   "preset_search|washout_tuner preset_search typo.yaml --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --bag nope --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --base typo.yaml --output ps"

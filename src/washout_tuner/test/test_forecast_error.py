@@ -8,6 +8,9 @@ from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_cueing.mpc import run_mpc
 from motion_cueing.mpc_params import MpcParams
+from washout_tuner import path_manoeuvres as pm
+from washout_tuner import scenarios as sc
+from washout_tuner import variants
 from washout_tuner.forecast_error import MARGIN, ForecastError
 
 HX = Hexapod(truck_cab_hexapod())
@@ -190,3 +193,39 @@ def test_play_sends_the_recorded_next_seconds_or_an_imperfect_model_s():
     times, f = sent_forecasts(stamps, u, 0.5, ForecastError(gain=0.5))(100)
     assert times[0] == pytest.approx(0.0) and times[-1] == pytest.approx(0.5)
     np.testing.assert_allclose(f[:, 0], 0.5 * (t[100] - t[0] + 0.5 * times), atol=1e-9)
+
+
+def test_at_a_steady_speed_the_road_s_forecast_is_the_manoeuvre_s_own_lateral_ahead():
+    """In its lane the truck feels v²κ: at a steady speed the road ahead is the series'
+    own future, so the road's forecast from any sample is its next seconds exactly."""
+    series = pm.long_curve()
+    t, u = series
+    at = variants.known_ahead(series, from_road=True).forecasts(t, u, 2.0)
+    rel = t - t[0]
+    for k in (150, 450, 1400, 1600):           # clothoid in, the arc, clothoid out, beyond
+        times, fu = at(k)
+        assert times[0] == pytest.approx(rel[k]) and times[-1] - rel[k] >= 2.0
+        assert fu[:, 1] == pytest.approx(np.interp(times, rel, u[:, 1]), abs=1e-9)
+        assert np.all(np.isnan(fu[:, [0, 2]]))          # no braking: x not known
+    assert np.all(np.isnan(at(1900)[1]))        # the curve behind, the road straight: nothing
+
+
+def test_braking_in_a_curve_the_road_s_forecast_adds_y_to_the_stop_s_x():
+    series = pm.braking_in_curve()
+    t, u = series
+    road = variants.known_ahead(series, from_road=True).forecasts(t, u, 2.0)
+    stop = variants.known_ahead(series, from_road=False).forecasts(t, u, 2.0)
+    for k in (700, 900):
+        (tr, ur), (ts, us) = road(k), stop(k)
+        assert np.all(np.isfinite(ur[:, 1]))
+        assert ur[:, 0] == pytest.approx(np.interp(tr, ts, us[:, 0]), nan_ok=True)
+
+
+def test_only_a_manoeuvre_that_follows_the_road_s_curves_has_them_forecast():
+    """A lane change or a slalom is the driver's on a straight road: no road forecast."""
+    assert not variants.known_ahead(sc.lane_change(), from_road=True).road
+    assert not variants.known_ahead(sc.slalom(), from_road=True).road
+    assert variants.known_ahead(pm.roundabout(), from_road=True).road
+    assert not variants.known_ahead(pm.roundabout(), from_road=False).road
+    assert sc.follows_road(variants._scaled(sc.accelerate_and_corner(), 1.2))
+    assert not sc.follows_road(variants._scaled(sc.braking(), 1.2))

@@ -27,7 +27,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from motion_cueing.mpc import Forecasts
-from motion_cueing.standstill import speed_series, standstill_forecasts
+from motion_cueing.road_preview import merged, road_lateral
+from motion_cueing.standstill import MOVING, speed_series, standstill_forecasts
 
 MARGIN = 0.1   # s of forecast sent beyond the preview: one that overtakes its sample is harmless
 GAIN_RANGE = (0.0, 3.0)
@@ -96,11 +97,15 @@ class FromSpeed:
     manoeuvre's speed at its start (scenarios.initial_speed), the speed after it from its
     a_x; None: a series with no vehicle speed, of which nothing is known ahead.
     ``measured`` (T,) m/s: the forward speed at the head at every sample (an Odometry
-    bag's, bags.read_driven), used instead of v0 and the integral."""
+    bag's, bags.read_driven), used instead of v0 and the integral.  ``road``: the
+    series' lateral acceleration is the road's (v²κ of the lane it follows), so the
+    vehicle model also knows it ahead from the road (motion_cueing.road_preview), of
+    which the series is the only record: κ = a_y / v² where the truck moves."""
 
     v0: float | None = None
     measured: np.ndarray | None = field(default=None, compare=False, repr=False)
     reach: float | None = None
+    road: bool = False
 
     exact = False
 
@@ -125,4 +130,36 @@ class FromSpeed:
         t = np.asarray(t, float)
         u = np.asarray(u, float)
         span = preview + MARGIN if self.reach is None else self.reach
-        return standstill_forecasts(t, u, self.speed(t, u), span)
+        speed = self.speed(t, u)
+        stops = standstill_forecasts(t, u, speed, span)
+        if not self.road:
+            return stops
+        return _with_road(stops, t, u, speed, span)
+
+
+def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray,
+               span: float) -> Forecasts:
+    """The stop forecasts with y from the road the series followed (FromSpeed.road): its
+    curvature κ = a_y / v² (0 where the truck is at rest, below MOVING), along the
+    distance it covered, on the samples' own spacing ahead."""
+    rel = t - t[0]
+    dt = float(np.median(np.diff(rel)))
+    ahead = np.arange(0.0, max(span, dt) + 0.5 * dt, dt)        # (M ≥ 2,) τ
+    v = np.nan_to_num(speed)
+    moving = v >= MOVING
+    kappa = np.where(moving, u[:, 1] / np.where(moving, v * v, 1.0), 0.0)
+    s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(rel))])
+
+    def at(k: int) -> tuple[np.ndarray, np.ndarray]:
+        times, fu = stops(k)
+        on = np.concatenate([[True], np.diff(s[k:]) > 0.0])     # the road where it moved
+        a_y = road_lateral(float(speed[k]), float(u[k, 0]), s[k:][on] - s[k], kappa[k:][on],
+                           ahead)
+        if a_y is None:
+            return times, fu
+        road = np.full((ahead.size, fu.shape[1]), np.nan)
+        road[:, 1] = a_y
+        tau, both = merged((times - rel[k], fu), (ahead, road))
+        return rel[k] + tau, both
+
+    return at

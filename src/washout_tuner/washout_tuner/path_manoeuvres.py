@@ -105,7 +105,7 @@ def long_curve(duration: float = 22.0, rate: float = RATE, speed: float = 20.0,
     (a_y = v²/R held: 2.7 m/s² at 20 m/s on 150 m), clothoid out."""
     t = _t(duration, rate)
     kappa = clothoid_curve(t, 2.0, entry, hold, radius)
-    return Driven((t, along_path(t, speed, np.zeros(t.size), kappa)), speed)
+    return Driven((t, along_path(t, speed, np.zeros(t.size), kappa)), speed, on_road=True)
 
 
 def braking_in_curve(duration: float = 20.0, rate: float = RATE, speed: float = 22.0,
@@ -117,7 +117,7 @@ def braking_in_curve(duration: float = 20.0, rate: float = RATE, speed: float = 
     t = _t(duration, rate)
     a_x = -decel * pulse(t, 6.0, 9.5, 0.45, 0.3)
     kappa = clothoid_curve(t, 2.0, 3.0, 11.0, radius)
-    return Driven((t, along_path(t, speed, a_x, kappa)), speed)
+    return Driven((t, along_path(t, speed, a_x, kappa)), speed, on_road=True)
 
 
 def roundabout(duration: float = 26.0, rate: float = RATE, speed: float = 14.0,
@@ -134,7 +134,7 @@ def roundabout(duration: float = 26.0, rate: float = RATE, speed: float = 14.0,
     kappa = (clothoid_curve(t, enter, 1.0, 1.5, -30.0)
              + clothoid_curve(t, enter + 3.0, 1.0, 6.0, ring)
              + clothoid_curve(t, enter + 11.0, 1.0, 1.5, -30.0))
-    return Driven((t, along_path(t, speed, a_x, kappa)), speed)
+    return Driven((t, along_path(t, speed, a_x, kappa)), speed, on_road=True)
 
 
 def weave_sweep(duration: float = 30.0, rate: float = RATE, speed: float = 20.0,

@@ -21,20 +21,30 @@ RATE = 100.0  # Hz
 class Driven(tuple):
     """(t, u) of a manoeuvre driven from the forward speed ``v0`` (m/s) at its start: what
     a vehicle model would know of its speed (motion_cueing.standstill), which the series
-    of accelerations alone does not give.  Unpacks as (t, u)."""
+    of accelerations alone does not give.  ``on_road``: its lateral acceleration is the
+    road's (v²κ of a curve the truck follows in its lane), which a vehicle model knowing
+    the road knows ahead (motion_cueing.road_preview); False: the driver's (a lane change,
+    a slalom, a swerve) on a straight road.  Unpacks as (t, u)."""
 
     v0: float | None
+    on_road: bool
 
-    def __new__(cls, series: tuple[np.ndarray, np.ndarray], v0: float | None = None
-                ) -> 'Driven':
+    def __new__(cls, series: tuple[np.ndarray, np.ndarray], v0: float | None = None,
+                on_road: bool = False) -> 'Driven':
         out = super().__new__(cls, series)
         out.v0 = v0
+        out.on_road = on_road
         return out
 
 
 def initial_speed(series: tuple[np.ndarray, np.ndarray]) -> float | None:
     """The forward speed (m/s) a manoeuvre starts at, None where it has none."""
     return getattr(series, 'v0', None)
+
+
+def follows_road(series: tuple[np.ndarray, np.ndarray]) -> bool:
+    """Whether a manoeuvre's lateral acceleration is the road's curvature (Driven)."""
+    return bool(getattr(series, 'on_road', False))
 
 
 def _t(duration: float, rate: float) -> np.ndarray:
@@ -179,7 +189,7 @@ def accelerate_and_corner(duration: float = 24.0, rate: float = RATE
     u[:, 0] -= 2.0 * smoothstep((t - 18.0) / 0.5) * (1 - smoothstep((t - 22.0) / 0.3))
     u[:, 1] = 2.0 * smoothstep((t - 10.0) / 1.0) * (1 - smoothstep((t - 16.0) / 1.0))
     u[:, 5] = np.gradient(u[:, 1] / 12.0, t)                # ψ̇ = a_y / v at ~43 km/h
-    return Driven((t, u), 0.0)                              # pulls away from rest
+    return Driven((t, u), 0.0, on_road=True)     # pulls away from rest; a corner of the road
 
 
 SCENARIOS = {'step': unit_step, 'random_linear': random_linear, 'braking': braking,

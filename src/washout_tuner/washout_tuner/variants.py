@@ -100,7 +100,7 @@ def _scaled(series: tuple[np.ndarray, np.ndarray], k: float
     k times its speed at the start)."""
     t, u = series
     v0 = sc.initial_speed(series)
-    return sc.Driven((t, u * k), None if v0 is None else v0 * k)
+    return sc.Driven((t, u * k), None if v0 is None else v0 * k, sc.follows_road(series))
 
 
 def variants() -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -402,18 +402,20 @@ SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
             which: str = 'variants', forecast_error: ForecastError | None = None,
-            from_speed: bool = False
+            from_speed: bool = False, from_road: bool = False
             ) -> tuple[list[str], dict[str, tuple[int, int, int]]]:
     """(a line per manoeuvre of the set ``which``, per MPC (axes, meeting the criteria,
     meeting them with the lower RMS error)); an MPC with a preview is fed each series'
     forecast as ``forecast_error`` makes it (default: exact), or with ``from_speed`` what
-    its speed tells (FromSpeed: a braking to standstill)."""
+    its speed tells (FromSpeed: a braking to standstill), with ``from_road`` that and, on a
+    manoeuvre that follows the road's curves (scenarios.follows_road), the road's lateral
+    ahead (motion_cueing.road_preview)."""
     reference, weights = WashoutParams(), Weights()
     tally = {label: [0, 0, 0] for label in mpcs}
     lines = []
     for name, series in SETS[which]().items():
         t, u = series
-        scen = Scenario(name, t, u, FromSpeed(sc.initial_speed(series)) if from_speed
+        scen = Scenario(name, t, u, known_ahead(series, from_road) if from_speed or from_road
                         else forecast_error)
         base, _ = scenario_report(classical, scen, hexapod, TIER, weights, reference=reference)
         cells = []
@@ -435,6 +437,13 @@ def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexap
     return lines, {k: tuple(v) for k, v in tally.items()}
 
 
+def known_ahead(series: tuple[np.ndarray, np.ndarray], from_road: bool) -> FromSpeed:
+    """What a vehicle model knows ahead of a manoeuvre: its stop from its speed, and with
+    ``from_road`` its lateral from the road where the manoeuvre follows the road's curves
+    (a lane change or a slalom is the driver's: nothing of it is in the road)."""
+    return FromSpeed(sc.initial_speed(series), road=from_road and sc.follows_road(series))
+
+
 # the sets the presets have been chosen on (README, "When a braking ends, from the speed")
 CHOICE = ('shipped', 'variants', 'holdout', 'holdout2', 'holdout3', 'holdout4')
 
@@ -452,13 +461,13 @@ def set_names(text: str) -> list[str]:
 
 
 def _report(classical: WashoutParams, mpcs: dict[str, MpcParams], sets: list[str],
-            error: ForecastError, from_speed: bool) -> None:
+            error: ForecastError, from_speed: bool, from_road: bool = False) -> None:
     """Each set's lines and tallies; with more than one set, each under its name and the
     tallies summed at the end."""
     total = {label: [0, 0, 0] for label in mpcs}
     hexapod = Hexapod(truck_cab_hexapod())
     for which in sets:
-        lines, tally = compare(classical, mpcs, hexapod, which, error, from_speed)
+        lines, tally = compare(classical, mpcs, hexapod, which, error, from_speed, from_road)
         if len(sets) > 1:
             print(f'[{which}]')
         print('\n'.join(lines))
@@ -528,18 +537,25 @@ def main(argv: list[str] | None = None) -> int:
                     help='... or instead what each manoeuvre\'s speed tells (a braking\'s '
                     'stop within the preview, x only; motion_cueing.standstill): what '
                     'vehicle_input sends from odometry with stop_forecast_reach')
+    ap.add_argument('--forecast-from-road', action='store_true',
+                    help='... and, on a manoeuvre whose lateral acceleration is the road\'s '
+                    '(its curves: accelerate_and_corner, the curves, the roundabouts), the '
+                    'road\'s v²κ ahead on y (motion_cueing.road_preview): what a vehicle '
+                    'model that knows the road could send; no node sends it yet')
     args = ap.parse_args(argv)
     try:
         classical = load_params_file(args.classical)
         mpcs = _mpcs(args.mpc)
         error = ForecastError(args.forecast_gain, args.forecast_stretch, args.forecast_reach,
                               args.forecast_axes)
-        if args.forecast_from_speed and not error.exact:
-            raise ValueError('--forecast-from-speed is a forecast of its own: it takes no '
+        known = '--forecast-from-road' if args.forecast_from_road else '--forecast-from-speed'
+        if (args.forecast_from_speed or args.forecast_from_road) and not error.exact:
+            raise ValueError(f'{known} is a forecast of its own: it takes no '
                              '--forecast-gain, -stretch, -reach or -axes')
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
-    _report(classical, mpcs, args.which, error, args.forecast_from_speed)
+    _report(classical, mpcs, args.which, error, args.forecast_from_speed,
+            args.forecast_from_road)
     return 0
 
 
