@@ -29,6 +29,14 @@
 # Checked on holdout9, unseen until then: 16 / 11 of 20, as without it (its stop-and-go's
 # false cues 3.6 -> 3.2 %, still out); holdout5 to holdout8 46 / 33 of 50, against 45 / 33.
 # README, "When a braking ends, from the speed".
+# tilt.y.max_angle 0.17 (the roll; 2026-12-15; was 0.105, the pitch's): for a vehicle model
+# that also sends the road's lateral ahead on y (motion_cueing/road_preview.py; offline
+# `variants --forecast-from-road`), which tells when a curve ends, so that the roll may
+# sustain more of it.  Chosen on the 22 axes of the choice sets' manoeuvres that follow the
+# road (0.105, 0.15, 0.16, 0.17, 0.18, 0.2, 0.25, 0.3: 19 / 18, 20 / 20, 21 / 21, 21 / 21,
+# 21 / 21, 20 / 20, 19 / 19, 19 / 19); over the 104 axes 101 / 86 with the road's forecast,
+# 102 / 78 without it (the roll never that deep without it: the same counts as 0.105).
+# README, "A road preview".
 mpc_cueing:
   ros__parameters:
     actuator.lag_compensation: 1.0
@@ -54,4 +62,4 @@ mpc_cueing:
     weight.jerk_forecast.x: 0.2
     weight.specific_force_rate: 0.02
     tilt.x.max_angle: 0.105
-    tilt.y.max_angle: 0.105
+    tilt.y.max_angle: 0.17
