@@ -51,8 +51,9 @@ shipped bags' own series):
   (2026-12-15) before any cueing ran on it, for the next choice.  Run once (2026-12-15)
   as the check of the pull-away share (README): a check set since;
 - ``holdout10``: the same kinds again with new numbers, defined in a commit of its own
-  (2026-12-15) before any cueing ran on it, for the next choice.  Never to be used for a
-  choice.
+  (2026-12-15) before any cueing ran on it, for the next choice.  Run once (2026-12-15)
+  as the check of the roll held with the road's forecast (README, "A road preview"): a
+  check set since.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -367,8 +368,8 @@ def holdout9() -> dict[str, tuple[np.ndarray, np.ndarray]]:
 def holdout10() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Name → (t, u): a tenth held-out set, defined (2026-12-15) before any cueing ran on
     it, once holdout9 had been run as the check of the pull-away share: the kinds of
-    holdout8 with numbers no earlier set uses, for the next choice.  Never to be used for
-    a choice."""
+    holdout8 with numbers no earlier set uses, for the next choice.  Run once as the check
+    of the roll held with the road's forecast: a check set since."""
     return {
         'random_linear seed 17': sc.random_linear(seed=17),
         'random_linear seed 18 within 2.8 m/s²': sc.random_linear(seed=18, limit=2.8),
@@ -520,9 +521,9 @@ def main(argv: list[str] | None = None) -> int:
                     'kinds again, never used for a choice; holdout7: again, for the choice '
                     'after that; holdout8: the shipped kinds and those, run once as the '
                     'check of a choice not kept; holdout9: the same kinds again, run once as '
-                    'the check of a choice; holdout10: again, for the next choice; shipped: '
-                    'the shipped '
-                    'bags\' series (default: variants)')
+                    'the check of a choice; holdout10: again, run once as the check of the '
+                    'roll held with the road\'s forecast; shipped: the shipped bags\' series '
+                    '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
                     'G times the true one (forecast_error.py; default 1: exact)')
