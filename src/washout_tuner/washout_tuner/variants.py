@@ -6,7 +6,7 @@ the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags.  Eleven sets (and ``shipped``, the
+from the scenario generators, never written as bags.  Twelve sets (and ``shipped``, the
 shipped bags' own series):
 
 - ``variants`` (the default): looked at over several sessions, and one number was chosen
@@ -53,7 +53,10 @@ shipped bags' own series):
 - ``holdout10``: the same kinds again with new numbers, defined in a commit of its own
   (2026-12-15) before any cueing ran on it, for the next choice.  Run once (2026-12-15)
   as the check of the roll held with the road's forecast (README, "A road preview"): a
-  check set since.
+  check set since;
+- ``holdout11``: holdout8's kinds with new numbers and more that follow the road, defined
+  in a commit of its own (2026-12-15) before any cueing ran on it, for the next choice.
+  Never to be used for a choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -395,10 +398,46 @@ def holdout10() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout11() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): an eleventh held-out set, defined (2026-12-15) before any cueing ran
+    on it, once holdout10 had been run as the check of the roll held with the road's
+    forecast: holdout8's kinds with numbers no earlier set uses, and more of those that
+    follow the road (accelerate_and_corner, a second long curve and a second braking in a
+    curve), for the next choice.  Never to be used for a choice."""
+    return {
+        'random_linear seed 19': sc.random_linear(seed=19),
+        'random_linear seed 20 within 2.2 m/s²': sc.random_linear(seed=20, limit=2.2),
+        'braking at 2.3 m/s²': _scaled(sc.braking(), 2.3 / 3.0),
+        'braking at 3.7 m/s²': _scaled(sc.braking(), 3.7 / 3.0),
+        'step of 1.1 m/s²': _scaled(sc.unit_step(), 1.1),
+        'step of -1.4 m/s²': _scaled(sc.unit_step(), -1.4),
+        'lane_change over its road at 19 m/s': sc.lane_change(speed=19.0, over_ground=True),
+        'slalom through its cones at 15.5 m/s': sc.slalom(speed=15.5, over_ground=True),
+        'emergency braking from 21 m/s at 4.6 m/s²':
+            pm.emergency_braking(duration=10.0, speed=21.0, decel=4.6),
+        'slowing from 23 to 9 m/s at 2.4 m/s²':
+            pm.slowing_down(duration=14.0, speed=23.0, to=9.0, decel=2.4),
+        'stop_and_go, a brisk and a middling cycle':
+            pm.stop_and_go(((1.4, 3.4, 2.3), (1.0, 4.2, 1.8)), cruise=2.8, stand=2.6),
+        'accelerate_and_corner 0.9 times': _scaled(sc.accelerate_and_corner(), 0.9),
+        'accelerate_and_corner 1.15 times': _scaled(sc.accelerate_and_corner(), 1.15),
+        'long curve left, 200 m at 21 m/s':
+            pm.long_curve(duration=22.0, speed=21.0, radius=200.0, entry=3.2, hold=9.0),
+        'long curve right, 75 m at 12 m/s':
+            pm.long_curve(duration=18.0, speed=12.0, radius=-75.0, entry=2.2, hold=6.5),
+        'braking at 2.2 m/s² in a 240 m curve from 21 m/s':
+            pm.braking_in_curve(speed=21.0, radius=240.0, decel=2.2),
+        'braking at 1.7 m/s² in a 140 m curve from 17 m/s':
+            pm.braking_in_curve(speed=17.0, radius=140.0, decel=1.7),
+        'roundabout from 13.5 m/s, 21 m of ring': pm.roundabout(speed=13.5, ring=21.0),
+    }
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
         'holdout6': holdout6, 'holdout7': holdout7, 'holdout8': holdout8,
-        'holdout9': holdout9, 'holdout10': holdout10, 'shipped': shipped}
+        'holdout9': holdout9, 'holdout10': holdout10, 'holdout11': holdout11,
+        'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -522,7 +561,8 @@ def main(argv: list[str] | None = None) -> int:
                     'after that; holdout8: the shipped kinds and those, run once as the '
                     'check of a choice not kept; holdout9: the same kinds again, run once as '
                     'the check of a choice; holdout10: again, run once as the check of the '
-                    'roll held with the road\'s forecast; shipped: the shipped bags\' series '
+                    'roll held with the road\'s forecast; holdout11: again and more that follow '
+                    'the road, for the next choice; shipped: the shipped bags\' series '
                     '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
