@@ -16,15 +16,26 @@ lingering roll wins the RMS error (README, "A road preview").
   node's live prediction; a forecast of zero there would tell the plan the driver does
   not steer.
 
+Live, the road is a lane's centreline ahead (Road: points in the odometry's frame, in
+the direction of travel, as a nav_msgs/Path gives them); the truck is placed on it by its
+position and heading, and its curvature is the polyline's turning angle per length.
+
 What it cannot know: a lane change or a swerve within a curve (the forecast gives the
 road's lateral, the driver's adds to it), a driver who cuts a curve or drifts in the lane
 (a forecast off in timing: README, "An imperfect forecast"), a speed change not yet begun.
 """
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
 STRAIGHT = 0.05   # m/s²: a road whose v²κ stays below this within the reach is straight
+MAX_OFFSET = 5.0  # m: a truck farther than this from the lane's centreline is not on it
+MAX_HEADING = math.radians(60.0)   # a truck turned further from the lane's direction is
+#                                    not driving along it (a U-turn, the other way)
+SPACING = 0.05    # s between the points of a road forecast (the node reads it linearly)
 
 
 def road_lateral(speed: float, a_x: float, ahead: np.ndarray, curvature: np.ndarray,
@@ -64,4 +75,82 @@ def merged(first: tuple[np.ndarray, np.ndarray], second: tuple[np.ndarray, np.nd
         for c in range(uu.shape[1]):
             if np.all(np.isfinite(uu[:, c])):
                 u[:, c] = np.interp(tau, tt, uu[:, c])
+    return tau, u
+
+
+@dataclass(frozen=True)
+class Road:
+    """A lane's centreline: ``points`` (K, 2) m in the odometry's frame, in the direction
+    of travel; ``s`` (K,) m the arc length at each; ``curvature`` (K,) 1/m at each (the
+    turning angle at an inner point over the mean of its two segments; an end point
+    takes its neighbour's)."""
+
+    points: np.ndarray
+    s: np.ndarray
+    curvature: np.ndarray
+
+    @classmethod
+    def from_points(cls, xy: np.ndarray) -> 'Road':
+        """The road through ``xy`` (K, 2) m; points closer than 1 mm to the one before
+        are dropped.  ValueError: not finite, or fewer than two distinct points."""
+        xy = np.asarray(xy, float)
+        if xy.ndim != 2 or xy.shape[1] != 2 or not np.all(np.isfinite(xy)):
+            raise ValueError('a road is finite x, y points (m)')
+        keep = np.concatenate([[True], np.linalg.norm(np.diff(xy, axis=0), axis=1) > 1e-3])
+        xy = xy[keep]
+        if len(xy) < 2:
+            raise ValueError('a road needs two distinct points or more')
+        seg = np.diff(xy, axis=0)
+        length = np.linalg.norm(seg, axis=1)
+        heading = np.arctan2(seg[:, 1], seg[:, 0])
+        turn = np.angle(np.exp(1j * np.diff(heading)))          # wrapped to (−π, π]
+        inner = turn / (0.5 * (length[1:] + length[:-1]))
+        curvature = np.concatenate([inner[:1], inner, inner[-1:]]) if inner.size \
+            else np.zeros(2)
+        return cls(xy, np.concatenate([[0.0], np.cumsum(length)]), curvature)
+
+    def locate(self, position: np.ndarray, heading: float) -> float | None:
+        """The arc length (m) of the point of the road nearest ``position`` (2,) m; None
+        when the truck is farther than MAX_OFFSET from it, turned more than MAX_HEADING
+        from its direction (rad, heading about z), or beyond either end."""
+        p = np.asarray(position, float)
+        if not (np.all(np.isfinite(p)) and math.isfinite(heading)):
+            return None
+        a, seg = self.points[:-1], np.diff(self.points, axis=0)
+        length2 = np.einsum('ij,ij->i', seg, seg)
+        f = np.einsum('ij,ij->i', p - a, seg) / length2
+        near = a + np.clip(f, 0.0, 1.0)[:, None] * seg
+        i = int(np.argmin(np.linalg.norm(near - p, axis=1)))
+        before, beyond = i == 0 and f[i] < 0.0, i == len(seg) - 1 and f[i] > 1.0
+        if before or beyond or np.linalg.norm(near[i] - p) > MAX_OFFSET:
+            return None
+        fi = min(max(f[i], 0.0), 1.0)
+        along = math.atan2(seg[i, 1], seg[i, 0])
+        if abs(math.remainder(heading - along, 2.0 * math.pi)) > MAX_HEADING:
+            return None
+        return float(self.s[i] + fi * math.sqrt(length2[i]))
+
+    def ahead(self, s0: float) -> tuple[np.ndarray, np.ndarray]:
+        """(distances (M,) m from s0, rising from 0; curvature (M,) 1/m there)."""
+        later = self.s > s0
+        here = np.interp(s0, self.s, self.curvature)
+        return (np.concatenate([[0.0], self.s[later] - s0]),
+                np.concatenate([[here], self.curvature[later]]))
+
+
+def road_forecast(road: Road, position: np.ndarray, heading: float, speed: float,
+                  a_x: float, reach: float) -> tuple[np.ndarray, np.ndarray]:
+    """(τ (M,) s ahead from 0, u (M, 6)): the forecast of a truck at ``position`` (2,) m
+    and ``heading`` (rad) in the road's frame, at forward ``speed`` (m/s) with surge
+    ``a_x`` (m/s²): y the road's lateral (road_lateral), every other column NaN; every
+    column NaN when nothing is known (off the road, straight ahead, at rest)."""
+    if not (np.isfinite(reach) and reach > 0.0):
+        raise ValueError(f'reach {reach!r} s: a positive number')
+    tau = np.linspace(0.0, reach, max(int(math.ceil(reach / SPACING)), 1) + 1)
+    u = np.full((tau.size, 6), np.nan)
+    s0 = road.locate(position, heading)
+    if s0 is not None:
+        a_y = road_lateral(speed, a_x, *road.ahead(s0), tau)
+        if a_y is not None:
+            u[:, 1] = a_y
     return tau, u

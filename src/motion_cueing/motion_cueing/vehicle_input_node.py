@@ -10,9 +10,13 @@ Publishes   /vehicle/accel (geometry_msgs/AccelStamped, the topic contract: acce
             MultiDOFJointTrajectory, before each sample under its stamp): what the speed
             tells of a braking's stop (standstill.py; x only, NaN on every axis when
             nothing is known), for mpc_cueing with prediction_preview (mpc_standstill.yaml).
+            With ``road_topic`` also y: the lateral the road ahead gives (road_preview.py).
+Subscribes  ``road_topic`` (nav_msgs/Path, optional): the lane's centreline ahead in the
+            odometry's frame, in the direction of travel, as the simulator's scene knows
+            it; the last one received holds until the next.
 Parameters  source, input_topic (empty = /imu or /odom), head_offset (sensor → driver's
-            head in the vehicle frame, m), stop_forecast_reach (s, 0 = off),
-            forecast_topic.
+            head in the vehicle frame, m), stop_forecast_reach (s, 0 = off; the road's
+            forecast reaches as far), forecast_topic, road_topic (empty = off).
 
 The conversion is motion_common.vehicle's, the one the offline bag readers use: gravity
 removed with the orientation (a level sensor when the Imu gives none), the transport term
@@ -29,12 +33,13 @@ import time
 
 import numpy as np
 from geometry_msgs.msg import AccelStamped
-from nav_msgs.msg import Odometry
+from nav_msgs.msg import Odometry, Path
 from rclpy.node import Node
 from sensor_msgs.msg import Imu
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from motion_common.refusal import Refusal, RefusalKind
+from motion_common.frames import rpy_from_quaternion
 from motion_common.ros.messages import (forecast_message, quaternion_of, set_accel,
                                          stamp_ns, xyz)
 from motion_common.ros.params import declare_float, described
@@ -44,20 +49,27 @@ from motion_common.timebase import Arrival, StreamClock
 from motion_common.vehicle import (Differentiator, accel_from_imu, accel_from_odometry,
                                    at_head, forward_speed_at)
 
+from .road_preview import Road, merged, road_forecast
 from .standstill import standstill_forecast
 
 SOURCES = {'imu': (Imu, '/imu'), 'odometry': (Odometry, '/odom')}
 SILENCE = 0.5   # s without input: an earlier stamp then starts a new time base
+ROAD_QOS = 1    # the last road only (reliable, volatile: any publisher's durability)
 
 
 class VehicleInput:
     """The node's logic without ROS: one sensor sample → (u (6,) or None, refusal)."""
 
-    def __init__(self, source: str, head_offset: np.ndarray, stop_reach: float = 0.0
-                 ) -> None:
+    def __init__(self, source: str, head_offset: np.ndarray, stop_reach: float = 0.0,
+                 road: bool = False) -> None:
         if stop_reach > 0.0 and source != 'odometry':
             raise ValueError('parameter stop_forecast_reach needs source:=odometry (an Imu '
                              'gives no speed)')
+        if road and stop_reach <= 0.0:
+            raise ValueError('parameter road_topic needs source:=odometry and '
+                             'stop_forecast_reach > 0 (how far the forecast reaches)')
+        self.road: Road | None = None
+        self.road_frame = ''
         self.source = source
         self.offset = np.asarray(head_offset, dtype=float)
         self.stop_reach = stop_reach
@@ -96,6 +108,31 @@ class VehicleInput:
         forward = forward_speed_at(velocity, w, self.offset)
         return standstill_forecast(float(u[0]), float(forward), self.stop_reach)
 
+    def set_road(self, xy: np.ndarray, frame: str) -> str | None:
+        """Take the lane's centreline ``xy`` (K, 2) m in ``frame``; an error (and no road
+        known) when it is no road."""
+        try:
+            self.road, self.road_frame = Road.from_points(xy), frame
+        except ValueError as exc:
+            self.road = None
+            return str(exc)
+        return None
+
+    def forecast(self, u: np.ndarray, velocity: np.ndarray, w: np.ndarray,
+                 position: np.ndarray | None = None, q: np.ndarray | None = None,
+                 frame: str = '') -> tuple[np.ndarray, np.ndarray]:
+        """The stop forecast, with y from the road where one is known in the odometry's
+        ``frame`` and the truck at ``position`` (3,) m, oriented ``q`` (x, y, z, w), is on
+        it."""
+        stop = self.stop_forecast(u, velocity, w)
+        if self.road is None or position is None or q is None or frame != self.road_frame:
+            return stop
+        forward = forward_speed_at(velocity, w, self.offset)
+        heading = float(rpy_from_quaternion(q)[2])
+        road = road_forecast(self.road, position[:2], heading, float(forward), float(u[0]),
+                             self.stop_reach)
+        return merged(stop, road)
+
 
 class VehicleInputNode(Node):
     def __init__(self) -> None:
@@ -121,9 +158,16 @@ class VehicleInputNode(Node):
                               'beyond); 0: no forecast', 0.0, 10.0, 's', read_only=True)
         self.declare_parameter('forecast_topic', '/vehicle/accel_forecast', described(
             'where the stop forecast goes (mpc_cueing\'s forecast_topic)', read_only=True))
+        self.declare_parameter('road_topic', '', described(
+            'with source:=odometry and stop_forecast_reach > 0: a nav_msgs/Path of the '
+            'lane\'s centreline ahead in the odometry\'s frame, whose lateral (v²κ) the '
+            'forecast then gives on y (road_preview.py); empty: none', read_only=True))
         kind, default_topic = SOURCES[source]
         topic = self.get_parameter('input_topic').value or default_topic
-        self.core = VehicleInput(source, offset, reach)
+        road_topic = self.get_parameter('road_topic').value
+        self.core = VehicleInput(source, offset, reach, bool(road_topic))
+        if road_topic:
+            self.create_subscription(Path, road_topic, self._on_road, ROAD_QOS)
         self.pub_forecast = None
         if reach > 0.0:
             self.pub_forecast = self.create_publisher(
@@ -133,16 +177,27 @@ class VehicleInputNode(Node):
                                  else self._on_odometry, CHAIN_QOS)
         self.get_logger().info(f'vehicle_input ready: {topic} [{source}] → /vehicle/accel '
                                f'(head offset {offset.tolist()} m)' + (
-                                   f', stop forecast {reach:g} s ahead' if reach else ''))
+                                   f', stop forecast {reach:g} s ahead' if reach else '')
+                               + (f', the road from {road_topic}' if road_topic else ''))
+
+    def _on_road(self, m: Path) -> None:
+        xy = np.array([[p.pose.position.x, p.pose.position.y] for p in m.poses], float)
+        error = self.core.set_road(xy.reshape(-1, 2), m.header.frame_id)
+        if error is not None:
+            self.get_logger().warn(f'road refused ({error}): nothing known of it until the '
+                                   'next', throttle_duration_sec=1.0)
 
     def _on_imu(self, m: Imu) -> None:
         q = None if m.orientation_covariance[0] == -1.0 else quaternion_of(m.orientation)
         self._forward(m, xyz(m.linear_acceleration), xyz(m.angular_velocity), q)
 
     def _on_odometry(self, m: Odometry) -> None:
-        self._forward(m, xyz(m.twist.twist.linear), xyz(m.twist.twist.angular), None)
+        self._forward(m, xyz(m.twist.twist.linear), xyz(m.twist.twist.angular), None,
+                      xyz(m.pose.pose.position), quaternion_of(m.pose.pose.orientation))
 
-    def _forward(self, m, f_or_v: np.ndarray, w: np.ndarray, q: np.ndarray | None) -> None:
+    def _forward(self, m, f_or_v: np.ndarray, w: np.ndarray, q: np.ndarray | None,
+                 position: np.ndarray | None = None, heading: np.ndarray | None = None
+                 ) -> None:
         u, reason = self.core.convert(stamp_ns(m), time.monotonic(), f_or_v, w, q)
         if reason is not None and reason.kind is RefusalKind.NEW_TIME_BASE:
             self.get_logger().info(f'input: {reason}')
@@ -152,7 +207,13 @@ class VehicleInputNode(Node):
         if u is None or not self.context.ok():
             return
         if self.pub_forecast is not None:      # before its sample, as the tools send them
-            tau, fu = self.core.stop_forecast(u, f_or_v, w)
+            frame = m.header.frame_id if position is not None else ''
+            if self.core.road is not None and position is not None \
+                    and frame != self.core.road_frame:
+                self.get_logger().warn(f'the road is in frame "{self.core.road_frame}", the '
+                                       f'odometry in "{frame}": not used',
+                                       throttle_duration_sec=5.0)
+            tau, fu = self.core.forecast(u, f_or_v, w, position, heading, frame)
             self.pub_forecast.publish(forecast_message(stamp_ns(m), tau, fu))
         out = AccelStamped()
         out.header.stamp = m.header.stamp

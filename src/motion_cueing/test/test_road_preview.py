@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from motion_cueing.road_preview import STRAIGHT, merged, road_lateral
+from motion_cueing.road_preview import STRAIGHT, Road, merged, road_forecast, road_lateral
 
 TAU = np.linspace(0.0, 2.0, 201)
 
@@ -75,3 +75,86 @@ def test_merged_takes_each_column_from_the_sender_that_gives_it_on_the_union_of_
     assert u[:, 0] == pytest.approx(np.interp(tau, stop_tau, stop[:, 0]))
     assert u[:, 1] == pytest.approx(2.0 * tau)
     assert np.all(np.isnan(u[:, 2:]))                 # given by neither
+
+
+def _arc_road(straight: float = 30.0, radius: float = 60.0, step: float = 1.0) -> Road:
+    """A straight of ``straight`` m along x, then a left arc of ``radius`` over 90°, then
+    a straight along y: points every ``step`` m."""
+    line = np.stack([np.arange(0.0, straight, step), np.zeros(int(straight / step))], 1)
+    phi = np.arange(0.0, math.pi / 2, step / radius)
+    arc = np.stack([straight + radius * np.sin(phi), radius * (1 - np.cos(phi))], 1)
+    out = np.stack([np.full(40, straight + radius), radius + np.arange(0.0, 40.0)], 1)
+    return Road.from_points(np.concatenate([line, arc, out]))
+
+
+def test_a_polyline_around_a_circle_has_the_circle_s_curvature():
+    road = _arc_road()
+    s = road.s
+    on_arc = (s > 32.0) & (s < 30.0 + 60.0 * math.pi / 2 - 2.0)
+    assert road.curvature[on_arc] == pytest.approx(1.0 / 60.0, rel=1e-3)
+    assert np.all(np.abs(road.curvature[s < 29.0]) < 1e-12)
+
+
+def test_the_truck_is_placed_on_the_road_by_its_position_and_heading():
+    road = _arc_road()
+    assert road.locate(np.array([10.0, 0.3]), 0.0) == pytest.approx(10.0)
+    assert road.locate(np.array([10.0, 0.3]), math.pi) is None        # the other way
+    assert road.locate(np.array([10.0, 6.0]), 0.0) is None            # off the lane
+    assert road.locate(np.array([-1.0, 0.0]), 0.0) is None            # before its start
+    phi = 0.5
+    on_arc = np.array([30.0 + 60.0 * math.sin(phi), 60.0 * (1 - math.cos(phi))])
+    assert road.locate(on_arc, phi) == pytest.approx(30.0 + 60.0 * phi, abs=0.02)
+
+
+@pytest.mark.parametrize('v', [12.0, 20.0])
+def test_a_road_forecast_gives_v_squared_kappa_where_the_truck_will_be(v):
+    road = _arc_road()
+    start = 30.0 - v * 1.0                           # the arc 1 s ahead
+    tau, u = road_forecast(road, np.array([start, 0.0]), 0.0, v, 0.0, 2.1)
+    assert tau[-1] == pytest.approx(2.1) and np.all(np.isnan(u[:, [0, 2, 3, 4, 5]]))
+    before, after = tau < 1.0 - 1.5 / v, tau > 1.0 + 1.5 / v
+    assert np.all(np.abs(u[before, 1]) < 1e-9)
+    assert u[after, 1] == pytest.approx(v * v / 60.0, rel=2e-3)
+
+
+def test_nothing_is_forecast_with_a_straight_road_ahead_or_off_the_road():
+    road = _arc_road()
+    for position, heading in (([0.0, 0.0], 0.0), ([10.0, 0.0], math.pi), ([10.0, 9.0], 0.0)):
+        tau, u = road_forecast(road, np.array(position), heading, 12.0, 0.0, 2.0)
+        assert np.all(np.isnan(u))
+
+
+@pytest.mark.parametrize('xy', [np.zeros((1, 2)), np.zeros((3, 2)),
+                                np.array([[0.0, 0.0], [np.nan, 1.0]]), np.zeros((3, 3))])
+def test_a_road_of_fewer_than_two_distinct_finite_points_is_refused(xy):
+    with pytest.raises(ValueError):
+        Road.from_points(xy)
+
+
+def _quaternion_about_z(yaw: float) -> np.ndarray:
+    return np.array([0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)])
+
+
+def test_the_sender_adds_the_road_s_y_to_the_stop_s_x_in_the_road_s_frame_only():
+    """vehicle_input's core: braking at 3 m/s² from 6 m/s (at rest 2 s ahead) on the arc
+    of 60 m: x the stop forecast, y v(τ)²/R falling to 0 at the stop; the odometry in
+    another frame than the road's, or a road refused, gives the stop forecast alone."""
+    from motion_cueing.vehicle_input_node import VehicleInput
+    core = VehicleInput('odometry', np.zeros(3), stop_reach=2.1, road=True)
+    assert core.set_road(_arc_road().points, 'odom') is None
+    phi = 0.4
+    position = np.array([30.0 + 60.0 * math.sin(phi), 60.0 * (1 - math.cos(phi)), 0.0])
+    u, v, w = np.r_[-3.0, np.zeros(5)], np.array([6.0, 0.0, 0.0]), np.zeros(3)
+    q = _quaternion_about_z(phi)
+    tau, fu = core.forecast(u, v, w, position, q, 'odom')
+    stop_tau, stop = core.stop_forecast(u, v, w)
+    assert fu[:, 0] == pytest.approx(np.interp(tau, stop_tau, stop[:, 0]))
+    assert fu[:, 1] == pytest.approx(np.maximum(6.0 - 3.0 * tau, 0.0) ** 2 / 60.0,
+                                     rel=2e-3, abs=1e-9)
+    for frame in ('map', ''):
+        tau_f, fu_f = core.forecast(u, v, w, position, q, frame)
+        assert np.array_equal(tau_f, stop_tau) and np.all(np.isnan(fu_f[:, 1]))
+    assert 'two distinct points' in core.set_road(np.zeros((3, 2)), 'odom')
+    assert np.all(np.isnan(core.forecast(u, v, w, position, q, 'odom')[1][:, 1]))
+    with pytest.raises(ValueError, match='stop_forecast_reach > 0'):
+        VehicleInput('odometry', np.zeros(3), stop_reach=0.0, road=True)

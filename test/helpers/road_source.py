@@ -1,0 +1,244 @@
+"""Publish a lane's centreline (nav_msgs/Path) and the Odometry of a truck driving along
+it, as a simulator's scene and vehicle model would, to vehicle_input (source:=odometry,
+stop_forecast_reach 2.1, road_topic) and mpc_cueing (mpc_standstill.yaml), and check:
+
+- the forecast's y against the closed form of a truck in its lane: nothing (NaN) while
+  the road is straight for the whole reach, 0 up to the arc and v²/R beyond where the arc
+  lies within the reach, v²/R at every point while the arc outlasts it; x NaN (no
+  braking);
+- the pose commands against the offline MPC fed the forecasts received (to TOLERANCE),
+  and far from the offline MPC fed nothing (or the check proves nothing);
+- the road sent again in a frame other than the odometry's: nothing of it used.
+
+  road_source.py PARAMS.yaml TOLERANCE
+
+The road: a straight along x up to x = 60 m, a left arc of 60 m radius over 90°, then a
+straight along y; the truck at 12 m/s (v²/R = 2.4 m/s²).  It cruises on the straight far
+before the arc until a pose command comes back, then is placed 40 m before the arc (the
+position only places it on the road; its speed and yaw rate run on) and drives through.
+"""
+import math
+import sys
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import AccelStamped, PoseStamped
+from nav_msgs.msg import Odometry, Path
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from trajectory_msgs.msg import MultiDOFJointTrajectory
+
+from common import set_stamp, spin_for, spin_until, stamp_ns
+from hexapod_kinematics.geometry import truck_cab_hexapod
+from hexapod_kinematics.kinematics import Hexapod
+from motion_common.frames import rpy_from_quaternion
+from motion_common.ros.messages import forecast_of
+from motion_cueing.mpc import run_mpc
+from motion_cueing.mpc_params import load_mpc_params_file
+
+QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+DT, V, R, ARC_AT, START, REACH = 0.01, 12.0, 60.0, 60.0, -400.0, 2.1
+ARC = R * math.pi / 2                   # m of arc
+LATERAL = V * V / R
+
+
+def place(s: float) -> tuple[float, float, float]:
+    """(x, y, heading) of the centreline at the arc length s from x = START."""
+    d = s + START - ARC_AT                 # m past the arc's start
+    if d < 0.0:
+        return ARC_AT + d, 0.0, 0.0
+    if d < ARC:
+        phi = d / R
+        return ARC_AT + R * math.sin(phi), R * (1.0 - math.cos(phi)), phi
+    return ARC_AT + R, R + d - ARC, math.pi / 2
+
+
+def road_message(frame: str) -> Path:
+    m = Path()
+    m.header.frame_id = frame
+    for s in np.arange(0.0, ARC_AT - START + ARC + 60.0, 1.0):
+        p = PoseStamped()
+        p.pose.position.x, p.pose.position.y, _ = place(float(s))
+        m.poses.append(p)
+    return m
+
+
+def expected_y(s: float, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray] | str | None:
+    """(mask of τ checked, v²κ there) for the truck at s; None: nothing is to be known
+    (the road straight over the reach); 'edge': the arc's start or end within 2.5 m of
+    the reach's end or of the truck (the polyline's corners, of chords up to 1 m: either
+    answer is right there)."""
+    to_arc = ARC_AT - START - s
+    past = -(to_arc + ARC)                  # m beyond the arc's end
+    ahead = V * tau
+    if abs(to_arc - V * REACH) <= 2.5 or min(abs(past), abs(to_arc)) <= 2.5:
+        return 'edge'
+    if to_arc > V * REACH or past > 0.0:
+        return None
+    if to_arc > 0.0:                        # the arc begins within the reach
+        return np.abs(ahead - to_arc) > 2.5, np.where(ahead < to_arc, 0.0, LATERAL)
+    left = -past                            # m of arc left
+    return np.abs(ahead - left) > 2.5, np.where(ahead < left, LATERAL, 0.0)
+
+
+class Sender:
+    def __init__(self, node) -> None:
+        self.node = node
+        self.odom = node.create_publisher(Odometry, '/odom', QOS)
+        self.road = node.create_publisher(Path, '/vehicle/road_ahead', QOS)
+        self.k, self.t0 = 0, None
+
+    def send_road(self, frame: str) -> None:
+        for _ in range(3):
+            self.road.publish(road_message(frame))
+            spin_for(self.node, 0.1)
+
+    def send(self, s: float) -> int:
+        import time
+        if self.t0 is None:
+            self.t0 = time.time_ns()
+        x, y, heading = place(s)
+        m = Odometry()
+        ns = self.t0 + self.k * 10_000_000
+        set_stamp(m.header, ns)
+        m.header.frame_id, m.child_frame_id = 'odom', 'base_link'
+        m.pose.pose.position.x, m.pose.pose.position.y = x, y
+        m.pose.pose.orientation.z = math.sin(0.5 * heading)
+        m.pose.pose.orientation.w = math.cos(0.5 * heading)
+        m.twist.twist.linear.x = V
+        on_arc = 0.0 <= s + START - ARC_AT < ARC
+        m.twist.twist.angular.z = V / R if on_arc else 0.0
+        self.odom.publish(m)
+        self.k += 1
+        spin_for(self.node, DT)
+        return ns
+
+
+def main() -> int:
+    params_file, tol = sys.argv[1], float(sys.argv[2])
+    rclpy.init()
+    node = rclpy.create_node('road_source')
+    accel, poses, forecasts = {}, {}, {}
+    node.create_subscription(AccelStamped, '/vehicle/accel', lambda m: accel.__setitem__(
+        stamp_ns(m), [m.accel.linear.x, m.accel.linear.y, m.accel.linear.z,
+                      m.accel.angular.x, m.accel.angular.y, m.accel.angular.z]), QOS)
+
+    def on_pose(m: PoseStamped) -> None:
+        q = m.pose.orientation
+        poses[stamp_ns(m)] = [m.pose.position.x, m.pose.position.y, m.pose.position.z,
+                              *rpy_from_quaternion(np.array([q.x, q.y, q.z, q.w]))]
+    node.create_subscription(PoseStamped, '/platform/pose_cmd', on_pose, QOS)
+
+    def on_forecast(m: MultiDOFJointTrajectory) -> None:
+        stamp, times, u = forecast_of(m)
+        forecasts[stamp] = (np.asarray(times), np.asarray(u))
+    node.create_subscription(MultiDOFJointTrajectory, '/vehicle/accel_forecast',
+                             on_forecast, QOS)
+    tx = Sender(node)
+    spin_until(node, lambda: tx.odom.get_subscription_count() > 0
+               and tx.road.get_subscription_count() > 0, 30.0, 'vehicle_input')
+    spin_until(node, lambda: node.count_publishers('/platform/pose_cmd') > 0, 30.0,
+               'mpc_cueing')
+    tx.send_road('odom')
+    warm, s = [], 10.0
+    while not any(w in poses for w in warm):
+        if len(warm) > 3000:
+            raise TimeoutError('no pose command came back within 30 s of Odometry samples')
+        warm.append(tx.send(s))
+        s += V * DT
+    s = ARC_AT - START - 40.0
+    drive, where = [], []
+    while s < ARC_AT - START + ARC + 20.0:
+        drive.append(tx.send(s))
+        where.append(s)
+        s += V * DT
+    tx.send_road('map')                      # the road in another frame: not used
+    elsewhere = [tx.send(ARC_AT - START + 0.5 * ARC + V * DT * i) for i in range(50)]
+    spin_for(node, 1.0)
+    node.destroy_node()
+    rclpy.shutdown()
+    sender = check_sender(drive, where, elsewhere, forecasts)
+    return max(sender, check_plans(warm + drive, accel, poses, forecasts, params_file, tol))
+
+
+def check_sender(drive, where, elsewhere, forecasts) -> int:
+    missing = [k for k in drive + elsewhere if k not in forecasts]
+    if missing:
+        print(f'{len(missing)} of {len(drive) + len(elsewhere)} samples without a forecast')
+        return 1
+    worst, straight, arc, ramps, bad, where_worst = 0.0, 0, 0, 0, [], None
+    for k, s in zip(drive, where):
+        times, u = forecasts[k]
+        tau = times - times[0]
+        exp = expected_y(s, tau)
+        if np.any(np.isfinite(u[:, [0, 2, 3, 4, 5]])):
+            bad.append(f'axes other than y forecast at s = {s:.1f} m')
+        if isinstance(exp, str):
+            continue
+        if exp is None:
+            straight += 1
+            if np.any(np.isfinite(u[:, 1])):
+                bad.append(f'y forecast with the road straight over the reach (s = {s:.1f})')
+            continue
+        mask, value = exp
+        if not np.all(np.isfinite(u[:, 1])):
+            bad.append(f'no y forecast with the arc within reach (s = {s:.1f} m)')
+            continue
+        arc += int(mask.all())
+        ramps += int(not mask.all() and mask.any())
+        if mask.any():
+            err = float(np.abs(u[mask, 1] - value[mask]).max())
+            if err > worst:
+                worst, where_worst = err, s
+    used_elsewhere = sum(np.any(np.isfinite(forecasts[k][1][:, 1])) for k in elsewhere)
+    print(f'road forecasts: {straight} samples with the road straight over the reach (y '
+          f'not sent), {ramps} with the arc coming within it, {arc} on the arc; the y '
+          f'forecast within {worst:.2e} m/s² of v²κ ({LATERAL:.2f} on the arc; at s = '
+          f'{where_worst} m); in another '
+          f'frame {used_elsewhere} of {len(elsewhere)} used')
+    for line in bad[:5]:
+        print(' ', line)
+    ok = not bad and worst < 1e-3 * LATERAL and straight > 50 and ramps > 100 and arc > 100
+    return 0 if ok and used_elsewhere == 0 else 1
+
+
+def check_plans(stamps, accel, poses, forecasts, params_file, tol) -> int:
+    """The live pose commands from the first commanded sample on against the offline MPC
+    fed the recorded /vehicle/accel and the forecasts received, its plans started 0-4
+    samples earlier (odometry_source.check says why), and far from it fed nothing."""
+    first = next(i for i, s in enumerate(stamps) if s in poses)
+    missing = [s for s in stamps[first:] if s not in accel or s not in poses]
+    if missing:
+        print(f'{len(missing)} of {len(stamps) - first} samples without /vehicle/accel or '
+              'a pose')
+        return 1
+    params = load_mpc_params_file(params_file)
+    hx = Hexapod(truck_cab_hexapod())
+    live = np.array([poses[s] for s in stamps[first:]])
+    best = None
+    for shift in range(min(first, 4) + 1):
+        start = first - shift
+        own = stamps[start:]
+        t = (np.array(own, dtype=np.int64) - own[0]) * 1e-9
+        u = np.array([accel.get(s, [0.0] * 6) if k >= first else [0.0] * 6
+                      for k, s in enumerate(own, start)])
+
+        def sent(k: int, own=own) -> tuple[np.ndarray, np.ndarray]:
+            times, fu = forecasts.get(own[k], (np.array([0.0, REACH]), np.full((2, 6),
+                                                                                np.nan)))
+            return (own[k] - own[0]) * 1e-9 + times, fu
+        fed = run_mpc(params, t, u, hx, forecasts=sent)
+        off = np.concatenate([fed.position, fed.rpy], axis=1)[shift:]
+        diff = float(np.abs(live - off).max())
+        if best is None or diff < best[0]:
+            nothing = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hx)
+            off0 = np.concatenate([nothing.position, nothing.rpy], axis=1)[shift:]
+            best = (diff, shift, float(np.abs(off - off0).max()))
+    diff, shift, apart = best
+    print(f'{len(live)} pose commands against the offline MPC fed the forecasts received '
+          f'(its plans started {shift} samples earlier): largest difference {diff:.2e} m or '
+          f'rad (tolerance {tol:g}); the offline plans fed nothing lie {apart:.3f} away')
+    return 0 if diff <= tol and apart > 10 * tol else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
