@@ -1,6 +1,7 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
 [--set SET[,SET…]|choice] [--forecast-gain G]
-[--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]``:
+[--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]
+[--forecast-from-road]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
@@ -581,8 +582,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--forecast-from-road', action='store_true',
                     help='... and, on a manoeuvre whose lateral acceleration is the road\'s '
                     '(its curves: accelerate_and_corner, the curves, the roundabouts), the '
-                    'road\'s v²κ ahead on y (motion_cueing.road_preview): what a vehicle '
-                    'model that knows the road could send; no node sends it yet')
+                    'road\'s v²κ ahead on y (motion_cueing.road_preview): what vehicle_input '
+                    'sends from odometry with road_topic, the lane ahead')
     args = ap.parse_args(argv)
     try:
         classical = load_params_file(args.classical)
