@@ -46,3 +46,37 @@ def late_listener_prefix(sent: list[int], commanded: set[int], answered: set[int
     while n < len(sent) and sent[n] not in commanded and sent[n] in answered:
         n += 1
     return n
+
+
+def phase_matched(stamps: list[int], accel: dict, poses: dict, plan: Callable
+                  ) -> tuple[float, int, float, list] | None:
+    """The live pose commands from the first commanded sample on against an offline MPC
+    fed the recorded /vehicle/accel: (largest difference, shift, how far the plans fed
+    nothing lie, the inputs) for the phase that matches, or None when a sample lacks its
+    /vehicle/accel or pose.  The node plans every 50 ms from its own first sample, which
+    the listener may not have heard (a subscription connected a little late): the offline
+    run is started 0-4 samples earlier (at zero input the plan stays at neutral, so only
+    the plans' phase changes) and the phase that matches is taken — out of phase the plans
+    differ by 5e-3 m, far beyond the tests' tolerances, so a wrong node still fails.
+    ``plan(start, t, u, fed)`` → (T, 6) poses of the offline MPC from sample ``start``,
+    fed the forecasts (``fed``) or nothing."""
+    import numpy as np
+    first = next(i for i, s in enumerate(stamps) if s in poses)
+    missing = [s for s in stamps[first:] if s not in accel or s not in poses]
+    if missing:
+        print(f'{len(missing)} of {len(stamps) - first} samples without /vehicle/accel or '
+              'a pose')
+        return None
+    live = np.array([poses[s] for s in stamps[first:]])
+    best = None
+    for shift in range(min(first, 4) + 1):
+        start = first - shift
+        t = (np.array(stamps[start:], dtype=np.int64) - stamps[start]) * 1e-9
+        u = np.array([accel.get(s, [0.0] * 6) if k >= first else [0.0] * 6
+                      for k, s in enumerate(stamps[start:], start)])
+        off = plan(start, t, u, True)[shift:]
+        diff = float(np.abs(live - off).max())
+        if best is None or diff < best[0]:
+            apart = float(np.abs(off - plan(start, t, u, False)[shift:]).max())
+            best = (diff, shift, apart, u)
+    return best

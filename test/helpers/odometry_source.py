@@ -20,7 +20,7 @@ from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from common import set_stamp, spin_for, spin_until, stamp_ns
+from common import phase_matched, set_stamp, spin_for, spin_until, stamp_ns
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_common.frames import rpy_from_quaternion
@@ -98,38 +98,24 @@ def _known(m: MultiDOFJointTrajectory) -> tuple[int, bool]:
 
 
 def check(warm, sent, v, accel, poses, forecasts, params_file, tol) -> int:
-    """The live pose commands from the first commanded sample on against the offline MPC
-    fed the recorded /vehicle/accel and the forecast from speed.  The node plans every
-    50 ms from its own first sample, which the listener may not have heard (a subscription
-    connected a little late): the offline run is started 0-4 cruise samples earlier (at
-    zero input the plan stays at neutral, so only the plans' phase changes) and the phase
-    that matches is taken — out of phase the plans differ by 5e-3 m, far beyond the
-    tolerance, so a wrong node still fails."""
+    """The live pose commands against the offline MPC fed the recorded /vehicle/accel and
+    the forecast from speed, in the phase that matches (common.phase_matched)."""
     stamps = warm + sent
-    first = next(i for i, s in enumerate(stamps) if s in poses)
     speed_all = np.r_[np.full(len(warm), 6.0), v]
-    missing = [s for s in stamps[first:] if s not in accel or s not in poses]
-    if missing:
-        print(f'{len(missing)} of {len(stamps) - first} samples without /vehicle/accel or '
-              'a pose')
-        return 1
     params = load_mpc_params_file(params_file)
     hx = Hexapod(truck_cab_hexapod())
-    live = np.array([poses[s] for s in stamps[first:]])
-    best = None
-    for shift in range(min(first, 4) + 1):
-        start = first - shift
-        t = (np.array(stamps[start:], dtype=np.int64) - stamps[start]) * 1e-9
-        u = np.array([accel.get(s, [0.0] * 6) if k >= first else [0.0] * 6
-                      for k, s in enumerate(stamps[start:], start)])
-        speed = speed_all[start:]
-        fed = run_mpc(params, t, u, hx, forecasts=standstill_forecasts(t, u, speed, 2.1))
-        off = np.concatenate([fed.position, fed.rpy], axis=1)[shift:]
-        diff = float(np.abs(live - off).max())
-        if best is None or diff < best[0]:
-            nothing = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hx)
-            off0 = np.concatenate([nothing.position, nothing.rpy], axis=1)[shift:]
-            best = (diff, shift, float(np.abs(off - off0).max()), u)
+
+    def plan(start: int, t: np.ndarray, u: np.ndarray, fed: bool) -> np.ndarray:
+        if fed:
+            out = run_mpc(params, t, u, hx,
+                          forecasts=standstill_forecasts(t, u, speed_all[start:], 2.1))
+        else:
+            out = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hx)
+        return np.concatenate([out.position, out.rpy], axis=1)
+    best = phase_matched(stamps, accel, poses, plan)
+    if best is None:
+        return 1
+    live = [s for s in stamps if s in poses]
     diff, shift, apart, u = best
     used = sum(1 for s in sent if forecasts.get(s))
     declined = sum(1 for s in sent if s in forecasts and not forecasts[s])

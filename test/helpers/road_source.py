@@ -27,7 +27,7 @@ from nav_msgs.msg import Odometry, Path
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from common import set_stamp, spin_for, spin_until, stamp_ns
+from common import phase_matched, set_stamp, spin_for, spin_until, stamp_ns
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_common.frames import rpy_from_quaternion
@@ -202,38 +202,29 @@ def check_sender(drive, where, elsewhere, forecasts) -> int:
 
 
 def check_plans(stamps, accel, poses, forecasts, params_file, tol) -> int:
-    """The live pose commands from the first commanded sample on against the offline MPC
-    fed the recorded /vehicle/accel and the forecasts received, its plans started 0-4
-    samples earlier (odometry_source.check says why), and far from it fed nothing."""
-    first = next(i for i, s in enumerate(stamps) if s in poses)
-    missing = [s for s in stamps[first:] if s not in accel or s not in poses]
-    if missing:
-        print(f'{len(missing)} of {len(stamps) - first} samples without /vehicle/accel or '
-              'a pose')
-        return 1
+    """The live pose commands against the offline MPC fed the recorded /vehicle/accel and
+    the forecasts received, in the phase that matches (common.phase_matched), and far
+    from it fed nothing."""
     params = load_mpc_params_file(params_file)
     hx = Hexapod(truck_cab_hexapod())
-    live = np.array([poses[s] for s in stamps[first:]])
-    best = None
-    for shift in range(min(first, 4) + 1):
-        start = first - shift
-        own = stamps[start:]
-        t = (np.array(own, dtype=np.int64) - own[0]) * 1e-9
-        u = np.array([accel.get(s, [0.0] * 6) if k >= first else [0.0] * 6
-                      for k, s in enumerate(own, start)])
 
-        def sent(k: int, own=own) -> tuple[np.ndarray, np.ndarray]:
-            times, fu = forecasts.get(own[k], (np.array([0.0, REACH]), np.full((2, 6),
-                                                                                np.nan)))
+    def plan(start: int, t: np.ndarray, u: np.ndarray, fed: bool) -> np.ndarray:
+        own = stamps[start:]
+
+        def sent(k: int) -> tuple[np.ndarray, np.ndarray]:
+            times, fu = forecasts.get(own[k], (np.array([0.0, REACH]),
+                                               np.full((2, 6), np.nan)))
             return (own[k] - own[0]) * 1e-9 + times, fu
-        fed = run_mpc(params, t, u, hx, forecasts=sent)
-        off = np.concatenate([fed.position, fed.rpy], axis=1)[shift:]
-        diff = float(np.abs(live - off).max())
-        if best is None or diff < best[0]:
-            nothing = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hx)
-            off0 = np.concatenate([nothing.position, nothing.rpy], axis=1)[shift:]
-            best = (diff, shift, float(np.abs(off - off0).max()))
-    diff, shift, apart = best
+        if fed:
+            out = run_mpc(params, t, u, hx, forecasts=sent)
+        else:
+            out = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hx)
+        return np.concatenate([out.position, out.rpy], axis=1)
+    best = phase_matched(stamps, accel, poses, plan)
+    if best is None:
+        return 1
+    live = [s for s in stamps if s in poses]
+    diff, shift, apart, _ = best
     print(f'{len(live)} pose commands against the offline MPC fed the forecasts received '
           f'(its plans started {shift} samples earlier): largest difference {diff:.2e} m or '
           f'rad (tolerance {tol:g}); the offline plans fed nothing lie {apart:.3f} away')
