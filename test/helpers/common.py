@@ -80,3 +80,34 @@ def phase_matched(stamps: list[int], accel: dict, poses: dict, plan: Callable
             apart = float(np.abs(off - plan(start, t, u, False)[shift:]).max())
             best = (diff, shift, apart, u)
     return best
+
+
+def listen_accel_and_poses(node: Node, qos) -> tuple[dict, dict]:
+    """({stamp: /vehicle/accel (6,)}, {stamp: /platform/pose_cmd x, y, z, roll, pitch,
+    yaw}) filled as ``node`` spins."""
+    import numpy as np
+    from geometry_msgs.msg import AccelStamped, PoseStamped
+    from motion_common.frames import rpy_from_quaternion
+    accel, poses = {}, {}
+    node.create_subscription(AccelStamped, '/vehicle/accel', lambda m: accel.__setitem__(
+        stamp_ns(m), [m.accel.linear.x, m.accel.linear.y, m.accel.linear.z,
+                      m.accel.angular.x, m.accel.angular.y, m.accel.angular.z]), qos)
+
+    def on_pose(m: PoseStamped) -> None:
+        q = m.pose.orientation
+        poses[stamp_ns(m)] = [m.pose.position.x, m.pose.position.y, m.pose.position.z,
+                              *rpy_from_quaternion(np.array([q.x, q.y, q.z, q.w]))]
+    node.create_subscription(PoseStamped, '/platform/pose_cmd', on_pose, qos)
+    return accel, poses
+
+
+def offline_poses(params, t, u, hexapod, forecasts=None):
+    """(T, 6) x, y, z, roll, pitch, yaw of the offline MPC (``params``) on u, fed
+    ``forecasts`` (run_mpc's), or with nothing ahead (its preview off) when None."""
+    import numpy as np
+    from motion_cueing.mpc import run_mpc
+    if forecasts is None:
+        out = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hexapod)
+    else:
+        out = run_mpc(params, t, u, hexapod, forecasts=forecasts)
+    return np.concatenate([out.position, out.rpy], axis=1)

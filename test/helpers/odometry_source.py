@@ -15,17 +15,15 @@ import time
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import AccelStamped, PoseStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from common import phase_matched, set_stamp, spin_for, spin_until, stamp_ns
+from common import (listen_accel_and_poses, offline_poses, phase_matched, set_stamp,
+                    spin_for, spin_until)
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.frames import rpy_from_quaternion
 from motion_common.ros.messages import forecast_of
-from motion_cueing.mpc import run_mpc
 from motion_cueing.mpc_params import load_mpc_params_file
 from motion_cueing.standstill import speed_series, standstill_forecasts
 
@@ -46,16 +44,8 @@ def main() -> int:
     rclpy.init()
     node = rclpy.create_node('odometry_source')
     pub = node.create_publisher(Odometry, '/odom', QOS)
-    accel, poses, forecasts = {}, {}, {}
-    node.create_subscription(AccelStamped, '/vehicle/accel', lambda m: accel.__setitem__(
-        stamp_ns(m), [m.accel.linear.x, m.accel.linear.y, m.accel.linear.z,
-                      m.accel.angular.x, m.accel.angular.y, m.accel.angular.z]), QOS)
-
-    def on_pose(m: PoseStamped) -> None:
-        q = m.pose.orientation
-        poses[stamp_ns(m)] = [m.pose.position.x, m.pose.position.y, m.pose.position.z,
-                              *rpy_from_quaternion(np.array([q.x, q.y, q.z, q.w]))]
-    node.create_subscription(PoseStamped, '/platform/pose_cmd', on_pose, QOS)
+    accel, poses = listen_accel_and_poses(node, QOS)
+    forecasts = {}
     node.create_subscription(MultiDOFJointTrajectory, '/vehicle/accel_forecast',
                              lambda m: forecasts.__setitem__(*_known(m)), QOS)
     spin_until(node, lambda: pub.get_subscription_count() > 0, 30.0, 'vehicle_input')
@@ -106,12 +96,8 @@ def check(warm, sent, v, accel, poses, forecasts, params_file, tol) -> int:
     hx = Hexapod(truck_cab_hexapod())
 
     def plan(start: int, t: np.ndarray, u: np.ndarray, fed: bool) -> np.ndarray:
-        if fed:
-            out = run_mpc(params, t, u, hx,
-                          forecasts=standstill_forecasts(t, u, speed_all[start:], 2.1))
-        else:
-            out = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hx)
-        return np.concatenate([out.position, out.rpy], axis=1)
+        return offline_poses(params, t, u, hx, standstill_forecasts(
+            t, u, speed_all[start:], 2.1) if fed else None)
     best = phase_matched(stamps, accel, poses, plan)
     if best is None:
         return 1

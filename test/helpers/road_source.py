@@ -22,17 +22,16 @@ import sys
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import AccelStamped, PoseStamped
+from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry, Path
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from common import phase_matched, set_stamp, spin_for, spin_until, stamp_ns
+from common import (listen_accel_and_poses, offline_poses, phase_matched, set_stamp,
+                    spin_for, spin_until)
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.frames import rpy_from_quaternion
 from motion_common.ros.messages import forecast_of
-from motion_cueing.mpc import run_mpc
 from motion_cueing.mpc_params import load_mpc_params_file
 
 QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
@@ -117,16 +116,8 @@ def main() -> int:
     params_file, tol = sys.argv[1], float(sys.argv[2])
     rclpy.init()
     node = rclpy.create_node('road_source')
-    accel, poses, forecasts = {}, {}, {}
-    node.create_subscription(AccelStamped, '/vehicle/accel', lambda m: accel.__setitem__(
-        stamp_ns(m), [m.accel.linear.x, m.accel.linear.y, m.accel.linear.z,
-                      m.accel.angular.x, m.accel.angular.y, m.accel.angular.z]), QOS)
-
-    def on_pose(m: PoseStamped) -> None:
-        q = m.pose.orientation
-        poses[stamp_ns(m)] = [m.pose.position.x, m.pose.position.y, m.pose.position.z,
-                              *rpy_from_quaternion(np.array([q.x, q.y, q.z, q.w]))]
-    node.create_subscription(PoseStamped, '/platform/pose_cmd', on_pose, QOS)
+    accel, poses = listen_accel_and_poses(node, QOS)
+    forecasts = {}
 
     def on_forecast(m: MultiDOFJointTrajectory) -> None:
         stamp, times, u = forecast_of(m)
@@ -215,11 +206,7 @@ def check_plans(stamps, accel, poses, forecasts, params_file, tol) -> int:
             times, fu = forecasts.get(own[k], (np.array([0.0, REACH]),
                                                np.full((2, 6), np.nan)))
             return (own[k] - own[0]) * 1e-9 + times, fu
-        if fed:
-            out = run_mpc(params, t, u, hx, forecasts=sent)
-        else:
-            out = run_mpc(params.with_values({'prediction_preview': 0.0}), t, u, hx)
-        return np.concatenate([out.position, out.rpy], axis=1)
+        return offline_poses(params, t, u, hx, sent if fed else None)
     best = phase_matched(stamps, accel, poses, plan)
     if best is None:
         return 1
