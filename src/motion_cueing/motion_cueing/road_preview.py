@@ -43,8 +43,8 @@ def road_lateral(speed: float, a_x: float, ahead: np.ndarray, curvature: np.ndar
     """(M,) a_y (m/s², REP 103: positive to the left) at the times ``tau`` (M,) s ahead
     (from 0, rising) of a truck at forward ``speed`` (m/s) with surge ``a_x`` (m/s²), on a
     road whose curvature (1/m, positive to the left) is ``curvature`` (K,) at the
-    distances ``ahead`` (K,) m from here (rising, from 0); None: the road is straight
-    within the reach, or the truck is at rest, or an input is not finite."""
+    distances ``ahead`` (K,) m from here (rising; behind, negative); None: the road is
+    straight within the reach, or the truck is at rest, or an input is not finite."""
     ahead = np.asarray(ahead, float)
     curvature = np.asarray(curvature, float)
     tau = np.asarray(tau, float)

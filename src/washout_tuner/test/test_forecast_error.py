@@ -11,7 +11,7 @@ from motion_cueing.mpc_params import MpcParams
 from washout_tuner import path_manoeuvres as pm
 from washout_tuner import scenarios as sc
 from washout_tuner import variants
-from washout_tuner.forecast_error import MARGIN, ForecastError
+from washout_tuner.forecast_error import MARGIN, ForecastError, FromSpeed
 
 HX = Hexapod(truck_cab_hexapod())
 
@@ -208,6 +208,25 @@ def test_at_a_steady_speed_the_road_s_forecast_is_the_manoeuvre_s_own_lateral_ah
         assert fu[:, 1] == pytest.approx(np.interp(times, rel, u[:, 1]), abs=1e-9)
         assert np.all(np.isnan(fu[:, [0, 2]]))          # no braking: x not known
     assert np.all(np.isnan(at(1900)[1]))        # the curve behind, the road straight: nothing
+
+
+@pytest.mark.parametrize('lead', [0.3, -0.3])
+def test_a_road_lead_shows_the_curves_that_much_earlier_or_later(lead):
+    """At a steady speed a driver ``lead`` s behind the road's timing: the road's
+    forecast from a sample is the series' own lateral ``lead`` s later."""
+    series = pm.long_curve()
+    t, u = series
+    at = FromSpeed(sc.initial_speed(series), road=True, road_lead=lead).forecasts(t, u, 2.0)
+    rel = t - t[0]
+    for k in (150, 450, 1400, 1600):
+        times, fu = at(k)
+        assert fu[:, 1] == pytest.approx(np.interp(times + lead, rel, u[:, 1]), abs=1e-9)
+
+
+@pytest.mark.parametrize('lead, road', [(2.5, True), (np.nan, True), (0.2, False)])
+def test_a_road_lead_out_of_range_or_without_the_road_is_refused(lead, road):
+    with pytest.raises(ValueError, match='road'):
+        FromSpeed(20.0, road=road, road_lead=lead)
 
 
 def test_braking_in_a_curve_the_road_s_forecast_adds_y_to_the_stop_s_x():

@@ -35,6 +35,7 @@ GAIN_RANGE = (0.0, 3.0)
 STRETCH_RANGE = (0.25, 4.0)
 REACH_RANGE = (0.01, 10.0)
 MAX_SPEED = 100.0   # m/s: an initial speed beyond this is a typo, not a truck
+MAX_ROAD_LEAD = 2.0   # s: a driver further off the road's timing than this is not on it
 
 
 @dataclass(frozen=True)
@@ -100,18 +101,27 @@ class FromSpeed:
     bag's, bags.read_driven), used instead of v0 and the integral.  ``road``: the
     series' lateral acceleration is the road's (v²κ of the lane it follows), so the
     vehicle model also knows it ahead from the road (motion_cueing.road_preview), of
-    which the series is the only record: κ = a_y / v² where the truck moves."""
+    which the series is the only record: κ = a_y / v² where the truck moves.
+    ``road_lead`` (s): the driver does not follow the road's centreline to the second —
+    the curves the road forecast shows are met that much earlier than the truck meets
+    them (> 0: a driver who turns in late behind the road's forecast; < 0: one who cuts
+    into the curve before it)."""
 
     v0: float | None = None
     measured: np.ndarray | None = field(default=None, compare=False, repr=False)
     reach: float | None = None
     road: bool = False
+    road_lead: float = 0.0
 
     exact = False
 
     def __post_init__(self) -> None:
         if self.v0 is not None and not (np.isfinite(self.v0) and 0.0 <= self.v0 <= MAX_SPEED):
             raise ValueError(f'initial speed {self.v0!r} m/s outside [0, {MAX_SPEED:g}]')
+        if not (np.isfinite(self.road_lead) and abs(self.road_lead) <= MAX_ROAD_LEAD):
+            raise ValueError(f'road lead {self.road_lead!r} s outside ±{MAX_ROAD_LEAD:g}')
+        if self.road_lead != 0.0 and not self.road:
+            raise ValueError('a road lead needs the road\'s forecast')
         if self.v0 is not None and self.measured is not None:
             raise ValueError('a speed measured at every sample and an initial speed: one of them')
 
@@ -134,11 +144,11 @@ class FromSpeed:
         stops = standstill_forecasts(t, u, speed, span)
         if not self.road:
             return stops
-        return _with_road(stops, t, u, speed, span)
+        return _with_road(stops, t, u, speed, span, self.road_lead)
 
 
 def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray,
-               span: float) -> Forecasts:
+               span: float, lead: float = 0.0) -> Forecasts:
     """The stop forecasts with y from the road the series followed (FromSpeed.road): its
     curvature κ = a_y / v² (0 where the truck is at rest, below MOVING), along the
     distance it covered, on the samples' own spacing ahead."""
@@ -150,11 +160,13 @@ def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray
     kappa = np.where(moving, u[:, 1] / np.where(moving, v * v, 1.0), 0.0)
     s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(rel))])
 
+    on = np.concatenate([[True], np.diff(s) > 0.0])             # the road where it moved
+    road_s, road_kappa = s[on], kappa[on]
+
     def at(k: int) -> tuple[np.ndarray, np.ndarray]:
         times, fu = stops(k)
-        on = np.concatenate([[True], np.diff(s[k:]) > 0.0])     # the road where it moved
-        a_y = road_lateral(float(speed[k]), float(u[k, 0]), s[k:][on] - s[k], kappa[k:][on],
-                           ahead)
+        shown = road_s - s[k] - lead * float(v[k])   # the road shown lead s early
+        a_y = road_lateral(float(speed[k]), float(u[k, 0]), shown, road_kappa, ahead)
         if a_y is None:
             return times, fu
         road = np.full((ahead.size, fu.shape[1]), np.nan)

@@ -1,7 +1,7 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
 [--set SET[,SET…]|choice] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]
-[--forecast-from-road]``:
+[--forecast-from-road [--road-lead D]]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
@@ -443,21 +443,21 @@ SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
             which: str = 'variants', forecast_error: ForecastError | None = None,
-            from_speed: bool = False, from_road: bool = False
+            from_speed: bool = False, from_road: bool = False, road_lead: float = 0.0
             ) -> tuple[list[str], dict[str, tuple[int, int, int]]]:
     """(a line per manoeuvre of the set ``which``, per MPC (axes, meeting the criteria,
     meeting them with the lower RMS error)); an MPC with a preview is fed each series'
     forecast as ``forecast_error`` makes it (default: exact), or with ``from_speed`` what
     its speed tells (FromSpeed: a braking to standstill), with ``from_road`` that and, on a
     manoeuvre that follows the road's curves (scenarios.follows_road), the road's lateral
-    ahead (motion_cueing.road_preview)."""
+    ahead (motion_cueing.road_preview), its curves shown ``road_lead`` s early."""
     reference, weights = WashoutParams(), Weights()
     tally = {label: [0, 0, 0] for label in mpcs}
     lines = []
     for name, series in SETS[which]().items():
         t, u = series
-        scen = Scenario(name, t, u, known_ahead(series, from_road) if from_speed or from_road
-                        else forecast_error)
+        known = known_ahead(series, from_road, road_lead)
+        scen = Scenario(name, t, u, known if from_speed or from_road else forecast_error)
         base, _ = scenario_report(classical, scen, hexapod, TIER, weights, reference=reference)
         cells = []
         for label, params in mpcs.items():
@@ -478,11 +478,14 @@ def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexap
     return lines, {k: tuple(v) for k, v in tally.items()}
 
 
-def known_ahead(series: tuple[np.ndarray, np.ndarray], from_road: bool) -> FromSpeed:
+def known_ahead(series: tuple[np.ndarray, np.ndarray], from_road: bool,
+                road_lead: float = 0.0) -> FromSpeed:
     """What a vehicle model knows ahead of a manoeuvre: its stop from its speed, and with
     ``from_road`` its lateral from the road where the manoeuvre follows the road's curves
-    (a lane change or a slalom is the driver's: nothing of it is in the road)."""
-    return FromSpeed(sc.initial_speed(series), road=from_road and sc.follows_road(series))
+    (a lane change or a slalom is the driver's: nothing of it is in the road), the curves
+    shown ``road_lead`` s early (FromSpeed.road_lead)."""
+    road = from_road and sc.follows_road(series)
+    return FromSpeed(sc.initial_speed(series), road=road, road_lead=road_lead if road else 0.0)
 
 
 # the sets the presets have been chosen on (README, "When a braking ends, from the speed")
@@ -502,13 +505,15 @@ def set_names(text: str) -> list[str]:
 
 
 def _report(classical: WashoutParams, mpcs: dict[str, MpcParams], sets: list[str],
-            error: ForecastError, from_speed: bool, from_road: bool = False) -> None:
+            error: ForecastError, from_speed: bool, from_road: bool = False,
+            road_lead: float = 0.0) -> None:
     """Each set's lines and tallies; with more than one set, each under its name and the
     tallies summed at the end."""
     total = {label: [0, 0, 0] for label in mpcs}
     hexapod = Hexapod(truck_cab_hexapod())
     for which in sets:
-        lines, tally = compare(classical, mpcs, hexapod, which, error, from_speed, from_road)
+        lines, tally = compare(classical, mpcs, hexapod, which, error, from_speed, from_road,
+                               road_lead)
         if len(sets) > 1:
             print(f'[{which}]')
         print('\n'.join(lines))
@@ -584,6 +589,10 @@ def main(argv: list[str] | None = None) -> int:
                     '(its curves: accelerate_and_corner, the curves, the roundabouts), the '
                     'road\'s v²κ ahead on y (motion_cueing.road_preview): what vehicle_input '
                     'sends from odometry with road_topic, the lane ahead')
+    ap.add_argument('--road-lead', type=float, default=0.0, metavar='D',
+                    help='with --forecast-from-road: the road\'s curves shown D s before the '
+                    'truck meets them (a driver off the road\'s timing: > 0 one who turns '
+                    'in late, < 0 one who cuts in early; within ±2; default 0)')
     args = ap.parse_args(argv)
     try:
         classical = load_params_file(args.classical)
@@ -594,10 +603,14 @@ def main(argv: list[str] | None = None) -> int:
         if (args.forecast_from_speed or args.forecast_from_road) and not error.exact:
             raise ValueError(f'{known} is a forecast of its own: it takes no '
                              '--forecast-gain, -stretch, -reach or -axes')
+        if args.road_lead != 0.0 and not args.forecast_from_road:
+            raise ValueError('--road-lead is the road\'s forecast\'s: it needs '
+                             '--forecast-from-road')
+        FromSpeed(None, road=True, road_lead=args.road_lead)      # its range, before the run
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
     _report(classical, mpcs, args.which, error, args.forecast_from_speed,
-            args.forecast_from_road)
+            args.forecast_from_road, args.road_lead)
     return 0
 
 
