@@ -5,8 +5,9 @@
 # (road_source.py): the y forecast is nothing while the road is straight over the reach,
 # v²/R where the arc lies within it, to 0.1 %; the pose commands equal the offline MPC's
 # fed the forecasts received, and lie far from those fed nothing; a road in another frame
-# than the odometry's is not used, and says so; a road asked of an Imu source or without
-# a reach is one error line.
+# than the odometry's is not used, and says so; a driver turning 0.4 s before the road
+# does is registered (road_preview.road_offset: the exit's forecast is the truck's); a
+# road asked of an Imu source or without a reach is one error line.
 source "$(dirname "$0")/lib.sh"
 geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
 preset="$MC_ROOT/src/motion_cueing/config/mpc_standstill.yaml"

@@ -8,7 +8,9 @@ stop_forecast_reach 2.1, road_topic) and mpc_cueing (mpc_standstill.yaml), and c
   braking);
 - the pose commands against the offline MPC fed the forecasts received (to TOLERANCE),
   and far from the offline MPC fed nothing (or the check proves nothing);
-- the road sent again in a frame other than the odometry's: nothing of it used.
+- the road sent again in a frame other than the odometry's: nothing of it used;
+- a driver who turns 0.4 s before the road's centreline does: once the curve's entry has
+  shown it (road_preview.road_offset), the forecast of its exit is the truck's.
 
   road_source.py PARAMS.yaml TOLERANCE
 
@@ -36,6 +38,7 @@ from motion_cueing.mpc_params import load_mpc_params_file
 
 QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 DT, V, R, ARC_AT, START, REACH = 0.01, 12.0, 60.0, 60.0, -400.0, 2.1
+AHEAD_BY = 0.4         # s: the third drive's driver turns this much before the road does
 ARC = R * math.pi / 2                   # m of arc
 LATERAL = V * V / R
 
@@ -52,9 +55,11 @@ def place(s: float) -> tuple[float, float, float]:
 
 
 def road_message(frame: str) -> Path:
+    """The road every metre of arc length, and at the arc's two ends."""
     m = Path()
     m.header.frame_id = frame
-    for s in np.arange(0.0, ARC_AT - START + ARC + 60.0, 1.0):
+    ends = [ARC_AT - START, ARC_AT - START + ARC]
+    for s in np.union1d(np.arange(0.0, ARC_AT - START + ARC + 60.0, 1.0), ends):
         p = PoseStamped()
         p.pose.position.x, p.pose.position.y, _ = place(float(s))
         m.poses.append(p)
@@ -63,20 +68,20 @@ def road_message(frame: str) -> Path:
 
 def expected_y(s: float, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray] | str | None:
     """(mask of τ checked, v²κ there) for the truck at s; None: nothing is to be known
-    (the road straight over the reach); 'edge': the arc's start or end within 2.5 m of
+    (the road straight over the reach); 'edge': the arc's start or end within 1.5 m of
     the reach's end or of the truck (the polyline's corners, of chords up to 1 m: either
     answer is right there)."""
     to_arc = ARC_AT - START - s
     past = -(to_arc + ARC)                  # m beyond the arc's end
     ahead = V * tau
-    if abs(to_arc - V * REACH) <= 2.5 or min(abs(past), abs(to_arc)) <= 2.5:
+    if abs(to_arc - V * REACH) <= 1.5 or min(abs(past), abs(to_arc)) <= 1.5:
         return 'edge'
     if to_arc > V * REACH or past > 0.0:
         return None
     if to_arc > 0.0:                        # the arc begins within the reach
-        return np.abs(ahead - to_arc) > 2.5, np.where(ahead < to_arc, 0.0, LATERAL)
+        return np.abs(ahead - to_arc) > 1.5, np.where(ahead < to_arc, 0.0, LATERAL)
     left = -past                            # m of arc left
-    return np.abs(ahead - left) > 2.5, np.where(ahead < left, LATERAL, 0.0)
+    return np.abs(ahead - left) > 1.5, np.where(ahead < left, LATERAL, 0.0)
 
 
 class Sender:
@@ -91,7 +96,7 @@ class Sender:
             self.road.publish(road_message(frame))
             spin_for(self.node, 0.1)
 
-    def send(self, s: float) -> int:
+    def send(self, s: float, ahead_by: float = 0.0) -> int:
         import time
         if self.t0 is None:
             self.t0 = time.time_ns()
@@ -104,7 +109,7 @@ class Sender:
         m.pose.pose.orientation.z = math.sin(0.5 * heading)
         m.pose.pose.orientation.w = math.cos(0.5 * heading)
         m.twist.twist.linear.x = V
-        on_arc = 0.0 <= s + START - ARC_AT < ARC
+        on_arc = 0.0 <= s + V * ahead_by + START - ARC_AT < ARC    # turning ahead_by s early
         m.twist.twist.angular.z = V / R if on_arc else 0.0
         self.odom.publish(m)
         self.k += 1
@@ -144,11 +149,45 @@ def main() -> int:
         s += V * DT
     tx.send_road('map')                      # the road in another frame: not used
     elsewhere = [tx.send(ARC_AT - START + 0.5 * ARC + V * DT * i) for i in range(50)]
+    tx.send_road('odom')                     # a driver turning AHEAD_BY s before the road
+    s, early, early_at = ARC_AT - START - 70.0, [], []
+    while s < ARC_AT - START + ARC + 20.0:
+        early.append(tx.send(s, AHEAD_BY))
+        early_at.append(s)
+        s += V * DT
     spin_for(node, 1.0)
     node.destroy_node()
     rclpy.shutdown()
     sender = check_sender(drive, where, elsewhere, forecasts)
-    return max(sender, check_plans(warm + drive, accel, poses, forecasts, params_file, tol))
+    registered = check_registered(early, early_at, forecasts)
+    return max(sender, registered,
+               check_plans(warm + drive, accel, poses, forecasts, params_file, tol))
+
+
+def check_registered(early, early_at, forecasts) -> int:
+    """A driver turning AHEAD_BY s before the road's centreline does: once the curve's
+    entry has shown it, the forecast of the curve's exit is the truck's (the road's at
+    s + v·AHEAD_BY), not the road's as drawn."""
+    worst, checked, apart = 0.0, 0, 0.0
+    for k, s in zip(early, early_at):
+        if s + V * AHEAD_BY < ARC_AT - START + 2.0 or k not in forecasts:
+            continue                          # before the entry has been seen
+        times, u = forecasts[k]
+        tau = times - times[0]
+        truth, drawn = expected_y(s + V * AHEAD_BY, tau), expected_y(s, tau)
+        if isinstance(truth, str) or truth is None or isinstance(drawn, str) \
+                or drawn is None or not truth[0].any():
+            continue
+        mask = truth[0] & drawn[0]
+        if not mask.any() or not np.all(np.isfinite(u[:, 1])):
+            continue
+        checked += 1
+        worst = max(worst, float(np.abs(u[mask, 1] - truth[1][mask]).max()))
+        apart = max(apart, float(np.abs(drawn[1][mask] - truth[1][mask]).max()))
+    print(f'a driver {AHEAD_BY:g} s ahead of the road: {checked} forecasts after the entry '
+          f'within {worst:.2e} m/s² of the truck\'s lateral ahead (the road as drawn '
+          f'{apart:.2f} from it)')
+    return 0 if checked > 100 and worst < 1e-3 * LATERAL and apart > 1.0 else 1
 
 
 def check_sender(drive, where, elsewhere, forecasts) -> int:

@@ -18,11 +18,14 @@ lingering roll wins the RMS error (README, "A road preview").
 
 Live, the road is a lane's centreline ahead (Road: points in the odometry's frame, in
 the direction of travel, as a nav_msgs/Path gives them); the truck is placed on it by its
-position and heading, and its curvature is the polyline's turning angle per length.
+position and heading, and its curvature is the polyline's turning angle per length.  A
+driver keeps to the centreline only roughly (cutting into a curve, turning in late), so
+the sender registers the road to the truck's timing from the lateral it measures
+(road_offset) and shows the road that much earlier or later.
 
 What it cannot know: a lane change or a swerve within a curve (the forecast gives the
-road's lateral, the driver's adds to it), a driver who cuts a curve or drifts in the lane
-(a forecast off in timing: README, "An imperfect forecast"), a speed change not yet begun.
+road's lateral, the driver's adds to it), the driver's timing before a curve's entry has
+shown it (README, "A road preview"), a speed change not yet begun.
 """
 from __future__ import annotations
 
@@ -36,6 +39,11 @@ MAX_OFFSET = 5.0  # m: a truck farther than this from the lane's centreline is n
 MAX_HEADING = math.radians(60.0)   # a truck turned further from the lane's direction is
 #                                    not driving along it (a U-turn, the other way)
 SPACING = 0.05    # s between the points of a road forecast (the node reads it linearly)
+# The driver's timing against the road's (road_offset): the truck's lateral over the last
+# WINDOW s matched against the road's at offsets up to ±SPAN s, in steps of STEP s; told
+# only where the truck's lateral changes over the window by CHANGE or more (a curve's
+# entry or exit, not a straight or a steady arc).
+WINDOW, SPAN, STEP, CHANGE = 1.5, 0.5, 0.02, 0.3
 
 
 def road_lateral(speed: float, a_x: float, ahead: np.ndarray, curvature: np.ndarray,
@@ -60,6 +68,28 @@ def road_lateral(speed: float, a_x: float, ahead: np.ndarray, curvature: np.ndar
     if not np.any(np.abs(a_y) >= STRAIGHT):
         return None
     return a_y
+
+
+def road_offset(along: np.ndarray, speed: np.ndarray, lateral: np.ndarray,
+                road_s: np.ndarray, road_kappa: np.ndarray) -> float | None:
+    """The time (s) by which the truck's lateral runs ahead of the road's (> 0: the
+    driver turns in before the road's centreline does, cutting the curve): the δ in
+    ±SPAN that best fits a_y_i = v_i²·κ(s_i + v_i·δ) over the samples given (the last
+    WINDOW s: arc lengths ``along`` m on the road, speeds m/s, measured lateral m/s²),
+    κ the road's (``road_kappa`` 1/m at ``road_s`` m); None when the truck's lateral
+    changes by less than CHANGE over them (nothing to tell the timing by) or an input is
+    not finite.  Of offsets that fit alike, the nearest 0."""
+    along, speed, lateral = (np.asarray(a, float) for a in (along, speed, lateral))
+    if along.size < 2 or not (np.all(np.isfinite(along)) and np.all(np.isfinite(speed))
+                              and np.all(np.isfinite(lateral))):
+        return None
+    if np.ptp(lateral) < CHANGE:     # the truck's lateral held: its timing not seen
+        return None
+    delta = np.arange(-SPAN, SPAN + 0.5 * STEP, STEP)                       # (D,)
+    at = along[None, :] + speed[None, :] * delta[:, None]                   # (D, N)
+    road = speed[None, :] ** 2 * np.interp(at, road_s, road_kappa)
+    misfit = np.mean((road - lateral[None, :]) ** 2, axis=1)
+    return float(delta[np.argmin(misfit + 1e-9 * np.abs(delta))])   # ties: the nearest 0
 
 
 def merged(first: tuple[np.ndarray, np.ndarray], second: tuple[np.ndarray, np.ndarray]
@@ -139,18 +169,20 @@ class Road:
 
 
 def road_forecast(road: Road, position: np.ndarray, heading: float, speed: float,
-                  a_x: float, reach: float) -> tuple[np.ndarray, np.ndarray]:
+                  a_x: float, reach: float, offset: float = 0.0
+                  ) -> tuple[np.ndarray, np.ndarray]:
     """(τ (M,) s ahead from 0, u (M, 6)): the forecast of a truck at ``position`` (2,) m
     and ``heading`` (rad) in the road's frame, at forward ``speed`` (m/s) with surge
-    ``a_x`` (m/s²): y the road's lateral (road_lateral), every other column NaN; every
-    column NaN when nothing is known (off the road, straight ahead, at rest)."""
+    ``a_x`` (m/s²), running ``offset`` s ahead of the road's timing (road_offset): y the
+    road's lateral (road_lateral), every other column NaN; every column NaN when nothing
+    is known (off the road, straight ahead, at rest)."""
     if not (np.isfinite(reach) and reach > 0.0):
         raise ValueError(f'reach {reach!r} s: a positive number')
     tau = np.linspace(0.0, reach, max(int(math.ceil(reach / SPACING)), 1) + 1)
     u = np.full((tau.size, 6), np.nan)
     s0 = road.locate(position, heading)
-    if s0 is not None:
-        a_y = road_lateral(speed, a_x, *road.ahead(s0), tau)
+    if s0 is not None and math.isfinite(offset):
+        a_y = road_lateral(speed, a_x, road.s - s0 - speed * offset, road.curvature, tau)
         if a_y is not None:
             u[:, 1] = a_y
     return tau, u

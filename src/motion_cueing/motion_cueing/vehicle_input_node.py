@@ -30,6 +30,7 @@ from __future__ import annotations
 import motion_common.ros.blas  # noqa: F401  (one BLAS thread; before numpy)
 
 import time
+from collections import deque
 
 import numpy as np
 from geometry_msgs.msg import AccelStamped
@@ -49,8 +50,8 @@ from motion_common.timebase import Arrival, StreamClock
 from motion_common.vehicle import (Differentiator, accel_from_imu, accel_from_odometry,
                                    at_head, forward_speed_at)
 
-from .road_preview import Road, merged, road_forecast
-from .standstill import standstill_forecast
+from .road_preview import WINDOW, Road, merged, road_forecast, road_offset
+from .standstill import MOVING, standstill_forecast
 
 SOURCES = {'imu': (Imu, '/imu'), 'odometry': (Odometry, '/odom')}
 SILENCE = 0.5   # s without input: an earlier stamp then starts a new time base
@@ -70,6 +71,9 @@ class VehicleInput:
                              'stop_forecast_reach > 0 (how far the forecast reaches)')
         self.road: Road | None = None
         self.road_frame = ''
+        self._past: deque[tuple[float, float, float, float, float, float, float]] = deque()
+        self.road_offset = 0.0      # s the driver runs ahead of the road (road_offset)
+        self._t = 0.0
         self.source = source
         self.offset = np.asarray(head_offset, dtype=float)
         self.stop_reach = stop_reach
@@ -91,8 +95,9 @@ class VehicleInput:
         if verdict.arrival is Arrival.NEW_TIME_BASE:
             self._rate_w.reset()
             self._rate_v.reset()
+            self._past.clear()
             note = Refusal(RefusalKind.NEW_TIME_BASE, verdict.describe(stamp))
-        t = stamp * 1e-9
+        t = self._t = stamp * 1e-9
         alpha = self._rate_w(t, w)
         if self.source == 'imu':
             a = accel_from_imu(f_or_v, q)
@@ -110,12 +115,17 @@ class VehicleInput:
 
     def set_road(self, xy: np.ndarray, frame: str) -> str | None:
         """Take the lane's centreline ``xy`` (K, 2) m in ``frame``; an error (and no road
-        known) when it is no road."""
+        known) when it is no road.  The samples kept for the driver's timing are placed
+        on the new road (a road sent as a window ahead changes its arc lengths)."""
         try:
             self.road, self.road_frame = Road.from_points(xy), frame
         except ValueError as exc:
             self.road = None
+            self._past.clear()
             return str(exc)
+        placed = [(t, x, y, h, self.road.locate(np.array([x, y]), h), v, a_y)
+                  for t, x, y, h, _, v, a_y in self._past]
+        self._past = deque(p for p in placed if p[4] is not None)
         return None
 
     def forecast(self, u: np.ndarray, velocity: np.ndarray, w: np.ndarray,
@@ -123,15 +133,33 @@ class VehicleInput:
                  frame: str = '') -> tuple[np.ndarray, np.ndarray]:
         """The stop forecast, with y from the road where one is known in the odometry's
         ``frame`` and the truck at ``position`` (3,) m, oriented ``q`` (x, y, z, w), is on
-        it."""
+        it, registered to the driver's timing from the lateral measured over the last
+        road_preview.WINDOW s (the last offset told held).  Call it after ``convert`` of
+        the same sample."""
         stop = self.stop_forecast(u, velocity, w)
         if self.road is None or position is None or q is None or frame != self.road_frame:
             return stop
-        forward = forward_speed_at(velocity, w, self.offset)
+        forward = float(forward_speed_at(velocity, w, self.offset))
         heading = float(rpy_from_quaternion(q)[2])
-        road = road_forecast(self.road, position[:2], heading, float(forward), float(u[0]),
-                             self.stop_reach)
+        self._register(position, heading, forward, float(u[1]))
+        road = road_forecast(self.road, position[:2], heading, forward, float(u[0]),
+                             self.stop_reach, self.road_offset)
         return merged(stop, road)
+
+    def _register(self, position: np.ndarray, heading: float, forward: float,
+                  lateral: float) -> None:
+        along = self.road.locate(position[:2], heading)
+        if along is None or forward < MOVING:
+            return
+        self._past.append((self._t, float(position[0]), float(position[1]), heading, along,
+                           forward, lateral))
+        while self._past and self._past[0][0] < self._t - WINDOW:
+            self._past.popleft()
+        past = np.array([p[4:] for p in self._past])
+        told = road_offset(past[:, 0], past[:, 1], past[:, 2], self.road.s,
+                           self.road.curvature)
+        if told is not None:
+            self.road_offset = told
 
 
 class VehicleInputNode(Node):

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from motion_cueing.road_preview import STRAIGHT, Road, merged, road_forecast, road_lateral
+from motion_cueing.road_preview import (STEP, STRAIGHT, Road, merged, road_forecast, road_lateral,
+                                         road_offset)
 
 TAU = np.linspace(0.0, 2.0, 201)
 
@@ -158,3 +159,23 @@ def test_the_sender_adds_the_road_s_y_to_the_stop_s_x_in_the_road_s_frame_only()
     assert np.all(np.isnan(core.forecast(u, v, w, position, q, 'odom')[1][:, 1]))
     with pytest.raises(ValueError, match='stop_forecast_reach > 0'):
         VehicleInput('odometry', np.zeros(3), stop_reach=0.0, road=True)
+
+
+@pytest.mark.parametrize('ahead_by', [0.2, -0.34, 0.0])
+def test_the_driver_s_timing_against_the_road_is_told_from_a_curve_s_entry(ahead_by):
+    """A truck at 15 m/s entering a clothoid (κ from 0 to 1/100 over 45 m) ``ahead_by``
+    s before the road's centreline does: a_y_i = v²κ(s_i + v·ahead_by) over the last 1.5
+    s gives that offset back (to the grid's step); held at the arc's level, or on a
+    straight, nothing is told."""
+    v = 15.0
+    road_s = np.array([0.0, 100.0, 145.0, 400.0])
+    road_kappa = np.array([0.0, 0.0, 0.01, 0.01])
+    along = np.linspace(95.0, 95.0 + 1.5 * v, 151)            # the last 1.5 s
+    lateral = v * v * np.interp(along + v * ahead_by, road_s, road_kappa)
+    told = road_offset(along, np.full(along.size, v), lateral, road_s, road_kappa)
+    assert told == pytest.approx(ahead_by, abs=STEP / 2 + 1e-12)
+    held = along + 100.0                                       # on the arc: 2.25 held
+    assert road_offset(held, np.full(held.size, v), np.full(held.size, 2.25), road_s,
+                       road_kappa) is None
+    assert road_offset(along, np.full(along.size, v), np.where(along > 110, np.nan, 0.5),
+                       road_s, road_kappa) is None

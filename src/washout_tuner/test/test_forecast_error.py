@@ -211,16 +211,20 @@ def test_at_a_steady_speed_the_road_s_forecast_is_the_manoeuvre_s_own_lateral_ah
 
 
 @pytest.mark.parametrize('lead', [0.3, -0.3])
-def test_a_road_lead_shows_the_curves_that_much_earlier_or_later(lead):
-    """At a steady speed a driver ``lead`` s behind the road's timing: the road's
-    forecast from a sample is the series' own lateral ``lead`` s later."""
+def test_a_road_shown_off_the_driver_s_timing_is_registered_once_the_lateral_changes(lead):
+    """At a steady speed a driver ``lead`` s behind the road's timing: until the truck's
+    lateral has changed, the road's forecast is the series' own lateral ``lead`` s later
+    (the road as shown); once it has (the clothoid in), the sender has told the offset
+    and its forecast is the series' own future again."""
     series = pm.long_curve()
     t, u = series
     at = FromSpeed(sc.initial_speed(series), road=True, road_lead=lead).forecasts(t, u, 2.0)
     rel = t - t[0]
-    for k in (150, 450, 1400, 1600):
+    times, fu = at(210)                      # 0.1 s into the clothoid: 0.09 m/s² of change
+    assert fu[:, 1] == pytest.approx(np.interp(times + lead, rel, u[:, 1]), abs=1e-9)
+    for k in (450, 1400, 1600):              # the arc, the clothoid out and beyond
         times, fu = at(k)
-        assert fu[:, 1] == pytest.approx(np.interp(times + lead, rel, u[:, 1]), abs=1e-9)
+        assert fu[:, 1] == pytest.approx(np.interp(times, rel, u[:, 1]), abs=1e-6)
 
 
 @pytest.mark.parametrize('lead, road', [(2.5, True), (np.nan, True), (0.2, False)])

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from motion_cueing.mpc import Forecasts
-from motion_cueing.road_preview import merged, road_lateral
+from motion_cueing.road_preview import WINDOW, merged, road_lateral, road_offset
 from motion_cueing.standstill import MOVING, speed_series, standstill_forecasts
 
 MARGIN = 0.1   # s of forecast sent beyond the preview: one that overtakes its sample is harmless
@@ -151,7 +151,9 @@ def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray
                span: float, lead: float = 0.0) -> Forecasts:
     """The stop forecasts with y from the road the series followed (FromSpeed.road): its
     curvature κ = a_y / v² (0 where the truck is at rest, below MOVING), along the
-    distance it covered, on the samples' own spacing ahead."""
+    distance it covered, shown ``lead`` s early, on the samples' own spacing ahead; the
+    sender registers the driver's timing against the road's from the lateral measured
+    so far (road_preview.road_offset, the last offset told held), as vehicle_input does."""
     rel = t - t[0]
     dt = float(np.median(np.diff(rel)))
     ahead = np.arange(0.0, max(span, dt) + 0.5 * dt, dt)        # (M ≥ 2,) τ
@@ -159,15 +161,15 @@ def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray
     moving = v >= MOVING
     kappa = np.where(moving, u[:, 1] / np.where(moving, v * v, 1.0), 0.0)
     s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(rel))])
-
     on = np.concatenate([[True], np.diff(s) > 0.0])             # the road where it moved
     road_s, road_kappa = s[on], kappa[on]
+    offsets = _registered(rel, s, v, u[:, 1], road_s, road_kappa, lead)
 
     def at(k: int) -> tuple[np.ndarray, np.ndarray]:
         times, fu = stops(k)
-        shown = road_s - s[k] - lead * float(v[k])   # the road shown lead s early
+        shown = road_s - s[k] - (lead + offsets[k]) * float(v[k])   # lead s early, then
         a_y = road_lateral(float(speed[k]), float(u[k, 0]), shown, road_kappa, ahead)
-        if a_y is None:
+        if a_y is None:                                              # registered
             return times, fu
         road = np.full((ahead.size, fu.shape[1]), np.nan)
         road[:, 1] = a_y
@@ -175,3 +177,19 @@ def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray
         return rel[k] + tau, both
 
     return at
+
+
+def _registered(rel: np.ndarray, s: np.ndarray, v: np.ndarray, lateral: np.ndarray,
+                road_s: np.ndarray, road_kappa: np.ndarray, lead: float) -> np.ndarray:
+    """(T,) s: the sender's estimate at each sample of how far the truck runs ahead of the
+    road it shows (lead s early), from the samples up to it (0 until one is told)."""
+    out = np.zeros(rel.size)
+    last = 0.0
+    for k in range(rel.size):
+        past = slice(int(np.searchsorted(rel, rel[k] - WINDOW)), k + 1)
+        moving = v[past] >= MOVING
+        told = road_offset(s[past][moving], v[past][moving], lateral[past][moving],
+                           road_s - lead * float(v[k]), road_kappa)
+        last = last if told is None else told
+        out[k] = last
+    return out
