@@ -169,18 +169,19 @@ class Road:
 
 
 def road_forecast(road: Road, position: np.ndarray, heading: float, speed: float,
-                  a_x: float, reach: float, offset: float = 0.0
-                  ) -> tuple[np.ndarray, np.ndarray]:
+                  a_x: float, reach: float, offset: float = 0.0,
+                  along: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(τ (M,) s ahead from 0, u (M, 6)): the forecast of a truck at ``position`` (2,) m
     and ``heading`` (rad) in the road's frame, at forward ``speed`` (m/s) with surge
     ``a_x`` (m/s²), running ``offset`` s ahead of the road's timing (road_offset): y the
     road's lateral (road_lateral), every other column NaN; every column NaN when nothing
-    is known (off the road, straight ahead, at rest)."""
+    is known (off the road, straight ahead, at rest).  ``along``: where Road.locate has
+    placed the truck already (m), if it has."""
     if not (np.isfinite(reach) and reach > 0.0):
         raise ValueError(f'reach {reach!r} s: a positive number')
     tau = np.linspace(0.0, reach, max(int(math.ceil(reach / SPACING)), 1) + 1)
     u = np.full((tau.size, 6), np.nan)
-    s0 = road.locate(position, heading)
+    s0 = road.locate(position, heading) if along is None else along
     if s0 is not None and math.isfinite(offset):
         a_y = road_lateral(speed, a_x, road.s - s0 - speed * offset, road.curvature, tau)
         if a_y is not None:

@@ -141,15 +141,17 @@ class VehicleInput:
             return stop
         forward = float(forward_speed_at(velocity, w, self.offset))
         heading = float(rpy_from_quaternion(q)[2])
-        self._register(position, heading, forward, float(u[1]))
+        along = self.road.locate(position[:2], heading)
+        if along is None:
+            return stop
+        self._register(along, position, heading, forward, float(u[1]))
         road = road_forecast(self.road, position[:2], heading, forward, float(u[0]),
-                             self.stop_reach, self.road_offset)
+                             self.stop_reach, self.road_offset, along)
         return merged(stop, road)
 
-    def _register(self, position: np.ndarray, heading: float, forward: float,
+    def _register(self, along: float, position: np.ndarray, heading: float, forward: float,
                   lateral: float) -> None:
-        along = self.road.locate(position[:2], heading)
-        if along is None or forward < MOVING:
+        if forward < MOVING:
             return
         self._past.append((self._t, float(position[0]), float(position[1]), heading, along,
                            forward, lateral))
