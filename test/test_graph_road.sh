@@ -5,7 +5,8 @@
 # (road_source.py): the y forecast is nothing while the road is straight over the reach,
 # v²/R where the arc lies within it, to 0.1 %; the pose commands equal the offline MPC's
 # fed the forecasts received, and lie far from those fed nothing; a road in another frame
-# than the odometry's is not used, and says so; a driver turning 0.4 s before the road
+# than the odometry's is not used, and says so, and an empty one, one of one point or
+# one with a NaN is refused, and says so; a driver turning 0.4 s before the road
 # does is registered (road_preview.road_offset: the exit's forecast is the truck's); a
 # road asked of an Imu source or without a reach is one error line.
 source "$(dirname "$0")/lib.sh"
@@ -25,6 +26,9 @@ cat "$WORK/road.log"
 grep -q "forecast refused" "$WORK/mpc.log" && { cat "$WORK/mpc.log"; fail "a forecast was refused"; }
 grep -q 'the road is in frame "map", the odometry in "odom": not used' "$WORK/vehicle_input.log" \
   || { cat "$WORK/vehicle_input.log"; fail "a road in another frame went unsaid"; }
+grep -q 'road refused (a road needs two distinct points or more)' "$WORK/vehicle_input.log" \
+  && grep -q 'road refused (a road is finite x, y points (m))' "$WORK/vehicle_input.log" \
+  || { cat "$WORK/vehicle_input.log"; fail "a bad road went unsaid"; }
 for args in "-p source:=imu -p stop_forecast_reach:=2.0 -p road_topic:=/r" \
             "-p source:=odometry -p road_topic:=/r"; do
   rc=0; timeout 60 ros2 run motion_cueing vehicle_input --ros-args $args > "$WORK/bad.log" 2>&1 || rc=$?

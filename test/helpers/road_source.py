@@ -8,7 +8,8 @@ stop_forecast_reach 2.1, road_topic) and mpc_cueing (mpc_standstill.yaml), and c
   braking);
 - the pose commands against the offline MPC fed the forecasts received (to TOLERANCE),
   and far from the offline MPC fed nothing (or the check proves nothing);
-- the road sent again in a frame other than the odometry's: nothing of it used;
+- the road sent again in a frame other than the odometry's: nothing of it used; an
+  empty road, one of one point, one with a NaN: refused, nothing known until the next;
 - a driver who turns 0.4 s before the road's centreline does: once the curve's entry has
   shown it (road_preview.road_offset), the forecast of its exit is the truck's.
 
@@ -66,6 +67,16 @@ def road_message(frame: str) -> Path:
     return m
 
 
+def _bad_roads() -> list[Path]:
+    """An empty road, one of a single point repeated, one with a NaN."""
+    empty, same, nan = Path(), road_message('odom'), road_message('odom')
+    empty.header.frame_id = 'odom'
+    for p in same.poses:
+        p.pose.position.x, p.pose.position.y = 1.0, 2.0
+    nan.poses[5].pose.position.x = float('nan')
+    return [empty, same, nan]
+
+
 def expected_y(s: float, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray] | str | None:
     """(mask of τ checked, v²κ there) for the truck at s; None: nothing is to be known
     (the road straight over the reach); 'edge': the arc's start or end within 1.5 m of
@@ -91,9 +102,9 @@ class Sender:
         self.road = node.create_publisher(Path, '/vehicle/road_ahead', QOS)
         self.k, self.t0 = 0, None
 
-    def send_road(self, frame: str) -> None:
+    def send_road(self, frame: str, message: Path | None = None) -> None:
         for _ in range(3):
-            self.road.publish(road_message(frame))
+            self.road.publish(road_message(frame) if message is None else message)
             spin_for(self.node, 0.1)
 
     def send(self, s: float, ahead_by: float = 0.0) -> int:
@@ -149,6 +160,9 @@ def main() -> int:
         s += V * DT
     tx.send_road('map')                      # the road in another frame: not used
     elsewhere = [tx.send(ARC_AT - START + 0.5 * ARC + V * DT * i) for i in range(50)]
+    for bad in _bad_roads():                 # refused: nothing of a road known until the next
+        tx.send_road('odom', bad)
+        elsewhere += [tx.send(ARC_AT - START + 0.5 * ARC + V * DT * i) for i in range(20)]
     tx.send_road('odom')                     # a driver turning AHEAD_BY s before the road
     s, early, early_at = ARC_AT - START - 70.0, [], []
     while s < ARC_AT - START + ARC + 20.0:

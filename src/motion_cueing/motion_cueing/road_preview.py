@@ -126,6 +126,8 @@ class Road:
         xy = np.asarray(xy, float)
         if xy.ndim != 2 or xy.shape[1] != 2 or not np.all(np.isfinite(xy)):
             raise ValueError('a road is finite x, y points (m)')
+        if len(xy) < 2:
+            raise ValueError('a road needs two distinct points or more')
         keep = np.concatenate([[True], np.linalg.norm(np.diff(xy, axis=0), axis=1) > 1e-3])
         xy = xy[keep]
         if len(xy) < 2:

@@ -125,7 +125,7 @@ def test_nothing_is_forecast_with_a_straight_road_ahead_or_off_the_road():
         assert np.all(np.isnan(u))
 
 
-@pytest.mark.parametrize('xy', [np.zeros((1, 2)), np.zeros((3, 2)),
+@pytest.mark.parametrize('xy', [np.zeros((0, 2)), np.zeros((1, 2)), np.zeros((3, 2)),
                                 np.array([[0.0, 0.0], [np.nan, 1.0]]), np.zeros((3, 3))])
 def test_a_road_of_fewer_than_two_distinct_finite_points_is_refused(xy):
     with pytest.raises(ValueError):
