@@ -41,3 +41,17 @@ def test_a_teardown_that_hangs_is_cut_short_with_every_stack_printed():
     assert 'teardown began' in done.stdout
     assert 'Timeout' in done.stderr and 'destroy_node' in done.stderr   # where it hung
     assert took < 30.0                                                  # not the 60 s sleep
+
+
+def test_a_bad_topic_name_is_one_line_that_names_it():
+    """rclpy's name errors put the name on a line of its own under the reason, and a caret
+    under that: the one-line error keeps both."""
+    from rclpy.exceptions import InvalidTopicNameException
+    from rclpy.validate_topic_name import validate_topic_name
+    from motion_common.ros.runner import _setup_error
+    try:
+        validate_topic_name('9lives')
+    except InvalidTopicNameException as exc:
+        line = _setup_error(exc)
+    assert '\n' not in line and "'9lives'" in line and 'must not start with a number' in line
+    assert _setup_error(ValueError('plain')) == 'plain'

@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 import rclpy
 import yaml
 from rclpy._rclpy_pybind11 import RCLError
-from rclpy.exceptions import ParameterException
+from rclpy.exceptions import NameValidationException, ParameterException
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
@@ -27,7 +27,16 @@ from .params import unknown_overrides
 # what a node constructor raises for a bad parameter (out of its declared range or of the
 # wrong type, too) or file: one line and exit 2
 SETUP_ERRORS = (ParameterException, ValueError, OSError, KeyError, AttributeError,
-                ImportError)
+                ImportError, NameValidationException)
+
+
+def _setup_error(exc: Exception) -> str:
+    """One line for an error met making the nodes: rclpy's name errors put the name on a
+    line of its own (and a caret under it), joined here."""
+    if isinstance(exc, NameValidationException):
+        lines = [line.strip() for line in str(exc).splitlines() if line.strip()]
+        return ' '.join([lines[0].rstrip(':') + ':'] + lines[1:2]) if lines else repr(exc)
+    return str(exc)
 
 
 DESTROY_TIMEOUT = 10.0   # s: longest a node may take to tear down at exit
@@ -133,9 +142,10 @@ def run_nodes(factory: Callable[[], Node | Sequence[Node]], name: str,
         rclpy.try_shutdown()
         if asked_help:   # parameters it needs are missing: say so, as help
             print(f'usage: ros2 run <package> {name} --ros-args -p NAME:=VALUE ...\n'
-                  f'{description}\nwith no parameters given: {exc}'.replace('\n\n', '\n'))
+                  f'{description}\nwith no parameters given: {_setup_error(exc)}'
+                  .replace('\n\n', '\n'))
             raise SystemExit(0)
-        raise SystemExit(fail(name, exc))
+        raise SystemExit(fail(name, _setup_error(exc)))
     nodes = [made] if isinstance(made, Node) else list(made)
     if asked_help:
         print(f'usage: ros2 run <package> {name} [--ros-args -p NAME:=VALUE ... '
