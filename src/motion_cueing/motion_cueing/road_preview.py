@@ -162,13 +162,6 @@ class Road:
             return None
         return float(self.s[i] + fi * math.sqrt(length2[i]))
 
-    def ahead(self, s0: float) -> tuple[np.ndarray, np.ndarray]:
-        """(distances (M,) m from s0, rising from 0; curvature (M,) 1/m there)."""
-        later = self.s > s0
-        here = np.interp(s0, self.s, self.curvature)
-        return (np.concatenate([[0.0], self.s[later] - s0]),
-                np.concatenate([[here], self.curvature[later]]))
-
 
 def road_forecast(road: Road, position: np.ndarray, heading: float, speed: float,
                   a_x: float, reach: float, offset: float = 0.0,
