@@ -39,8 +39,8 @@ from rclpy.node import Node
 from sensor_msgs.msg import Imu
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from motion_common.refusal import Refusal, RefusalKind
 from motion_common.frames import rpy_from_quaternion
+from motion_common.refusal import Refusal, RefusalKind
 from motion_common.ros.messages import (forecast_message, quaternion_of, set_accel,
                                          stamp_ns, xyz)
 from motion_common.ros.params import declare_float, described
@@ -226,7 +226,7 @@ class VehicleInputNode(Node):
                       xyz(m.pose.pose.position), quaternion_of(m.pose.pose.orientation))
 
     def _forward(self, m, f_or_v: np.ndarray, w: np.ndarray, q: np.ndarray | None,
-                 position: np.ndarray | None = None, heading: np.ndarray | None = None
+                 position: np.ndarray | None = None, orientation: np.ndarray | None = None
                  ) -> None:
         u, reason = self.core.convert(stamp_ns(m), time.monotonic(), f_or_v, w, q)
         if reason is not None and reason.kind is RefusalKind.NEW_TIME_BASE:
@@ -243,7 +243,7 @@ class VehicleInputNode(Node):
                 self.get_logger().warn(f'the road is in frame "{self.core.road_frame}", the '
                                        f'odometry in "{frame}": not used',
                                        throttle_duration_sec=5.0)
-            tau, fu = self.core.forecast(u, f_or_v, w, position, heading, frame)
+            tau, fu = self.core.forecast(u, f_or_v, w, position, orientation, frame)
             self.pub_forecast.publish(forecast_message(stamp_ns(m), tau, fu))
         out = AccelStamped()
         out.header.stamp = m.header.stamp

@@ -167,9 +167,10 @@ def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray
 
     def at(k: int) -> tuple[np.ndarray, np.ndarray]:
         times, fu = stops(k)
-        shown = road_s - s[k] - (lead + offsets[k]) * float(v[k])   # lead s early, then
+        # the road as shown (lead s early), then as registered to the driver's timing
+        shown = road_s - s[k] - (lead + offsets[k]) * float(v[k])
         a_y = road_lateral(float(speed[k]), float(u[k, 0]), shown, road_kappa, ahead)
-        if a_y is None:                                              # registered
+        if a_y is None:
             return times, fu
         road = np.full((ahead.size, fu.shape[1]), np.nan)
         road[:, 1] = a_y
