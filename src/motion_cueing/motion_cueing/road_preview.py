@@ -39,6 +39,8 @@ MAX_OFFSET = 5.0  # m: a truck farther than this from the lane's centreline is n
 MAX_HEADING = math.radians(60.0)   # a truck turned further from the lane's direction is
 #                                    not driving along it (a U-turn, the other way)
 SPACING = 0.05    # s between the points of a road forecast (the node reads it linearly)
+MAX_CURVATURE = 0.1   # 1/m: a truck turns no tighter than about 10 m (a polyline's kink
+#                       or a point out of place is not a curve it will drive)
 # The driver's timing against the road's (road_offset): the truck's lateral over the last
 # WINDOW s matched against the road's at offsets up to ±SPAN s, in steps of STEP s; told
 # only where the truck's lateral changes over the window by CHANGE or more (a curve's
@@ -112,8 +114,11 @@ def merged(first: tuple[np.ndarray, np.ndarray], second: tuple[np.ndarray, np.nd
 class Road:
     """A lane's centreline: ``points`` (K, 2) m in the odometry's frame, in the direction
     of travel; ``s`` (K,) m the arc length at each; ``curvature`` (K,) 1/m at each (the
-    turning angle at an inner point over the mean of its two segments; an end point
-    takes its neighbour's)."""
+    turning angle at an inner point over the mean of its two segments, within
+    ±MAX_CURVATURE; an end point takes its neighbour's).  The turning angle of points
+    closer together than their positions are exact is noise (1 mm off at 0.1 m apart:
+    0.01 rad, 0.1 1/m): a road is to be sent with its points a metre or more apart, or
+    exact, as a scene's lane geometry is."""
 
     points: np.ndarray
     s: np.ndarray
@@ -136,7 +141,8 @@ class Road:
         length = np.linalg.norm(seg, axis=1)
         heading = np.arctan2(seg[:, 1], seg[:, 0])
         turn = np.angle(np.exp(1j * np.diff(heading)))          # wrapped to (−π, π]
-        inner = turn / (0.5 * (length[1:] + length[:-1]))
+        inner = np.clip(turn / (0.5 * (length[1:] + length[:-1])), -MAX_CURVATURE,
+                        MAX_CURVATURE)
         curvature = np.concatenate([inner[:1], inner, inner[-1:]]) if inner.size \
             else np.zeros(2)
         return cls(xy, np.concatenate([[0.0], np.cumsum(length)]), curvature)

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from motion_cueing.road_preview import (STEP, STRAIGHT, Road, merged, road_forecast, road_lateral,
-                                         road_offset)
+from motion_cueing.road_preview import (MAX_CURVATURE, STEP, STRAIGHT, Road, merged,
+                                         road_forecast, road_lateral, road_offset)
 
 TAU = np.linspace(0.0, 2.0, 201)
 
@@ -179,3 +179,12 @@ def test_the_driver_s_timing_against_the_road_is_told_from_a_curve_s_entry(ahead
                        road_kappa) is None
     assert road_offset(along, np.full(along.size, v), np.where(along > 110, np.nan, 0.5),
                        road_s, road_kappa) is None
+
+
+def test_a_kink_is_not_a_curve_tighter_than_a_truck_turns():
+    """A point 1 m out of place on a straight, 1 m apart: its turning angles (±0.79 rad
+    over 1 m) are held to a truck's tightest turn, 1/10 m."""
+    xy = np.stack([np.arange(20.0), np.zeros(20)], axis=1)
+    xy[10, 1] = 1.0
+    road = Road.from_points(xy)
+    assert np.abs(road.curvature).max() == pytest.approx(MAX_CURVATURE)
