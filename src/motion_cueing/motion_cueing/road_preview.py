@@ -148,9 +148,11 @@ class Road:
         return cls(xy, np.concatenate([[0.0], np.cumsum(length)]), curvature)
 
     def locate(self, position: np.ndarray, heading: float) -> float | None:
-        """The arc length (m) of the point of the road nearest ``position`` (2,) m; None
-        when the truck is farther than MAX_OFFSET from it, turned more than MAX_HEADING
-        from its direction (rad, heading about z), or beyond either end."""
+        """The arc length (m) of the point of the road nearest ``position`` (2,) m
+        (negative a little before its start: a road sent as a window ahead of the truck
+        may begin just ahead of it); None when the truck is farther than MAX_OFFSET from
+        it, turned more than MAX_HEADING from its direction (rad, heading about z), or
+        past its end."""
         p = np.asarray(position, float)
         if not (np.all(np.isfinite(p)) and math.isfinite(heading)):
             return None
@@ -159,10 +161,9 @@ class Road:
         f = np.einsum('ij,ij->i', p - a, seg) / length2
         near = a + np.clip(f, 0.0, 1.0)[:, None] * seg
         i = int(np.argmin(np.linalg.norm(near - p, axis=1)))
-        before, beyond = i == 0 and f[i] < 0.0, i == len(seg) - 1 and f[i] > 1.0
-        if before or beyond or np.linalg.norm(near[i] - p) > MAX_OFFSET:
-            return None
-        fi = min(max(f[i], 0.0), 1.0)
+        if i == len(seg) - 1 and f[i] > 1.0 or np.linalg.norm(near[i] - p) > MAX_OFFSET:
+            return None                 # past its end: nothing of it lies ahead; or off it
+        fi = f[i] if i == 0 else min(max(f[i], 0.0), 1.0)   # before its start: s < 0
         along = math.atan2(seg[i, 1], seg[i, 0])
         if abs(math.remainder(heading - along, 2.0 * math.pi)) > MAX_HEADING:
             return None

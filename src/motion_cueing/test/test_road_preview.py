@@ -101,7 +101,10 @@ def test_the_truck_is_placed_on_the_road_by_its_position_and_heading():
     assert road.locate(np.array([10.0, 0.3]), 0.0) == pytest.approx(10.0)
     assert road.locate(np.array([10.0, 0.3]), math.pi) is None        # the other way
     assert road.locate(np.array([10.0, 6.0]), 0.0) is None            # off the lane
-    assert road.locate(np.array([-1.0, 0.0]), 0.0) is None            # before its start
+    assert road.locate(np.array([-1.0, 0.2]), 0.0) == pytest.approx(-1.0)  # just before
+    assert road.locate(np.array([-6.0, 0.0]), 0.0) is None            # far before it
+    assert road.locate(np.array([90.0, 101.0]), math.pi / 2) is None   # past its end
+    assert road.locate(np.array([90.0, 98.0]), math.pi / 2) is not None
     phi = 0.5
     on_arc = np.array([30.0 + 60.0 * math.sin(phi), 60.0 * (1 - math.cos(phi))])
     assert road.locate(on_arc, phi) == pytest.approx(30.0 + 60.0 * phi, abs=0.02)
