@@ -6,7 +6,8 @@
 # v²/R where the arc lies within it, to 0.1 %; the pose commands equal the offline MPC's
 # fed the forecasts received, and lie far from those fed nothing; a road in another frame
 # than the odometry's is not used, and says so, and an empty one, one of one point or
-# one with a NaN is refused, and says so; a driver turning 0.4 s before the road
+# one with a NaN is refused, and says so; the road sent as a window ahead gives the same
+# forecasts; a driver turning 0.4 s before the road
 # does is registered (road_preview.road_offset: the exit's forecast is the truck's); a
 # road asked of an Imu source or without a reach is one error line.
 source "$(dirname "$0")/lib.sh"

@@ -10,6 +10,8 @@ stop_forecast_reach 2.1, road_topic) and mpc_cueing (mpc_standstill.yaml), and c
   and far from the offline MPC fed nothing (or the check proves nothing);
 - the road sent again in a frame other than the odometry's: nothing of it used; an
   empty road, one of one point, one with a NaN: refused, nothing known until the next;
+- the road sent as a window ahead of the truck (60 m from 1 m ahead, anew every 0.25 s):
+  the same forecasts;
 - a driver who turns 0.4 s before the road's centreline does: once the curve's entry has
   shown it (road_preview.road_offset), the forecast of its exit is the truck's.
 
@@ -39,7 +41,8 @@ from motion_cueing.mpc_params import load_mpc_params_file
 
 QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 DT, V, R, ARC_AT, START, REACH = 0.01, 12.0, 60.0, 60.0, -400.0, 2.1
-AHEAD_BY = 0.4         # s: the third drive's driver turns this much before the road does
+AHEAD_BY = 0.4         # s: the last drive's driver turns this much before the road does
+WINDOW_AHEAD = 60.0    # m of road in each window sent (the reach is 25 m at 12 m/s)
 ARC = R * math.pi / 2                   # m of arc
 LATERAL = V * V / R
 
@@ -55,12 +58,14 @@ def place(s: float) -> tuple[float, float, float]:
     return ARC_AT + R, R + d - ARC, math.pi / 2
 
 
-def road_message(frame: str) -> Path:
-    """The road every metre of arc length, and at the arc's two ends."""
+def road_message(frame: str, start: float = 0.0, length: float | None = None) -> Path:
+    """The road every metre of arc length, and at the arc's two ends; from ``start`` m
+    for ``length`` m (default: to its end)."""
     m = Path()
     m.header.frame_id = frame
-    ends = [ARC_AT - START, ARC_AT - START + ARC]
-    for s in np.union1d(np.arange(0.0, ARC_AT - START + ARC + 60.0, 1.0), ends):
+    end = ARC_AT - START + ARC + 60.0 if length is None else start + length
+    ends = [e for e in (ARC_AT - START, ARC_AT - START + ARC) if start <= e <= end]
+    for s in np.union1d(np.arange(start, end, 1.0), ends):
         p = PoseStamped()
         p.pose.position.x, p.pose.position.y, _ = place(float(s))
         m.poses.append(p)
@@ -163,6 +168,13 @@ def main() -> int:
     for bad in _bad_roads():                 # refused: nothing of a road known until the next
         tx.send_road('odom', bad)
         elsewhere += [tx.send(ARC_AT - START + 0.5 * ARC + V * DT * i) for i in range(20)]
+    s, window, window_at = ARC_AT - START - 70.0, [], []      # the road as a window ahead
+    while s < ARC_AT - START + ARC + 20.0:
+        if len(window) % 25 == 0:
+            tx.road.publish(road_message('odom', s + 1.0, WINDOW_AHEAD))
+        window.append(tx.send(s))
+        window_at.append(s)
+        s += V * DT
     tx.send_road('odom')                     # a driver turning AHEAD_BY s before the road
     s, early, early_at = ARC_AT - START - 70.0, [], []
     while s < ARC_AT - START + ARC + 20.0:
@@ -173,8 +185,9 @@ def main() -> int:
     node.destroy_node()
     rclpy.shutdown()
     sender = check_sender(drive, where, elsewhere, forecasts)
+    windowed = check_window(window, window_at, forecasts)
     registered = check_registered(early, early_at, forecasts)
-    return max(sender, registered,
+    return max(sender, windowed, registered,
                check_plans(warm + drive, accel, poses, forecasts, params_file, tol))
 
 
@@ -204,16 +217,17 @@ def check_registered(early, early_at, forecasts) -> int:
     return 0 if checked > 100 and worst < 1e-3 * LATERAL and apart > 1.0 else 1
 
 
-def check_sender(drive, where, elsewhere, forecasts) -> int:
-    missing = [k for k in drive + elsewhere if k not in forecasts]
-    if missing:
-        print(f'{len(missing)} of {len(drive) + len(elsewhere)} samples without a forecast')
-        return 1
-    worst, straight, arc, ramps, bad, where_worst = 0.0, 0, 0, 0, [], None
-    for k, s in zip(drive, where):
+def _judged(samples, where, forecasts) -> tuple[float, int, int, int, list[str]]:
+    """(largest error of y against v²κ, samples with the road straight over the reach, with
+    the arc coming within it, on the arc, what was wrong) of the forecasts sent before
+    ``samples`` with the truck at arc lengths ``where`` (expected_y)."""
+    worst, straight, arc, ramps, bad = 0.0, 0, 0, 0, []
+    for k, s in zip(samples, where):
+        if k not in forecasts:
+            bad.append(f'no forecast at s = {s:.1f} m')
+            continue
         times, u = forecasts[k]
-        tau = times - times[0]
-        exp = expected_y(s, tau)
+        exp = expected_y(s, times - times[0])
         if np.any(np.isfinite(u[:, [0, 2, 3, 4, 5]])):
             bad.append(f'axes other than y forecast at s = {s:.1f} m')
         if isinstance(exp, str):
@@ -230,19 +244,34 @@ def check_sender(drive, where, elsewhere, forecasts) -> int:
         arc += int(mask.all())
         ramps += int(not mask.all() and mask.any())
         if mask.any():
-            err = float(np.abs(u[mask, 1] - value[mask]).max())
-            if err > worst:
-                worst, where_worst = err, s
-    used_elsewhere = sum(np.any(np.isfinite(forecasts[k][1][:, 1])) for k in elsewhere)
+            worst = max(worst, float(np.abs(u[mask, 1] - value[mask]).max()))
+    return worst, straight, ramps, arc, bad
+
+
+def check_sender(drive, where, elsewhere, forecasts) -> int:
+    worst, straight, ramps, arc, bad = _judged(drive, where, forecasts)
+    used_elsewhere = sum(np.any(np.isfinite(forecasts[k][1][:, 1])) for k in elsewhere
+                         if k in forecasts)
     print(f'road forecasts: {straight} samples with the road straight over the reach (y '
           f'not sent), {ramps} with the arc coming within it, {arc} on the arc; the y '
-          f'forecast within {worst:.2e} m/s² of v²κ ({LATERAL:.2f} on the arc; at s = '
-          f'{where_worst} m); in another '
-          f'frame {used_elsewhere} of {len(elsewhere)} used')
+          f'forecast within {worst:.2e} m/s² of v²κ ({LATERAL:.2f} on the arc); in another '
+          f'frame or refused {used_elsewhere} of {len(elsewhere)} used')
     for line in bad[:5]:
         print(' ', line)
     ok = not bad and worst < 1e-3 * LATERAL and straight > 50 and ramps > 100 and arc > 100
     return 0 if ok and used_elsewhere == 0 else 1
+
+
+def check_window(window, window_at, forecasts) -> int:
+    """The road sent as a window (WINDOW_AHEAD m from 1 m ahead of the truck, anew every
+    0.25 s: its arc lengths begin at 0 each time): the same forecasts as the whole road."""
+    worst, straight, ramps, arc, bad = _judged(window, window_at, forecasts)
+    print(f'the road as a window ahead: {straight} straight, {ramps} with the arc coming, '
+          f'{arc} on the arc; the y forecast within {worst:.2e} m/s² of v²κ')
+    for line in bad[:5]:
+        print(' ', line)
+    ok = not bad and worst < 1e-3 * LATERAL and straight > 50 and ramps > 100 and arc > 100
+    return 0 if ok else 1
 
 
 def check_plans(stamps, accel, poses, forecasts, params_file, tol) -> int:
