@@ -3,12 +3,18 @@
   passes FILE N        the accel stamps form N passes (each a new time base: stamps go
                        back); in every pass at least 97 % of the input samples come back
                        as /platform/pose_cmd and /platform/head_accel with their stamps
+                       (a leading run the listener has no command for, every one of them
+                       reproduced by the platform, counted as commanded: its
+                       subscription to a node just started connected late,
+                       common.late_listener_prefix)
   stall FILE           after the pause, every sample sent gets a pose command with its
                        stamp at once, and the commands do not jump across the pause"""
 import json
 import sys
 
 import numpy as np
+
+from common import LATE_LISTENER_MAX, late_listener_prefix
 
 
 def passes(got: dict, n: int) -> None:
@@ -20,10 +26,13 @@ def passes(got: dict, n: int) -> None:
     assert len(groups) >= n, f'expected {n} passes, got {len(groups)}'
     cmd, head = set(got['pose_cmd']), set(got['head_accel'])
     for i, g in enumerate(groups[:n]):
-        c = np.mean([s in cmd for s in g])
+        late = late_listener_prefix([int(s) for s in g], cmd, head)
+        assert late <= LATE_LISTENER_MAX, f'pass {i + 1}: {late} samples before a command'
+        c = (late + sum(s in cmd for s in g[late:])) / g.size
         h = np.mean([s in head for s in g])
         print(f'pass {i + 1}: {100 * c:.1f} % of the samples commanded, {100 * h:.1f} % '
-              'reproduced by the platform')
+              'reproduced by the platform' + (f' (the first {late} reproduced, the listener '
+                                             'connected to the node late)' if late else ''))
         assert c >= 0.97 and h >= 0.97, f'pass {i + 1}: the graph did not follow'
 
 
