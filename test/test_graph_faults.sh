@@ -42,7 +42,9 @@ python3 "$HELPERS/check_return.py" "$WORK/recorded" "$kill_ns" > "$WORK/return.l
 cat "$WORK/return.log"
 
 log "2. garbage on the input"
-python3 "$HELPERS/fault_stream.py" --seconds 3 --garbage > "$WORK/garbage.json" 2> "$WORK/garbage.err" \
+# the cueing node and the monitor subscribe to /vehicle/accel: wait for both (the cueing
+# node once matched 2 s after the monitor, and missed a third of the stream)
+python3 "$HELPERS/fault_stream.py" --seconds 3 --garbage --subscribers 2 > "$WORK/garbage.json" 2> "$WORK/garbage.err" \
   || { cat "$WORK/garbage.err"; fail "garbage stream"; }
 cat "$WORK/garbage.json"
 python3 - "$WORK/garbage.json" <<'PY' || fail "garbage handling"
@@ -58,7 +60,7 @@ for pid in $w $k $p $m; do kill -0 "$pid" || fail "a node crashed on garbage inp
 log "garbage refused with warnings, no crash, no NaN, no jump"
 
 log "3. restart inverse_kinematics mid-run"
-python3 "$HELPERS/fault_stream.py" --seconds 6 > "$WORK/restart.json" 2>&1 &
+python3 "$HELPERS/fault_stream.py" --seconds 6 --subscribers 2 > "$WORK/restart.json" 2>&1 &
 stream=$!
 sleep 2.5
 stop "$k" || fail "inverse_kinematics did not stop cleanly"

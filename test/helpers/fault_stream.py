@@ -22,6 +22,10 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument('--seconds', type=float, default=3.0)
     ap.add_argument('--garbage', action='store_true')
+    ap.add_argument('--subscribers', type=int, default=1,
+                    help='wait for this many subscriptions to /vehicle/accel (the cueing '
+                    'node and, say, the monitor: on a loaded machine the second can match '
+                    'seconds after the first)')
     args = ap.parse_args()
     rclpy.init()
     node = rclpy.create_node('fault_stream')
@@ -30,7 +34,8 @@ def main() -> int:
     poses, cmds = [], []
     node.create_subscription(PoseStamped, '/platform/pose_cmd', poses.append, qos)
     node.create_subscription(JointState, '/platform/actuator_cmd', cmds.append, qos)
-    spin_until(node, lambda: pub.get_subscription_count() > 0, 20.0, 'the washout')
+    spin_until(node, lambda: pub.get_subscription_count() >= args.subscribers, 20.0,
+               f'{args.subscribers} subscriptions to /vehicle/accel')
     spin_for(node, 1.0)
     t0 = time.time_ns()
     start = len(poses), len(cmds)
