@@ -136,10 +136,10 @@ class VehicleInput:
         it, registered to the driver's timing from the lateral measured over the last
         road_preview.WINDOW s (the last offset told held).  Call it after ``convert`` of
         the same sample."""
-        stop = self.stop_forecast(u, velocity, w)
+        forward = float(forward_speed_at(velocity, w, self.offset))
+        stop = standstill_forecast(float(u[0]), forward, self.stop_reach)
         if self.road is None or position is None or q is None or frame != self.road_frame:
             return stop
-        forward = float(forward_speed_at(velocity, w, self.offset))
         heading = float(rpy_from_quaternion(q)[2])
         along = self.road.locate(position[:2], heading)
         if along is None:
