@@ -52,6 +52,7 @@ from .forecast import ForecastError, FromSpeed, forecast_message, sent_forecasts
 from .forecast_error import MAX_SPEED
 
 ACCEL_TOPIC = '/vehicle/accel'
+HELD_PUBLISH = 0.05       # s: a publish held longer is the middleware's, and logged
 
 
 STORAGE = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
@@ -192,9 +193,21 @@ class Player(Node):
             rclpy.spin_once(self, timeout_sec=0.05)
         time.sleep(0.5)   # matched is not yet connected: give discovery a moment
 
+    def _timed_publish(self, index: int, seconds: float) -> None:
+        """Say so when a publish was held: the messages after it go out late, in a burst,
+        and a cueing node that saw no input for its input_timeout has begun its return.
+        Seen (2026-12-22): a publish held 0.33-0.34 s by the middleware (rmw_fastrtps
+        publishes synchronously; Fast DDS's shared-memory transport can wait on opening
+        a reader's port), in 3 of 24 runs of test_graph_time_base_mpc.sh."""
+        if seconds > HELD_PUBLISH:
+            self.held.append(seconds)
+            self.get_logger().warn(f'play: publishing message {index} was held {seconds:.2f} s '
+                                   '(by the middleware): the messages after it went out late')
+
     def play(self) -> int:
         """Publish every message (again and again when looping); the number sent."""
         sent = 0
+        self.held: list[float] = []
         while True:
             t0_bag, t0 = self.messages[0][0], time.monotonic()
             for ns, topic, raw in self.messages:
@@ -204,7 +217,9 @@ class Player(Node):
                     time.sleep(delay)
                 if self.forecast > 0.0 and topic == ACCEL_TOPIC:
                     self._send_forecast()
+                start = time.monotonic()
                 self.pubs[topic].publish(raw)
+                self._timed_publish(sent, time.monotonic() - start)
                 sent += 1
             if not self.get_parameter('loop').value:
                 return sent
@@ -279,7 +294,9 @@ def _play(nodes: list[Player]) -> None:
     node = nodes[0]
     node.wait()
     n = node.play()
-    node.get_logger().info(f'play: done, {n} messages published')
+    held = (f'; {len(node.held)} held longer than {HELD_PUBLISH:g} s by the middleware '
+            f'(the longest {max(node.held):.2f} s)' if node.held else '')
+    node.get_logger().info(f'play: done, {n} messages published{held}')
     time.sleep(0.5)
 
 
