@@ -31,7 +31,8 @@ played() {
   ros2 run washout_tuner play "$bag" --rate "${3:-2}" --start-offset 5 --ros-args -p wait_for_subscribers:=3 > "$WORK/play_$1.log" 2>&1 \
     || fail "play ($2)"
   wait "$l" || fail "listener ($2)"
-  python3 "$HELPERS/check_time_base.py" passes "$WORK/$1.json" 1 || fail "$2"
+  python3 "$HELPERS/check_time_base.py" passes "$WORK/$1.json" 1 "$WORK/play_$1.log" \
+    || fail "$2"
 }
 
 log "1. the same bag twice (a new time base for each play), then with --loop"
@@ -44,7 +45,8 @@ sleep 1
 ros2 run washout_tuner play "$bag" --rate 2 --start-offset 5 --ros-args -p wait_for_subscribers:=3 > "$WORK/play2.log" 2>&1 \
   || fail "play 2"
 wait "$l1" || fail "listener"
-python3 "$HELPERS/check_time_base.py" passes "$WORK/twice.json" 2 || fail "bag played twice"
+python3 "$HELPERS/check_time_base.py" passes "$WORK/twice.json" 2 "$WORK/play1.log" \
+  "$WORK/play2.log" || fail "bag played twice"
 grep -q "new time base" "$WORK/washout.log" || fail "$cueing logged no new time base"
 grep -q "new time base" "$WORK/platform.log" || fail "the platform logged no new time base"
 start listen2 python3 "$HELPERS/time_base_probe.py" listen "$WORK/loop.json" --seconds 16
@@ -55,7 +57,8 @@ start loop ros2 run washout_tuner play "$bag" --rate 2 --start-offset 9 --loop -
 lp=$LAST_PID
 wait "$l2" || fail "listener (loop)"
 stop "$lp" || true
-python3 "$HELPERS/check_time_base.py" passes "$WORK/loop.json" 3 || fail "play --loop"
+python3 "$HELPERS/check_time_base.py" passes "$WORK/loop.json" 3 "$WORK/loop.log" \
+  || fail "play --loop"
 
 log "2. live input (wall-clock stamps), then a bag with older stamps"
 python3 "$HELPERS/time_base_probe.py" live "$WORK/live.json" --seconds 2 > "$WORK/live.log" 2>&1 \
@@ -67,10 +70,9 @@ stop "$w" || fail "$cueing did not stop cleanly"
 start washout2 ros2 run motion_cueing "$cueing" --ros-args --params-file "$restart_params"
 w=$LAST_PID
 wait_log washout2 ready
-# at the bag's own 100 Hz: a node just started has stalled 0.5-0.7 s soon after its first
-# samples (mpc_cueing, 2 of 5 runs on 2026-12-15), which at 200 Hz overflows its input
-# queue (100 samples) and drops some 30 of them; at 100 Hz the queue holds a second
-played restart "after a $cueing restart" 1
+# (here, in 2 of 16 runs, a publish of the player was held 0.33 s by the middleware: play
+# logs it, and check_time_base does not count the samples stamped within it)
+played restart "after a $cueing restart"
 
 log "4. a 0.4 s stall in /vehicle/accel while the cab is rolled"
 python3 "$HELPERS/time_base_probe.py" stall "$WORK/stall.json" --before 5 --pause 0.4 --after 3 \
