@@ -82,6 +82,8 @@ wait_log listen listening
 ros2 run washout_tuner play "$MC_ROOT/bags/lane_change" --ros-args -p wait_for_subscribers:=2 \
   > "$WORK/play.log" 2>&1 || fail "play"  # the pipeline and the listener
 wait "$l" || fail "listener"
-python3 "$HELPERS/check_samples.py" "$WORK/played.json" 1501 || fail "samples lost"
+python3 "$HELPERS/check_samples.py" "$WORK/played.json" 1501 \
+  || fail "samples lost$(grep -ho 'publishing message.*held [0-9.]* s' "$WORK/play.log" \
+     | head -1 | sed 's/^/ (the player: /; s/$/, by the middleware)/')"
 for pid in "${pids[@]}" $p; do stop "$pid" || fail "a node did not stop cleanly (pid $pid)"; done
 log "PASS"
