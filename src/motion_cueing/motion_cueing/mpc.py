@@ -46,7 +46,7 @@ from typing import Callable
 
 import numpy as np
 
-from motion_common.constants import G
+from motion_common.constants import G, TRANSLATIONAL_ACCELERATION_THRESHOLD
 
 from .heave_feedthrough import HeaveFeedthrough, actuator_lead
 from .mpc_params import MpcParams
@@ -62,6 +62,7 @@ HEAVE_ONLY.flags.writeable = False
 HOLD_BAND = 0.05      # m/s²: the input stays within this (+ HOLD_SHARE of the level) of a
 HOLD_SHARE = 0.05     # level for it to count as held (prediction_persistence)
 FORECAST_MAX_AGE = 0.5   # s: a forecast that began longer ago is stale (its sender stopped)
+LOOKAHEAD_STEP = 0.1     # s between the points beyond the horizon tilt.lookahead reads
 BOTH = (True, True)   # a forecast that gives x and y (the rate term on both)
 NONE_KNOWN = (False, False, False)   # the axes x, y, z of no forecast
 
@@ -428,6 +429,43 @@ class MpcCueing:
         ref = fade * (ref + self._carried(beyond) * slope[None, :])
         return np.clip(ref, -a_max, a_max)
 
+    def _tilt_lookahead(self) -> np.ndarray | None:
+        """(2, 2) rad: [low, high] of the tilt (θ_x, φ) at the horizon's end that the
+        forecast beyond it asks (tilt.lookahead), NaN where it asks nothing; None without.
+
+        Why: a tilt held for a sustained level leaves at tilt.rate_limit only, and a plan
+        that sees the level's end only within its horizon is caught by it (a roundabout's
+        exit: the ring's 10° of roll asked 15° back at 3 °/s, and came +0.24 to +0.35 s
+        late).  So the tilt there must be able to reach, by each later time τ of the
+        forecast, the tilt τ's specific force asks (sf = a + g·θ, clipped to
+        tilt.max_angle) where it asks the other way than the tilt now leans: leaning
+        right (θ ≥ 0), high = min over those τ of θ_τ + r·(τ − T); leaning left, low =
+        max of θ_τ − r·(τ − T); "the other way" is felt so, beyond the 0.1 m/s² threshold
+        (Table 1).  A level on the side it leans, or level, bounds nothing (cueing less,
+        and holding a curve's level to its end, stay the plan's to weigh)."""
+        p = self.params
+        if p.tilt_lookahead <= 0.0 or self._forecast is None:
+            return None
+        t, u = self._forecast
+        end = self._t + self._problem.grid.t_end[-1]
+        times = np.arange(end + LOOKAHEAD_STEP, min(t[-1], end + p.tilt_lookahead) + 1e-9,
+                          LOOKAHEAD_STEP)
+        if times.size == 0:
+            return None
+        reach = p.tilt_rate_limit * (times - end)
+        out = np.full((2, 2), np.nan)
+        for c in range(2):
+            if not self._forecast_axes[c]:
+                continue
+            sf = tanh_scale(np.interp(times, t, u[:, c]), p.a_max[c])
+            need = np.clip(sf / G, -p.tilt_max_angle[c], p.tilt_max_angle[c])
+            lean = 1.0 if self.state.tilt[c] >= 0.0 else -1.0
+            other = lean * sf < -TRANSLATIONAL_ACCELERATION_THRESHOLD   # felt the other way
+            if other.any():
+                bound = float(np.min(lean * need[other] + reach[other]))
+                out[c] = (-np.inf, bound) if lean > 0.0 else (-bound, np.inf)
+        return out
+
     def _replan(self) -> None:
         s = self.state
         pose = self._pose()
@@ -444,7 +482,8 @@ class MpcCueing:
         prob, solver = self._qp_for(k, self._rate_axes if reach > 0.0 else BOTH, known)
         ref = self._reference(reach)
         f = prob.gain @ prob.offsets(s, ref, self._felt) + prob.linear
-        a, upper, lower = prob.constraints(s, self.workspace, pose, ref, self._tilt_felt)
+        a, upper, lower = prob.constraints(s, self.workspace, pose, ref, self._tilt_felt,
+                                           self._tilt_lookahead())
         t0 = time.perf_counter()
         x = solver.solve(f, a, upper, lower)
         if x is None:       # the yaw the vehicle asks may be beyond the workspace

@@ -181,6 +181,12 @@ def _limit_specs() -> list[ParamSpec]:
                       'rate limit can reach it; the canal model of vestibular_model over the '
                       'horizon): a tilt that reverses after a long one is felt above the '
                       'rate itself (the canal\'s aftereffect); 0: off', tunable=False),
+            ParamSpec('tilt.lookahead', 'tilt_lookahead', None, 0.0, 0.0, 10.0, 's',
+                      'how far beyond the horizon a forecast bounds the tilt at its end: '
+                      'there it must be able, at tilt.rate_limit, to reach by each later '
+                      'time the tilt that time\'s specific force asks the other way (a '
+                      'curve\'s reversal the road shows); the forecast must reach the horizon '
+                      'and this; 0: off', tunable=False),
             *(ParamSpec(f'tilt.{ax}.max_angle', 'tilt_max_angle', i, math.radians(20.0),
                         math.radians(1.0), math.radians(30.0), 'rad',
                         f'largest {rot} angle, the tilt that gives the {ax} specific force '
@@ -263,6 +269,7 @@ class MpcParams:
     tilt_rate_limit: float
     tilt_return_rate_limit: float
     tilt_felt_rate_limit: float
+    tilt_lookahead: float
     tilt_max_angle: np.ndarray
     accel_limit: float
     velocity_limit: float
@@ -294,6 +301,15 @@ class MpcParams:
         """A copy with some parameters (by ROS name, or ``reference``) changed; validated."""
         merged = {**self.as_dict(), **self.text_values(), **expand_aliases(values)}
         return MpcParams(**_values_to_fields(merged))
+
+    @property
+    def forecast_span(self) -> float:
+        """How far ahead (s) a forecast is used: the preview, or with tilt.lookahead the
+        horizon and that beyond it (0: none)."""
+        if self.preview <= 0.0:
+            return 0.0
+        return max(self.preview, self.horizon + self.tilt_lookahead
+                   if self.tilt_lookahead > 0.0 else 0.0)
 
     def feedthrough(self) -> FeedthroughParams:
         """The heave feedthrough's parameters (heave_feedthrough.py)."""

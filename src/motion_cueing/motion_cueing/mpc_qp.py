@@ -289,12 +289,14 @@ class CueingQP:
 
     def constraints(self, s: MpcState, ws: Workspace, pose: np.ndarray,
                     ref: np.ndarray | None = None,
-                    canal_states: list[np.ndarray] | None = None
+                    canal_states: list[np.ndarray] | None = None,
+                    end_tilt: np.ndarray | None = None
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(A, upper, lower) of the general rows, the simple bounds first in upper/lower;
         with false-cue slacks, ``ref`` (N, ≥2) gives the sign each interval's sf x, y
         should have; with tilt.felt_rate_limit, ``canal_states`` the two tilt canals'
-        states now (zero if not given)."""
+        states now (zero if not given); ``end_tilt`` (2, 2) rad, [low, high] of θ_x and φ
+        at the horizon's end (NaN: none; MpcCueing._tilt_lookahead)."""
         p, g, n = self.params, self.grid, self.n
         h0, jac = ws.extensions_and_jacobian(pose)             # (6, 6) ∂h/∂q at the pose
         free = np.empty((n, 6))
@@ -318,6 +320,8 @@ class CueingQP:
                                 -p.velocity_limit - vv, yaw_lo, felt_lo, lo_ws])
         if p.tilt_return_rate_limit > p.tilt_rate_limit:
             self._faster_back(s, upper, lower)
+        if end_tilt is not None:
+            self._bound_end_tilt(s, upper, lower, end_tilt)
         a = self._template.copy()
         a[self.workspace_rows, :self.nv] = a_ws
         if not self.ns:
@@ -376,6 +380,20 @@ class CueingQP:
             his.append(np.maximum(p.tilt_felt_rate_limit, free - reach) - free)
             los.append(np.minimum(-p.tilt_felt_rate_limit, free + reach) - free)
         return np.concatenate(los), np.concatenate(his)
+
+    def _bound_end_tilt(self, s: MpcState, upper: np.ndarray, lower: np.ndarray,
+                        end_tilt: np.ndarray) -> None:
+        """The tilt rows of the horizon's last interval within ``end_tilt`` (in place),
+        each bound widened to what tilt.rate_limit reaches from the tilt now, so that it
+        never makes the plan infeasible by itself."""
+        n, reach = self.n, self.params.tilt_rate_limit * self.grid.t_end[-1]
+        for j in range(2):
+            low, high = end_tilt[j]
+            if np.isnan(low):
+                continue
+            row = 6 * n + j * n + n - 1          # the simple bounds, then θ_x's, φ's rows
+            upper[row] = min(upper[row], max(high, s.tilt[j] - reach) - s.tilt[j])
+            lower[row] = max(lower[row], min(low, s.tilt[j] + reach) - s.tilt[j])
 
     def _faster_back(self, s: MpcState, upper: np.ndarray, lower: np.ndarray) -> None:
         """On each tilt axis away from level, the rate bound towards it raised to

@@ -755,6 +755,64 @@ def test_without_a_forecast_reaching_past_now_the_live_prediction_is_used_and_co
         m.use_forecast(np.array([0.0, 0.1]), np.array([[0.0] * 6, [np.nan] + [0.0] * 5]))
 
 
+def _held_then(level: float, after: float, t_change: float, lookahead: float
+               ) -> tuple[MpcCueing, float, float]:
+    """An MPC fed a lateral ``level`` m/s² for 2.5 s, its forecast that level until
+    ``t_change`` s, ``after`` then; (the MPC, its last plan's roll at the horizon's end
+    (rad), that end's time (s)).  The plan's roll there: the roll when it was made plus
+    its tilt rates integrated over the intervals."""
+    p = MpcParams.defaults().with_values({'prediction_preview': 2.0,
+                                          'tilt.lookahead': lookahead})
+    m = MpcCueing(p, HX)
+    t = np.arange(0.0, 12.0, 0.01)
+    f = np.zeros((t.size, 6))
+    f[:, 1] = np.where(t < t_change, level, after)
+    m.use_forecast(t, f, recorded=True)
+    u = np.zeros(6)
+    u[1] = level
+    for k in range(251):
+        m.step(0.01 if k else 0.0, u)
+    n, h = m._problem.n, m._problem.grid.h
+    made = m.state.tilt[1] - m.state.held[4] * m._since_plan      # RY's rate held since
+    end = made + float(m._plan[4 * n:5 * n] @ h)
+    return m, end, m.now - m._since_plan + float(h.sum())
+
+
+def test_the_tilt_lookahead_keeps_the_roll_able_to_meet_a_reversal_beyond_the_horizon():
+    """A curve's 1 m/s² the road shows reversing to −2 m/s² at 8 s, 3.5 s beyond the 2 s
+    horizon's end: with tilt.lookahead 4 s the plan's roll there is within what the tilt
+    rate limit takes to the reversal's tilt by then (closed form: φ_T ≤ φ_rev + r·(8 −
+    T), φ_rev = a_max·tanh(−2/a_max)/g, on the look-ahead's 0.1 s grid); without it the
+    plan holds the curve's roll, above that bound."""
+    p = MpcParams.defaults()
+    phi_rev = max(p.a_max[1] * math.tanh(-2.0 / p.a_max[1]) / G, -p.tilt_max_angle[1])
+    _, free, _ = _held_then(1.0, -2.0, 8.0, 0.0)
+    m, bounded, end = _held_then(1.0, -2.0, 8.0, 4.0)
+    bound = phi_rev + p.tilt_rate_limit * (8.0 - end + 0.1)
+    assert bounded <= bound + 1e-6
+    assert free > bound + 0.02 and bounded < free
+    assert m.fallbacks == 0
+
+
+def test_the_tilt_lookahead_leaves_a_level_on_the_same_side_or_level_to_the_plan():
+    """The curve's lateral ending (to 0) or growing (to 1.5 m/s²) beyond the horizon:
+    nothing asks the roll the other way, so the plans are those without a look-ahead."""
+    for after in (0.0, 1.5):
+        a, _, _ = _held_then(1.0, after, 6.0, 4.0)
+        b, _, _ = _held_then(1.0, after, 6.0, 0.0)
+        np.testing.assert_array_equal(a._plan, b._plan)
+
+
+def test_the_forecast_span_covers_the_horizon_and_the_tilt_lookahead():
+    p = MpcParams.defaults().with_values({'prediction_preview': 2.0, 'horizon': 2.0})
+    assert p.forecast_span == 2.0
+    assert p.with_values({'tilt.lookahead': 1.0}).forecast_span == pytest.approx(3.0)
+    assert p.with_values({'prediction_preview': 0.0, 'tilt.lookahead': 1.0}
+                         ).forecast_span == 0.0
+    with pytest.raises(ValueError):
+        p.with_values({'tilt.lookahead': -1.0})
+
+
 def test_a_forecast_nan_on_every_axis_says_nothing_is_known_ahead():
     """standstill.py's sender between brakings: the plans from its start on are the live
     prediction's, counted as declined (not as misses) while it is fresh, and a real
