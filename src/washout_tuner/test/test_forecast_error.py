@@ -210,6 +210,31 @@ def test_at_a_steady_speed_the_road_s_forecast_is_the_manoeuvre_s_own_lateral_ah
     assert np.all(np.isnan(at(1900)[1]))        # the curve behind, the road straight: nothing
 
 
+def test_the_road_reaches_the_tilt_lookahead_s_span_and_the_stop_the_preview():
+    """A span beyond the preview (MpcParams.forecast_span: the horizon and tilt.lookahead)
+    lengthens the road's lateral, the series' own future still, not the stop's reach: a
+    braking's stop farther than the preview stays unknown, as vehicle_input sends it with
+    road_forecast_reach beyond stop_forecast_reach."""
+    series = pm.long_curve()
+    t, u = series
+    rel = t - t[0]
+    short = variants.known_ahead(series, from_road=True).forecasts(t, u, 2.0)
+    long_ = variants.known_ahead(series, from_road=True).forecasts(t, u, 2.0, 3.0)
+    for k in (150, 450):
+        times, fu = long_(k)
+        assert times[-1] - rel[k] >= 3.0 > short(k)[0][-1] - rel[k]
+        assert fu[:, 1] == pytest.approx(np.interp(times, rel, u[:, 1]), abs=1e-9)
+    brake = pm.emergency_braking()
+    bt, bu = brake
+    a = FromSpeed(sc.initial_speed(brake)).forecasts(bt, bu, 2.0, 3.0)
+    b = FromSpeed(sc.initial_speed(brake)).forecasts(bt, bu, 2.0)
+    known = 0
+    for k in range(0, bt.size, 50):
+        np.testing.assert_array_equal(a(k)[1], b(k)[1])
+        known += bool(np.isfinite(a(k)[1][:, 0]).all())
+    assert known > 0                    # the stop was forecast somewhere
+
+
 @pytest.mark.parametrize('lead', [0.3, -0.3])
 def test_a_road_shown_off_the_driver_s_timing_is_registered_once_the_lateral_changes(lead):
     """At a steady speed a driver ``lead`` s behind the road's timing: until the truck's

@@ -151,7 +151,8 @@ def run_cueing(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: Hexapo
     sets = list(params)
     forecasts = None
     if forecast_error is not None and not forecast_error.exact:
-        forecasts = forecast_error.forecasts(t, u, max(p.preview for p in sets))
+        forecasts = forecast_error.forecasts(t, u, max(p.preview for p in sets),
+                                             max(p.forecast_span for p in sets))
     return run_mpc_batch(sets, t, u, hexapod, future, forecasts)
 
 

@@ -64,16 +64,17 @@ class ForecastError:
         return self.gain == 1.0 and self.stretch == 1.0 and self.reach is None \
             and set(self.axes) == set('xyz')
 
-    def forecasts(self, t: np.ndarray, u: np.ndarray, preview: float) -> Forecasts:
+    def forecasts(self, t: np.ndarray, u: np.ndarray, preview: float,
+                  span: float = 0.0) -> Forecasts:
         """k → (times s after t[0], u (M, 6)): the forecast sent before sample k, of the
-        next ``preview`` + MARGIN s (as evaluate --live sends the exact one) or ``reach``
-        s, on the samples' own spacing, as far as the series knows (at least two points:
-        at its end the last value)."""
+        next ``preview`` (or ``span``, the farther: MpcParams.forecast_span) + MARGIN s (as
+        evaluate --live sends the exact one) or ``reach`` s, on the samples' own spacing,
+        as far as the series knows (at least two points: at its end the last value)."""
         t = np.asarray(t, float)
         u = np.asarray(u, float)
         rel = t - t[0]
         dt = float(np.median(np.diff(rel)))
-        span = preview + MARGIN if self.reach is None else self.reach
+        span = max(preview, span) + MARGIN if self.reach is None else self.reach
         ahead = np.arange(0.0, max(span, dt) + 0.5 * dt, dt)        # (M ≥ 2,) τ
         missing = [i for i, a in enumerate('xyz') if a not in self.axes]
 
@@ -136,15 +137,21 @@ class FromSpeed:
             return np.full(np.asarray(t).size, np.nan)
         return speed_series(np.asarray(t, float), np.asarray(u, float)[:, 0], self.v0)
 
-    def forecasts(self, t: np.ndarray, u: np.ndarray, preview: float) -> Forecasts:
+    def forecasts(self, t: np.ndarray, u: np.ndarray, preview: float,
+                  span: float = 0.0) -> Forecasts:
+        """The stop forecast of the next ``preview`` + MARGIN (or ``reach``) s, and with
+        ``road`` the road's lateral as far, or ``span`` + MARGIN s if farther (the tilt's
+        look-ahead beyond the horizon, MpcParams.forecast_span: vehicle_input's
+        road_forecast_reach)."""
         t = np.asarray(t, float)
         u = np.asarray(u, float)
-        span = preview + MARGIN if self.reach is None else self.reach
+        reach = preview + MARGIN if self.reach is None else self.reach
         speed = self.speed(t, u)
-        stops = standstill_forecasts(t, u, speed, span)
+        stops = standstill_forecasts(t, u, speed, reach)
         if not self.road:
             return stops
-        return _with_road(stops, t, u, speed, span, self.road_lead)
+        return _with_road(stops, t, u, speed, max(reach, span + MARGIN if span > 0.0
+                                                     else 0.0), self.road_lead)
 
 
 def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray,
