@@ -15,8 +15,9 @@ Subscribes  ``road_topic`` (nav_msgs/Path, optional): the lane's centreline ahea
             odometry's frame, in the direction of travel, as the simulator's scene knows
             it; the last one received holds until the next.
 Parameters  source, input_topic (empty = /imu or /odom), head_offset (sensor → driver's
-            head in the vehicle frame, m), stop_forecast_reach (s, 0 = off; the road's
-            forecast reaches as far), forecast_topic, road_topic (empty = off).
+            head in the vehicle frame, m), stop_forecast_reach (s, 0 = off), forecast_topic,
+            road_topic (empty = off), road_forecast_reach (s; 0 = as far as the stop's:
+            farther for mpc_cueing's tilt.lookahead).
 
 The conversion is motion_common.vehicle's, the one the offline bag readers use: gravity
 removed with the orientation (a level sensor when the Imu gives none), the transport term
@@ -62,13 +63,15 @@ class VehicleInput:
     """The node's logic without ROS: one sensor sample → (u (6,) or None, refusal)."""
 
     def __init__(self, source: str, head_offset: np.ndarray, stop_reach: float = 0.0,
-                 road: bool = False) -> None:
+                 road: bool = False, road_reach: float = 0.0) -> None:
         if stop_reach > 0.0 and source != 'odometry':
             raise ValueError('parameter stop_forecast_reach needs source:=odometry (an Imu '
                              'gives no speed)')
         if road and stop_reach <= 0.0:
             raise ValueError('parameter road_topic needs source:=odometry and '
                              'stop_forecast_reach > 0 (how far the forecast reaches)')
+        if road_reach > 0.0 and not road:
+            raise ValueError('parameter road_forecast_reach needs road_topic')
         self.road: Road | None = None
         self.road_frame = ''
         self._past: deque[tuple[float, float, float, float, float, float, float]] = deque()
@@ -77,6 +80,7 @@ class VehicleInput:
         self.source = source
         self.offset = np.asarray(head_offset, dtype=float)
         self.stop_reach = stop_reach
+        self.road_reach = road_reach if road_reach > 0.0 else stop_reach
         self.clock = StreamClock(SILENCE)
         self._rate_w = Differentiator()
         self._rate_v = Differentiator()
@@ -146,7 +150,7 @@ class VehicleInput:
             return stop
         self._register(along, position, heading, forward, float(u[1]))
         road = road_forecast(self.road, position[:2], heading, forward, float(u[0]),
-                             self.stop_reach, self.road_offset, along)
+                             self.road_reach, self.road_offset, along)
         return merged(stop, road)
 
     def _register(self, along: float, position: np.ndarray, heading: float, forward: float,
@@ -192,10 +196,16 @@ class VehicleInputNode(Node):
             'with source:=odometry and stop_forecast_reach > 0: a nav_msgs/Path of the '
             'lane\'s centreline ahead in the odometry\'s frame, whose lateral (v²κ) the '
             'forecast then gives on y (road_preview.py); empty: none', read_only=True))
+        road_reach = declare_float(self, 'road_forecast_reach', 0.0, 'with road_topic, how '
+                                   'far ahead the road\'s lateral is forecast (mpc_cueing\'s '
+                                   'tilt.lookahead reads it beyond its horizon; '
+                                   'mpc_standstill.yaml: 3.1, its horizon, look-ahead and 0.1 '
+                                   'beyond); 0: as far as stop_forecast_reach', 0.0, 10.0, 's',
+                                   read_only=True)
         kind, default_topic = SOURCES[source]
         topic = self.get_parameter('input_topic').value or default_topic
         road_topic = self.get_parameter('road_topic').value
-        self.core = VehicleInput(source, offset, reach, bool(road_topic))
+        self.core = VehicleInput(source, offset, reach, bool(road_topic), road_reach)
         if road_topic:
             self.create_subscription(Path, road_topic, self._on_road, ROAD_QOS)
         self.pub_forecast = None

@@ -162,6 +162,24 @@ def test_the_sender_adds_the_road_s_y_to_the_stop_s_x_in_the_road_s_frame_only()
     assert np.all(np.isnan(core.forecast(u, v, w, position, q, 'odom')[1][:, 1]))
     with pytest.raises(ValueError, match='stop_forecast_reach > 0'):
         VehicleInput('odometry', np.zeros(3), stop_reach=0.0, road=True)
+    with pytest.raises(ValueError, match='road_forecast_reach needs road_topic'):
+        VehicleInput('odometry', np.zeros(3), stop_reach=2.1, road_reach=3.1)
+
+
+def test_the_road_s_forecast_reaches_its_own_reach_and_the_stop_s_its_own():
+    """road_forecast_reach 3.1 s beyond stop_forecast_reach 2.1 s, on the 60 m arc at a
+    steady 6 m/s: y v²/R as far as 3.1 s; the stop (none: no braking) unchanged."""
+    from motion_cueing.vehicle_input_node import VehicleInput
+    core = VehicleInput('odometry', np.zeros(3), stop_reach=2.1, road=True, road_reach=3.1)
+    assert core.set_road(_arc_road().points, 'odom') is None
+    phi = 0.4
+    position = np.array([30.0 + 60.0 * math.sin(phi), 60.0 * (1 - math.cos(phi)), 0.0])
+    u, v, w = np.zeros(6), np.array([6.0, 0.0, 0.0]), np.zeros(3)
+    tau, fu = core.forecast(u, v, w, position, _quaternion_about_z(phi), 'odom')
+    assert tau[-1] == pytest.approx(3.1, abs=0.03)
+    arc = tau <= 3.1 - 1e-9
+    assert fu[arc, 1] == pytest.approx(36.0 / 60.0, rel=2e-3)
+    assert np.all(np.isnan(fu[:, 0]))
 
 
 @pytest.mark.parametrize('ahead_by', [0.2, -0.34, 0.0])
