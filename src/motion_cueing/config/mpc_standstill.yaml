@@ -37,6 +37,14 @@
 # 21 / 21, 20 / 20, 19 / 19, 19 / 19); over the 104 axes 101 / 86 with the road's forecast,
 # 102 / 78 without it (the roll never that deep without it: the same counts as 0.105).
 # README, "A road preview".
+# tilt.lookahead 1.0 (2026-12-22): with the road's lateral sent 1 s beyond the horizon
+# (vehicle_input -p road_forecast_reach:=3.1), the tilt at the horizon's end must be able
+# to reach, at 3 deg/s, the tilt a reversal seen there asks (a roundabout's exit: the ring's
+# 10 deg of roll had come back +0.24 to +0.35 s late).  Chosen on the same 22 road axes
+# (0.5, 0.75, 1, 1.5, 2, 3: all 22 / 22, the RMS errors' sum 8.598, 8.583, 8.573, 8.576,
+# 8.592, 8.640; 0: 21 / 21, 8.739); over the 104 axes with the road 102 / 87 (the roundabout's
+# lateral: 0.606 -> 0.440, corr 0.86 -> 0.97, +0.33 -> -0.03 s; nothing else changed),
+# without it 102 / 78 as before (no forecast reaches beyond the horizon then).
 mpc_cueing:
   ros__parameters:
     actuator.lag_compensation: 1.0
@@ -63,3 +71,4 @@ mpc_cueing:
     weight.specific_force_rate: 0.02
     tilt.x.max_angle: 0.105
     tilt.y.max_angle: 0.17
+    tilt.lookahead: 1.0
