@@ -1,6 +1,7 @@
 """Benchmark of vehicle_input's road forecast (road_preview.py): per-sample cost of the
 forecast with a road of 1 000 points (1 m apart), while the driver's timing is being
 registered (a curve's entry: the lateral changing) and while it is not (a steady arc),
+the road sent 3.1 s ahead (road_forecast_reach, for mpc_standstill.yaml's tilt.lookahead),
 and the cost of a road received (the samples kept re-placed on it).  Beside the floor
 measured in the same run (mpc_benchmark's: how late a 1 ms sleep wakes).  Run through
 scripts/benchmark road."""
@@ -28,7 +29,8 @@ def _road() -> np.ndarray:
 
 def main() -> None:
     xy = _road()
-    core = VehicleInput('odometry', np.zeros(3), stop_reach=2.1, road=True)
+    # as mpc_standstill.yaml asks it sent: the stop 2.1 s ahead, the road 3.1 s
+    core = VehicleInput('odometry', np.zeros(3), stop_reach=2.1, road=True, road_reach=3.1)
     t0 = time.perf_counter()
     core.set_road(xy, 'odom')
     empty = time.perf_counter() - t0
