@@ -14,7 +14,7 @@ source "$(dirname "$0")/lib.sh"
 geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
 preset="$MC_ROOT/src/motion_cueing/config/mpc_standstill.yaml"
 start vehicle_input ros2 run motion_cueing vehicle_input --ros-args -p source:=odometry \
-  -p stop_forecast_reach:=2.1 -p road_topic:=/vehicle/road_ahead
+  -p stop_forecast_reach:=2.1 -p road_topic:=/vehicle/road_ahead -p road_forecast_reach:=3.1
 v=$LAST_PID
 start mpc ros2 run motion_cueing mpc_cueing --ros-args --params-file "$preset" \
   -p geometry_file:="$geometry" -p input_timeout:=1.0

@@ -1,6 +1,7 @@
 """Publish a lane's centreline (nav_msgs/Path) and the Odometry of a truck driving along
 it, as a simulator's scene and vehicle model would, to vehicle_input (source:=odometry,
-stop_forecast_reach 2.1, road_topic) and mpc_cueing (mpc_standstill.yaml), and check:
+stop_forecast_reach 2.1, road_topic, road_forecast_reach 3.1: the preset's roll look-ahead)
+and mpc_cueing (mpc_standstill.yaml), and check:
 
 - the forecast's y against the closed form of a truck in its lane: nothing (NaN) while
   the road is straight for the whole reach, 0 up to the arc and v²/R beyond where the arc
@@ -40,9 +41,9 @@ from motion_common.ros.messages import forecast_of
 from motion_cueing.mpc_params import load_mpc_params_file
 
 QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-DT, V, R, ARC_AT, START, REACH = 0.01, 12.0, 60.0, 60.0, -400.0, 2.1
+DT, V, R, ARC_AT, START, REACH = 0.01, 12.0, 60.0, 60.0, -400.0, 3.1   # REACH: the road's
 AHEAD_BY = 0.4         # s: the last drive's driver turns this much before the road does
-WINDOW_AHEAD = 60.0    # m of road in each window sent (the reach is 25 m at 12 m/s)
+WINDOW_AHEAD = 60.0    # m of road in each window sent (the reach is 37 m at 12 m/s)
 ARC = R * math.pi / 2                   # m of arc
 LATERAL = V * V / R
 
