@@ -439,10 +439,12 @@ class MpcCueing:
         late).  So the tilt there must be able to reach, by each later time τ of the
         forecast, the tilt τ's specific force asks (sf = a + g·θ, clipped to
         tilt.max_angle) where it asks the other way than the tilt now leans: leaning
-        right (θ ≥ 0), high = min over those τ of θ_τ + r·(τ − T); leaning left, low =
+        right (θ > 0), high = min over those τ of θ_τ + r·(τ − T); leaning left, low =
         max of θ_τ − r·(τ − T); "the other way" is felt so, beyond the 0.1 m/s² threshold
         (Table 1).  A level on the side it leans, or level, bounds nothing (cueing less,
-        and holding a curve's level to its end, stay the plan's to weigh)."""
+        and holding a curve's level to its end, stay the plan's to weigh), and a tilt
+        within one control period's rate of level leans nowhere: a curve beyond the
+        horizon never asks a level platform to tilt before the plan sees it."""
         p = self.params
         if p.tilt_lookahead <= 0.0 or self._forecast is None:
             return None
@@ -459,7 +461,10 @@ class MpcCueing:
                 continue
             sf = tanh_scale(np.interp(times, t, u[:, c]), p.a_max[c])
             need = np.clip(sf / G, -p.tilt_max_angle[c], p.tilt_max_angle[c])
-            lean = 1.0 if self.state.tilt[c] >= 0.0 else -1.0
+            tilt = self.state.tilt[c]
+            if abs(tilt) <= p.tilt_rate_limit * p.control_period:
+                continue            # level: nothing to be caught by (and no pre-tilt asked)
+            lean = 1.0 if tilt > 0.0 else -1.0
             other = lean * sf < -TRANSLATIONAL_ACCELERATION_THRESHOLD   # felt the other way
             if other.any():
                 bound = float(np.min(lean * need[other] + reach[other]))

@@ -796,10 +796,12 @@ def test_the_tilt_lookahead_keeps_the_roll_able_to_meet_a_reversal_beyond_the_ho
 
 def test_the_tilt_lookahead_leaves_a_level_on_the_same_side_or_level_to_the_plan():
     """The curve's lateral ending (to 0) or growing (to 1.5 m/s²) beyond the horizon:
-    nothing asks the roll the other way, so the plans are those without a look-ahead."""
-    for after in (0.0, 1.5):
-        a, _, _ = _held_then(1.0, after, 6.0, 4.0)
-        b, _, _ = _held_then(1.0, after, 6.0, 0.0)
+    nothing asks the roll the other way, so the plans are those without a look-ahead;
+    and on a straight road (the platform level) a curve of −2 m/s² 0.5 s beyond the
+    horizon asks no tilt before the plan sees it."""
+    for level, after, at in ((1.0, 0.0, 6.0), (1.0, 1.5, 6.0), (0.0, -2.0, 5.0)):
+        a, _, _ = _held_then(level, after, at, 4.0)
+        b, _, _ = _held_then(level, after, at, 0.0)
         np.testing.assert_array_equal(a._plan, b._plan)
 
 
