@@ -43,7 +43,7 @@
 # 10 deg of roll had come back +0.24 to +0.35 s late).  Chosen on the same 22 road axes
 # (0.5, 0.75, 1, 1.5, 2, 3: all 22 / 22, the RMS errors' sum 8.598, 8.583, 8.573, 8.576,
 # 8.592, 8.640; 0: 21 / 21, 8.739); over the 104 axes with the road 102 / 87 (the roundabout's
-# lateral: 0.606 -> 0.440, corr 0.86 -> 0.97, +0.33 -> -0.03 s; nothing else changed),
+# lateral: 0.606 -> 0.438, corr 0.86 -> 0.97, +0.33 -> -0.03 s; nothing else changed),
 # without it 102 / 78 as before (no forecast reaches beyond the horizon then).
 mpc_cueing:
   ros__parameters:
