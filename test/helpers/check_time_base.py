@@ -19,11 +19,13 @@ import sys
 import numpy as np
 
 from common import LATE_LISTENER_MAX, late_listener_prefix
+from motion_cueing.supervisor import SupervisorSettings
 
 
 HELD = re.compile(r'publishing message (\d+) was held ([\d.]+) s')   # play's warning
 MARGIN = 0.02            # s: the node's return stamps against the player's clock
-INPUT_TIMEOUT = 0.2      # s: the cueing node's (its default); a shorter hold costs nothing
+INPUT_TIMEOUT = SupervisorSettings().input_timeout   # s, the cueing nodes' default: a
+# shorter hold costs nothing
 
 
 def held_publishes(logs: list[str], sizes: list[int]) -> list[list[tuple[int, float]]]:

@@ -308,8 +308,9 @@ class MpcParams:
         horizon and that beyond it (0: none)."""
         if self.preview <= 0.0:
             return 0.0
-        return max(self.preview, self.horizon + self.tilt_lookahead
-                   if self.tilt_lookahead > 0.0 else 0.0)
+        if self.tilt_lookahead <= 0.0:
+            return self.preview
+        return max(self.preview, self.horizon + self.tilt_lookahead)
 
     def feedthrough(self) -> FeedthroughParams:
         """The heave feedthrough's parameters (heave_feedthrough.py)."""

@@ -10,7 +10,7 @@ from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 from motion_common.constants import G
 from motion_cueing.mpc import MpcCueing, run_mpc
-from motion_cueing.mpc_qp import CueingQP, Integrators
+from motion_cueing.mpc_qp import RY, CueingQP, Integrators
 from motion_cueing.qp_solvers import DaqpSolver, OsqpSolver
 from motion_cueing.mpc_params import MpcParams, horizon_grid, validate
 from motion_cueing.supervisor import CueingSupervisor, Mode
@@ -773,8 +773,8 @@ def _held_then(level: float, after: float, t_change: float, lookahead: float
     for k in range(251):
         m.step(0.01 if k else 0.0, u)
     n, h = m._problem.n, m._problem.grid.h
-    made = m.state.tilt[1] - m.state.held[4] * m._since_plan      # RY's rate held since
-    end = made + float(m._plan[4 * n:5 * n] @ h)
+    made = m.state.tilt[1] - m.state.held[RY] * m._since_plan     # the roll rate held since
+    end = made + float(m._plan[RY * n:(RY + 1) * n] @ h)
     return m, end, m.now - m._since_plan + float(h.sum())
 
 

@@ -98,6 +98,7 @@ class Player(Node):
             'the first sample played and the surge after it (forecast_error.FromSpeed); '
             '−1: not, the bag\'s own next forecast s', -1.0, MAX_SPEED, 'm/s')
         self._check_forecast_source()
+        self.held: list[float] = []      # s: each publish held longer than HELD_PUBLISH
         self.declare_parameter('wait_for_subscribers', 1, described(
             'subscribers to wait for on each topic before playing'))
         self.wait_timeout = declare_float(self, 'wait_timeout', 20.0, 'longest wait for '
@@ -197,8 +198,8 @@ class Player(Node):
         """Say so when a publish was held: the messages after it go out late, in a burst,
         and a cueing node that saw no input for its input_timeout has begun its return.
         Seen (2026-12-22): a publish held 0.33-0.34 s by the middleware (rmw_fastrtps
-        publishes synchronously; Fast DDS's shared-memory transport can wait on opening
-        a reader's port), in 3 of 24 runs of test_graph_time_base_mpc.sh."""
+        publishes synchronously; where in Fast DDS is not found), in 2 of 16 runs of
+        test_graph_time_base_mpc.sh."""
         if seconds > HELD_PUBLISH:
             self.held.append(seconds)
             self.get_logger().warn(f'play: publishing message {index} was held {seconds:.2f} s '
@@ -207,7 +208,6 @@ class Player(Node):
     def play(self) -> int:
         """Publish every message (again and again when looping); the number sent."""
         sent = 0
-        self.held: list[float] = []
         while True:
             t0_bag, t0 = self.messages[0][0], time.monotonic()
             for ns, topic, raw in self.messages:

@@ -150,8 +150,8 @@ class FromSpeed:
         stops = standstill_forecasts(t, u, speed, reach)
         if not self.road:
             return stops
-        return _with_road(stops, t, u, speed, max(reach, span + MARGIN if span > 0.0
-                                                     else 0.0), self.road_lead)
+        road_reach = max(reach, span + MARGIN) if span > 0.0 else reach
+        return _with_road(stops, t, u, speed, road_reach, self.road_lead)
 
 
 def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray,
