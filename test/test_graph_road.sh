@@ -3,8 +3,10 @@
 # vehicle_input, which then sends with each sample the road's lateral ahead on y
 # (road_preview.py) beside the stop forecast, to mpc_cueing with config/mpc_standstill.yaml
 # (road_source.py): the y forecast is nothing while the road is straight over the reach,
-# v²/R where the arc lies within it, to 0.1 %; the pose commands equal the offline MPC's
-# fed the forecasts received, and lie far from those fed nothing; a road in another frame
+# v²κ where an arc lies within it (an S-bend: +v²/R, then −v²/R), to 0.1 %; the pose
+# commands equal the offline MPC's fed the forecasts received, and lie far from those fed
+# nothing; the roll's look-ahead binds only once the S-bend's reversal is within the
+# reach (the offline MPC without it plans the same before, far apart after); a road in another frame
 # than the odometry's is not used, and says so, and an empty one, one of one point or
 # one with a NaN is refused, and says so; the road sent as a window ahead gives the same
 # forecasts; a driver turning 0.4 s before the road

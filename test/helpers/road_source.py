@@ -4,11 +4,13 @@ stop_forecast_reach 2.1, road_topic, road_forecast_reach 3.1: the preset's roll 
 and mpc_cueing (mpc_standstill.yaml), and check:
 
 - the forecast's y against the closed form of a truck in its lane: nothing (NaN) while
-  the road is straight for the whole reach, 0 up to the arc and v²/R beyond where the arc
-  lies within the reach, v²/R at every point while the arc outlasts it; x NaN (no
-  braking);
+  the road is straight for the whole reach, else v²κ at each point ahead (0 on a
+  straight, +v²/R on the left arc, −v²/R on the right one); x NaN (no braking);
 - the pose commands against the offline MPC fed the forecasts received (to TOLERANCE),
   and far from the offline MPC fed nothing (or the check proves nothing);
+- the roll's look-ahead bound where it must: the offline MPC without it (tilt.lookahead
+  0) fed the same plans the same until the reversal is within the forecast's reach, and
+  lies far from the live plans after;
 - the road sent again in a frame other than the odometry's: nothing of it used; an
   empty road, one of one point, one with a NaN: refused, nothing known until the next;
 - the road sent as a window ahead of the truck (60 m from 1 m ahead, anew every 0.25 s):
@@ -18,9 +20,11 @@ and mpc_cueing (mpc_standstill.yaml), and check:
 
   road_source.py PARAMS.yaml TOLERANCE
 
-The road: a straight along x up to x = 60 m, a left arc of 60 m radius over 90°, then a
-straight along y; the truck at 12 m/s (v²/R = 2.4 m/s²).  It cruises on the straight far
-before the arc until a pose command comes back, then is placed 40 m before the arc (the
+The road (SEGMENTS): a straight along x up to x = 60 m, a left arc of 60 m radius over
+90°, at once a right arc of 60 m over 90° (an S-bend: the lateral reverses from +2.4 to
+−2.4 m/s², which the 2 s horizon sees too late for a tilt rate of 3 °/s), then a
+straight; the truck at 12 m/s (v²/R = 2.4 m/s²).  It cruises on the straight far before
+the arc until a pose command comes back, then is placed 40 m before the arc (the
 position only places it on the road; its speed and yaw rate run on) and drives through.
 """
 import math
@@ -46,26 +50,44 @@ AHEAD_BY = 0.4         # s: the last drive's driver turns this much before the r
 WINDOW_AHEAD = 60.0    # m of road in each window sent (the reach is 37 m at 12 m/s)
 ARC = R * math.pi / 2                   # m of arc
 LATERAL = V * V / R
+# The road as (length m, curvature 1/m) from (START, 0) heading along x: a straight, a
+# left arc of 90°, at once a right arc of 90° (an S-bend: the lateral reverses), a straight.
+SEGMENTS = ((ARC_AT - START, 0.0), (ARC, 1.0 / R), (ARC, -1.0 / R), (60.0, 0.0))
+CORNERS = tuple(float(c) for c in np.cumsum([length for length, _ in SEGMENTS]))
+ENTRY, REVERSAL, EXIT, END = ARC_AT - START, CORNERS[1], CORNERS[2], CORNERS[3]
 
 
 def place(s: float) -> tuple[float, float, float]:
     """(x, y, heading) of the centreline at the arc length s from x = START."""
-    d = s + START - ARC_AT                 # m past the arc's start
-    if d < 0.0:
-        return ARC_AT + d, 0.0, 0.0
-    if d < ARC:
-        phi = d / R
-        return ARC_AT + R * math.sin(phi), R * (1.0 - math.cos(phi)), phi
-    return ARC_AT + R, R + d - ARC, math.pi / 2
+    x, y, heading = START, 0.0, 0.0
+    for length, kappa in SEGMENTS:
+        d = min(s, length)
+        if kappa == 0.0:
+            x, y = x + d * math.cos(heading), y + d * math.sin(heading)
+        else:
+            turned = heading + kappa * d
+            x += (math.sin(turned) - math.sin(heading)) / kappa
+            y += (math.cos(heading) - math.cos(turned)) / kappa
+            heading = turned
+        s -= d
+        if s <= 0.0:
+            break
+    return x, y, heading
+
+
+def curvature(s: np.ndarray) -> np.ndarray:
+    """κ (1/m, positive to the left) of the centreline at arc lengths s (0 beyond it)."""
+    kappas = np.array([kappa for _, kappa in SEGMENTS] + [0.0])
+    return kappas[np.searchsorted(CORNERS, s, side='right')]
 
 
 def road_message(frame: str, start: float = 0.0, length: float | None = None) -> Path:
-    """The road every metre of arc length, and at the arc's two ends; from ``start`` m
-    for ``length`` m (default: to its end)."""
+    """The road every metre of arc length, and at its corners; from ``start`` m for
+    ``length`` m (default: to its end)."""
     m = Path()
     m.header.frame_id = frame
-    end = ARC_AT - START + ARC + 60.0 if length is None else start + length
-    ends = [e for e in (ARC_AT - START, ARC_AT - START + ARC) if start <= e <= end]
+    end = END if length is None else start + length
+    ends = [e for e in CORNERS[:-1] if start <= e <= end]
     for s in np.union1d(np.arange(start, end, 1.0), ends):
         p = PoseStamped()
         p.pose.position.x, p.pose.position.y, _ = place(float(s))
@@ -85,20 +107,17 @@ def _bad_roads() -> list[Path]:
 
 def expected_y(s: float, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray] | str | None:
     """(mask of τ checked, v²κ there) for the truck at s; None: nothing is to be known
-    (the road straight over the reach); 'edge': the arc's start or end within 1.5 m of
-    the reach's end or of the truck (the polyline's corners, of chords up to 1 m: either
-    answer is right there)."""
-    to_arc = ARC_AT - START - s
-    past = -(to_arc + ARC)                  # m beyond the arc's end
-    ahead = V * tau
-    if abs(to_arc - V * REACH) <= 1.5 or min(abs(past), abs(to_arc)) <= 1.5:
+    (the road straight over the reach); 'edge': a corner within 1.5 m of the reach's end
+    or of the truck (the polyline's corners, of chords up to 1 m: either answer is right
+    there)."""
+    corners = np.array(CORNERS[:-1])
+    if np.any(np.abs(corners - s - V * REACH) <= 1.5) or np.any(np.abs(corners - s) <= 1.5):
         return 'edge'
-    if to_arc > V * REACH or past > 0.0:
+    ahead = s + V * tau
+    if not np.any(curvature(np.linspace(s, s + V * REACH, 200))):
         return None
-    if to_arc > 0.0:                        # the arc begins within the reach
-        return np.abs(ahead - to_arc) > 1.5, np.where(ahead < to_arc, 0.0, LATERAL)
-    left = -past                            # m of arc left
-    return np.abs(ahead - left) > 1.5, np.where(ahead < left, LATERAL, 0.0)
+    mask = np.all(np.abs(ahead[:, None] - corners[None, :]) > 1.5, axis=1)
+    return mask, V * V * curvature(ahead)
 
 
 class Sender:
@@ -126,8 +145,7 @@ class Sender:
         m.pose.pose.orientation.z = math.sin(0.5 * heading)
         m.pose.pose.orientation.w = math.cos(0.5 * heading)
         m.twist.twist.linear.x = V
-        on_arc = 0.0 <= s + V * ahead_by + START - ARC_AT < ARC    # turning ahead_by s early
-        m.twist.twist.angular.z = V / R if on_arc else 0.0
+        m.twist.twist.angular.z = V * float(curvature(s + V * ahead_by))  # turning ahead_by s early
         self.odom.publish(m)
         self.k += 1
         spin_for(self.node, DT)
@@ -152,33 +170,34 @@ def main() -> int:
     spin_until(node, lambda: node.count_publishers('/platform/pose_cmd') > 0, 30.0,
                'mpc_cueing')
     tx.send_road('odom')
-    warm, s = [], 10.0
+    warm, warm_at, s = [], [], 10.0
     while not any(w in poses for w in warm):
         if len(warm) > 3000:
             raise TimeoutError('no pose command came back within 30 s of Odometry samples')
         warm.append(tx.send(s))
+        warm_at.append(s)
         s += V * DT
-    s = ARC_AT - START - 40.0
+    s = ENTRY - 40.0
     drive, where = [], []
-    while s < ARC_AT - START + ARC + 20.0:
+    while s < EXIT + 20.0:
         drive.append(tx.send(s))
         where.append(s)
         s += V * DT
     tx.send_road('map')                      # the road in another frame: not used
-    elsewhere = [tx.send(ARC_AT - START + 0.5 * ARC + V * DT * i) for i in range(50)]
+    elsewhere = [tx.send(ENTRY + 0.5 * ARC + V * DT * i) for i in range(50)]
     for bad in _bad_roads():                 # refused: nothing of a road known until the next
         tx.send_road('odom', bad)
-        elsewhere += [tx.send(ARC_AT - START + 0.5 * ARC + V * DT * i) for i in range(20)]
-    s, window, window_at = ARC_AT - START - 70.0, [], []      # the road as a window ahead
-    while s < ARC_AT - START + ARC + 20.0:
+        elsewhere += [tx.send(ENTRY + 0.5 * ARC + V * DT * i) for i in range(20)]
+    s, window, window_at = ENTRY - 70.0, [], []      # the road as a window ahead
+    while s < EXIT + 20.0:
         if len(window) % 25 == 0:
             tx.road.publish(road_message('odom', s + 1.0, WINDOW_AHEAD))
         window.append(tx.send(s))
         window_at.append(s)
         s += V * DT
     tx.send_road('odom')                     # a driver turning AHEAD_BY s before the road
-    s, early, early_at = ARC_AT - START - 70.0, [], []
-    while s < ARC_AT - START + ARC + 20.0:
+    s, early, early_at = ENTRY - 70.0, [], []
+    while s < EXIT + 20.0:
         early.append(tx.send(s, AHEAD_BY))
         early_at.append(s)
         s += V * DT
@@ -189,7 +208,8 @@ def main() -> int:
     windowed = check_window(window, window_at, forecasts)
     registered = check_registered(early, early_at, forecasts)
     return max(sender, windowed, registered,
-               check_plans(warm + drive, accel, poses, forecasts, params_file, tol))
+               check_plans(warm + drive, warm_at + where, accel, poses, forecasts,
+                           params_file, tol))
 
 
 def check_registered(early, early_at, forecasts) -> int:
@@ -198,7 +218,7 @@ def check_registered(early, early_at, forecasts) -> int:
     s + v·AHEAD_BY), not the road's as drawn."""
     worst, checked, apart = 0.0, 0, 0.0
     for k, s in zip(early, early_at):
-        if s + V * AHEAD_BY < ARC_AT - START + 2.0 or k not in forecasts:
+        if s + V * AHEAD_BY < ENTRY + 2.0 or k not in forecasts:
             continue                          # before the entry has been seen
         times, u = forecasts[k]
         tau = times - times[0]
@@ -254,7 +274,7 @@ def check_sender(drive, where, elsewhere, forecasts) -> int:
     used_elsewhere = sum(np.any(np.isfinite(forecasts[k][1][:, 1])) for k in elsewhere
                          if k in forecasts)
     print(f'road forecasts: {straight} samples with the road straight over the reach (y '
-          f'not sent), {ramps} with the arc coming within it, {arc} on the arc; the y '
+          f'not sent), {ramps} with a corner within it, {arc} on an arc; the y '
           f'forecast within {worst:.2e} m/s² of v²κ ({LATERAL:.2f} on the arc); in another '
           f'frame or refused {used_elsewhere} of {len(elsewhere)} used')
     for line in bad[:5]:
@@ -267,38 +287,52 @@ def check_window(window, window_at, forecasts) -> int:
     """The road sent as a window (WINDOW_AHEAD m from 1 m ahead of the truck, anew every
     0.25 s: its arc lengths begin at 0 each time): the same forecasts as the whole road."""
     worst, straight, ramps, arc, bad = _judged(window, window_at, forecasts)
-    print(f'the road as a window ahead: {straight} straight, {ramps} with the arc coming, '
-          f'{arc} on the arc; the y forecast within {worst:.2e} m/s² of v²κ')
+    print(f'the road as a window ahead: {straight} straight, {ramps} with a corner within reach, '
+          f'{arc} on an arc; the y forecast within {worst:.2e} m/s² of v²κ')
     for line in bad[:5]:
         print(' ', line)
     ok = not bad and worst < 1e-3 * LATERAL and straight > 50 and ramps > 100 and arc > 100
     return 0 if ok else 1
 
 
-def check_plans(stamps, accel, poses, forecasts, params_file, tol) -> int:
+def check_plans(stamps, where, accel, poses, forecasts, params_file, tol) -> int:
     """The live pose commands against the offline MPC fed the recorded /vehicle/accel and
     the forecasts received, in the phase that matches (common.phase_matched), and far
-    from it fed nothing."""
+    from it fed nothing; and the roll's look-ahead (tilt.lookahead) bound where it must:
+    the offline MPC without it, fed the same, equals the live one until the S-bend's
+    reversal comes within the forecast's reach (a lean with the curve ahead is not bound)
+    and lies far from it after."""
     params = load_mpc_params_file(params_file)
     hx = Hexapod(truck_cab_hexapod())
 
-    def plan(start: int, t: np.ndarray, u: np.ndarray, fed: bool) -> np.ndarray:
+    def plan(start: int, t: np.ndarray, u: np.ndarray, fed: bool, mpc=params) -> np.ndarray:
         own = stamps[start:]
 
         def sent(k: int) -> tuple[np.ndarray, np.ndarray]:
             times, fu = forecasts.get(own[k], (np.array([0.0, REACH]),
                                                np.full((2, 6), np.nan)))
             return (own[k] - own[0]) * 1e-9 + times, fu
-        return offline_poses(params, t, u, hx, sent if fed else None)
+        return offline_poses(mpc, t, u, hx, sent if fed else None)
     best = phase_matched(stamps, accel, poses, plan)
     if best is None:
         return 1
     live = [s for s in stamps if s in poses]
-    diff, shift, apart, _ = best
+    diff, shift, apart, u = best
     print(f'{len(live)} pose commands against the offline MPC fed the forecasts received '
           f'(its plans started {shift} samples earlier): largest difference {diff:.2e} m or '
           f'rad (tolerance {tol:g}); the offline plans fed nothing lie {apart:.3f} away')
-    return 0 if diff <= tol and apart > 10 * tol else 1
+    first = next(i for i, s in enumerate(stamps) if s in poses)
+    start = first - shift
+    t = (np.array(stamps[start:], dtype=np.int64) - stamps[start]) * 1e-9
+    bound = plan(start, t, u, True)[shift:]
+    free = plan(start, t, u, True, params.with_values({'tilt.lookahead': 0.0}))[shift:]
+    gap = np.abs(bound - free).max(axis=1)
+    coming = np.array(where[first:]) + V * REACH >= REVERSAL - 1.5
+    before, after = float(gap[~coming].max()), float(gap[coming].max())
+    print(f'the roll\'s look-ahead ({params.tilt_lookahead:g} s): the plans without it differ '
+          f'by {before:.2e} until the reversal is within reach ({int((~coming).sum())} '
+          f'samples), by {after:.3f} after it')
+    return 0 if diff <= tol and apart > 10 * tol and before <= tol and after > 10 * tol else 1
 
 
 if __name__ == '__main__':
