@@ -160,6 +160,14 @@ def test_the_eleventh_holdout_set_is_new_in_every_series():
     assert _new_in_every_series(v.holdout11(), earlier) == 25
 
 
+def test_the_twelfth_holdout_set_is_new_in_every_series():
+    from washout_tuner import variants as v
+    earlier = [v.shipped(), v.variants(), v.holdout(), v.holdout2(), v.holdout3(),
+               v.holdout4(), v.holdout5(), v.holdout6(), v.holdout7(), v.holdout8(),
+               v.holdout9(), v.holdout10(), v.holdout11()]
+    assert _new_in_every_series(v.holdout12(), earlier) == 25
+
+
 def test_slowing_down_ends_its_braking_at_the_speed_asked_for():
     t, u = pm.slowing_down(speed=22.0, to=8.0, decel=2.0)
     v = _speed(t, u[:, 0], 22.0)

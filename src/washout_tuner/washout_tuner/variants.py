@@ -57,7 +57,11 @@ shipped bags' own series):
   check set since;
 - ``holdout11``: holdout8's kinds with new numbers and more that follow the road, defined
   in a commit of its own (2026-12-15) before any cueing ran on it, for the next choice.
-  Never to be used for a choice.
+  Run once (2026-12-22) as the check of the roll's look-ahead (README, "A road
+  preview"): a check set since;
+- ``holdout12``: holdout11's kinds with new numbers, defined in a commit of its own
+  (2026-12-22) before any cueing ran on it, for the next choice.  Never to be used for a
+  choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -434,11 +438,45 @@ def holdout11() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout12() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a twelfth held-out set, defined (2026-12-22) before any cueing ran
+    on it, once holdout11 had been run as the check of the roll's look-ahead: holdout11's
+    kinds with numbers no earlier set uses, for the next choice.  Never to be used for a
+    choice."""
+    return {
+        'random_linear seed 21': sc.random_linear(seed=21),
+        'random_linear seed 22 within 2.7 m/s²': sc.random_linear(seed=22, limit=2.7),
+        'braking at 2.4 m/s²': _scaled(sc.braking(), 2.4 / 3.0),
+        'braking at 4.3 m/s²': _scaled(sc.braking(), 4.3 / 3.0),
+        'step of 1.3 m/s²': _scaled(sc.unit_step(), 1.3),
+        'step of -1.2 m/s²': _scaled(sc.unit_step(), -1.2),
+        'lane_change over its road at 17.5 m/s': sc.lane_change(speed=17.5, over_ground=True),
+        'slalom through its cones at 13.5 m/s': sc.slalom(speed=13.5, over_ground=True),
+        'emergency braking from 18 m/s at 5.2 m/s²':
+            pm.emergency_braking(duration=10.0, speed=18.0, decel=5.2),
+        'slowing from 20 to 7 m/s at 2.1 m/s²':
+            pm.slowing_down(duration=14.0, speed=20.0, to=7.0, decel=2.1),
+        'stop_and_go, a middling and a gentle cycle':
+            pm.stop_and_go(((1.2, 3.8, 2.6), (0.9, 4.6, 1.4)), cruise=3.3, stand=2.2),
+        'accelerate_and_corner 0.75 times': _scaled(sc.accelerate_and_corner(), 0.75),
+        'accelerate_and_corner 1.05 times': _scaled(sc.accelerate_and_corner(), 1.05),
+        'long curve left, 160 m at 19 m/s':
+            pm.long_curve(duration=22.0, speed=19.0, radius=160.0, entry=2.8, hold=8.0),
+        'long curve right, 95 m at 14 m/s':
+            pm.long_curve(duration=18.0, speed=14.0, radius=-95.0, entry=2.5, hold=7.0),
+        'braking at 2.5 m/s² in a 200 m curve from 19 m/s':
+            pm.braking_in_curve(speed=19.0, radius=200.0, decel=2.5),
+        'braking at 1.5 m/s² in a 110 m curve from 15 m/s':
+            pm.braking_in_curve(speed=15.0, radius=110.0, decel=1.5),
+        'roundabout from 12.5 m/s, 25 m of ring': pm.roundabout(speed=12.5, ring=25.0),
+    }
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
         'holdout6': holdout6, 'holdout7': holdout7, 'holdout8': holdout8,
         'holdout9': holdout9, 'holdout10': holdout10, 'holdout11': holdout11,
-        'shipped': shipped}
+        'holdout12': holdout12, 'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -568,7 +606,8 @@ def main(argv: list[str] | None = None) -> int:
                     'check of a choice not kept; holdout9: the same kinds again, run once as '
                     'the check of a choice; holdout10: again, run once as the check of the '
                     'roll held with the road\'s forecast; holdout11: again and more that follow '
-                    'the road, for the next choice; shipped: the shipped bags\' series '
+                    'the road, run once as the check of the roll\'s look-ahead; holdout12: '
+                    'again, for the next choice; shipped: the shipped bags\' series '
                     '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
