@@ -102,6 +102,12 @@ def _mpc_specs() -> list[ParamSpec]:
                        'and y) opposite to the predicted vehicle\'s, or where it predicts '
                        'none, on top of its error; 0: off (no slack variables in the QP)',
                        tunable=False))
+    s.append(ParamSpec('false_cue.margin', 'false_margin', None, 0.01, 0.0, 0.09, 'm/s^2',
+                       'how far below the 0.1 m/s^2 threshold weight.false_cue begins: the '
+                       'plan holds a cue it must not feel at that bound, and the chain lies '
+                       'beyond the linear plan there by 0.003-0.005 m/s^2 (median) and '
+                       '0.009-0.012 (90th percentile; random_linear), so that at 0 such a cue '
+                       'is felt; 0: at the threshold', tunable=False))
     s.append(ParamSpec('weight.specific_force_rate', 'w_force_rate', None, 0.0, 0.0, 1e4,
                        '1/(m^2 s)',
                        'weight of the specific force\'s (x, y) rate-of-change error against '
@@ -250,6 +256,7 @@ class MpcParams:
     w_yaw: float
     w_effort: float
     w_false: float
+    false_margin: float
     w_force_rate: float
     horizon: float
     steps: float

@@ -420,16 +420,19 @@ class CueingQP:
 
             sf + σ ≥ −thr − k·max(0, −ref)   and   −sf + σ ≥ −thr − k·max(0, ref)
 
-        (thr the 0.1 m/s² threshold, k = FELT_ALLOWANCE): a cue felt against the
-        reference's sign, or out of nowhere where the reference is nil (a platform making
-        room, a tilt lingering), costs w_false·σ on top of its error; in the reference's
+        (thr the 0.1 m/s² threshold less false_cue.margin, k = FELT_ALLOWANCE): a cue
+        felt against the reference's sign, or out of nowhere where the reference is nil
+        (a platform making room, a tilt lingering), costs w_false·σ on top of its error
+        (the plan holds such a cue at thr, so the margin keeps it unfelt when the exact
+        chain lies beyond the linear plan); in the reference's
         direction the bound recedes k times as fast as the reference grows, so it only
         acts where the reference is about nil, and continuously (a bound that switched at
         some |ref| would make the plan jump when the reference crosses it).  A cue too
         small costs only its error.  Why: the quadratic error does not mind the sign, a
         driver minds a cue the wrong way, or out of nowhere, most."""
         n, nv, ns = self.n, self.nv, self.ns
-        lows = [-FALSE_CUE_THRESHOLD - side * G * s.tilt[c]
+        thr = FALSE_CUE_THRESHOLD - self.params.false_margin
+        lows = [-thr - side * G * s.tilt[c]
                 - FELT_ALLOWANCE * np.maximum(0.0, -side * ref[:, c])
                 for c in range(2) for side in (1.0, -1.0)]     # as false_cue_rows
         nb = nv

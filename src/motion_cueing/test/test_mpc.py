@@ -900,12 +900,13 @@ def test_a_preview_moves_the_platform_no_earlier_than_the_forecast_knows():
 
 
 # -- false cues: soft one-sided rows (weight.false_cue) -----------------------------------
-def _tilted_against(w_false: float, vehicle: float = -1.0
+def _tilted_against(w_false: float, vehicle: float = -1.0, margin: float = 0.0
                     ) -> tuple[MpcCueing, np.ndarray, np.ndarray]:
     """A platform tilted to give +0.6 m/s² forward when the vehicle brakes at −1 m/s²:
     the tilt can come back only at 3 °/s, so the plan must choose between translation,
     an error, and a cue the wrong way.  Returns (mpc, the plan, its sf x per interval)."""
-    p = MpcParams.defaults().with_values({'weight.false_cue': w_false})
+    p = MpcParams.defaults().with_values({'weight.false_cue': w_false,
+                                          'false_cue.margin': margin})
     mpc = MpcCueing(p, HX)
     u = np.zeros(6)
     u[0] = vehicle
@@ -946,6 +947,21 @@ def test_a_cue_felt_with_no_vehicle_acceleration_costs_as_much_with_the_weight()
     _, x3, sf3 = _tilted_against(3.0, vehicle=0.0)
     np.testing.assert_allclose(x3[prob.nv:prob.nv + prob.n],
                                np.maximum(0.0, np.abs(sf3) - 0.1), atol=1e-6)
+
+
+def test_the_false_cue_margin_moves_the_bound_below_the_threshold():
+    """With false_cue.margin m the plan holds a cue the wrong way at 0.1 − m, not at the
+    threshold itself (where the exact chain, beyond the linear plan, is felt), both
+    against a braking and with the vehicle at rest; the slack is the excess over 0.1 − m."""
+    for vehicle in (-1.0, 0.0):
+        _, _, at_threshold = _tilted_against(1e4, vehicle)
+        mpc, _, sf = _tilted_against(1e4, vehicle, margin=0.02)
+        assert at_threshold.max() == pytest.approx(0.1, abs=1e-4)   # held at the bound
+        assert sf.max() == pytest.approx(0.08, abs=1e-4)
+        prob = mpc._problem
+        _, x3, sf3 = _tilted_against(3.0, vehicle, margin=0.02)
+        np.testing.assert_allclose(x3[prob.nv:prob.nv + prob.n],
+                                   np.maximum(0.0, np.abs(sf3) - 0.08), atol=1e-6)
 
 
 def test_daqp_and_osqp_agree_with_the_false_cue_slacks():

@@ -60,8 +60,8 @@ shipped bags' own series):
   Run once (2026-12-22) as the check of the roll's look-ahead (README, "A road
   preview"): a check set since;
 - ``holdout12``: holdout11's kinds with new numbers, defined in a commit of its own
-  (2026-12-22) before any cueing ran on it, for the next choice.  Never to be used for a
-  choice.
+  (2026-12-22) before any cueing ran on it, for the next choice.  Run once (2026-12-22)
+  as the check of the false cue's margin (README): a check set since.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -607,7 +607,8 @@ def main(argv: list[str] | None = None) -> int:
                     'the check of a choice; holdout10: again, run once as the check of the '
                     'roll held with the road\'s forecast; holdout11: again and more that follow '
                     'the road, run once as the check of the roll\'s look-ahead; holdout12: '
-                    'again, for the next choice; shipped: the shipped bags\' series '
+                    'again, run once as the check of the false cue\'s margin; shipped: the '
+                    'shipped bags\' series '
                     '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
                     help='an MPC with a preview is fed a forecast whose change from now is '
