@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 from washout_tuner import path_manoeuvres as pm
+from washout_tuner import scenarios as sc
+from washout_tuner.forecast_error import FromSpeed
 
 
 def _speed(t: np.ndarray, a: np.ndarray, v0: float = 0.0) -> np.ndarray:
@@ -166,6 +168,33 @@ def test_the_twelfth_holdout_set_is_new_in_every_series():
                v.holdout4(), v.holdout5(), v.holdout6(), v.holdout7(), v.holdout8(),
                v.holdout9(), v.holdout10(), v.holdout11()]
     assert _new_in_every_series(v.holdout12(), earlier) == 25
+
+
+def test_the_thirteenth_holdout_set_is_new_in_every_series():
+    from washout_tuner import variants as v
+    earlier = [v.shipped(), v.variants(), v.holdout(), v.holdout2(), v.holdout3(),
+               v.holdout4(), v.holdout5(), v.holdout6(), v.holdout7(), v.holdout8(),
+               v.holdout9(), v.holdout10(), v.holdout11(), v.holdout12()]
+    assert _new_in_every_series(v.holdout13(), earlier) == 4
+
+
+@pytest.mark.parametrize('width', [3.5, -3.5])
+def test_a_lane_change_in_a_curve_ends_a_lane_over_with_the_road_s_lateral_apart(width):
+    """The driver's sway integrates twice to the lane's width, its lateral velocity back
+    to 0 (a lane change ends parallel to the road); the road's part is v²κ of the
+    clothoid curve alone (v²/R held), and all the road's forecast is made of."""
+    t, u = series = pm.lane_change_in_curve(speed=20.0, radius=250.0, width=width)
+    road = sc.road_lateral(series)
+    sway = u[:, 1] - road
+    dt = t[1] - t[0]
+    velocity = np.concatenate([[0.0], np.cumsum(0.5 * (sway[1:] + sway[:-1]) * dt)])
+    offset = np.sum(0.5 * (velocity[1:] + velocity[:-1]) * dt)
+    assert offset == pytest.approx(width, rel=1e-3) and abs(velocity[-1]) < 1e-9
+    assert road.max() == pytest.approx(20.0 ** 2 / 250.0) and sc.follows_road(series)
+    known = FromSpeed(20.0, road=True, road_lateral=road)
+    k = int(np.searchsorted(t, 9.0))                 # within the lane change
+    times, fu = known.forecasts(t, u, 2.0)(k)
+    np.testing.assert_allclose(fu[:, 1], np.interp(times, t, road), atol=1e-3)
 
 
 def test_slowing_down_ends_its_braking_at_the_speed_asked_for():

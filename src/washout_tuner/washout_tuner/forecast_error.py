@@ -106,13 +106,17 @@ class FromSpeed:
     ``road_lead`` (s): the driver does not follow the road's centreline to the second —
     the curves the road forecast shows are met that much earlier than the truck meets
     them (> 0: a driver who turns in late behind the road's forecast; < 0: one who cuts
-    into the curve before it)."""
+    into the curve before it).  ``road_lateral`` (T,) m/s²: the road's part of the
+    lateral where the driver adds a manoeuvre of his own (scenarios.Driven.road_lateral):
+    the road is then made of it, and the driver's timing still told from the truck's
+    whole lateral, as vehicle_input measures it."""
 
     v0: float | None = None
     measured: np.ndarray | None = field(default=None, compare=False, repr=False)
     reach: float | None = None
     road: bool = False
     road_lead: float = 0.0
+    road_lateral: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     exact = False
 
@@ -125,6 +129,8 @@ class FromSpeed:
             raise ValueError('a road lead needs the road\'s forecast')
         if self.v0 is not None and self.measured is not None:
             raise ValueError('a speed measured at every sample and an initial speed: one of them')
+        if self.road_lateral is not None and not self.road:
+            raise ValueError('a road lateral of its own needs the road\'s forecast')
 
     def speed(self, t: np.ndarray, u: np.ndarray) -> np.ndarray:
         """(T,) the forward speed the forecast is made from (NaN: not known)."""
@@ -151,13 +157,18 @@ class FromSpeed:
         if not self.road:
             return stops
         road_reach = max(reach, span + MARGIN) if span > 0.0 else reach
-        return _with_road(stops, t, u, speed, road_reach, self.road_lead)
+        lane = u[:, 1] if self.road_lateral is None else np.asarray(self.road_lateral, float)
+        if lane.shape != (t.size,):
+            raise ValueError(f'{lane.size} road laterals for {t.size} samples')
+        return _with_road(stops, t, u, speed, road_reach, self.road_lead, lane)
 
 
 def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray,
-               span: float, lead: float = 0.0) -> Forecasts:
+               span: float, lead: float = 0.0, lane: np.ndarray | None = None
+               ) -> Forecasts:
     """The stop forecasts with y from the road the series followed (FromSpeed.road): its
-    curvature κ = a_y / v² (0 where the truck is at rest, below MOVING), along the
+    curvature κ = a_y / v² (a_y the road's part ``lane``, default the series' whole
+    lateral; 0 where the truck is at rest, below MOVING), along the
     distance it covered, shown ``lead`` s early, on the samples' own spacing ahead; the
     sender registers the driver's timing against the road's from the lateral measured
     so far (road_preview.road_offset, the last offset told held), as vehicle_input does."""
@@ -166,7 +177,8 @@ def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray
     ahead = np.arange(0.0, max(span, dt) + 0.5 * dt, dt)        # (M ≥ 2,) τ
     v = np.nan_to_num(speed)
     moving = v >= MOVING
-    kappa = np.where(moving, u[:, 1] / np.where(moving, v * v, 1.0), 0.0)
+    lane = u[:, 1] if lane is None else lane
+    kappa = np.where(moving, lane / np.where(moving, v * v, 1.0), 0.0)
     s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(rel))])
     on = np.concatenate([[True], np.diff(s) > 0.0])             # the road where it moved
     road_s, road_kappa = s[on], kappa[on]

@@ -120,6 +120,26 @@ def braking_in_curve(duration: float = 20.0, rate: float = RATE, speed: float = 
     return Driven((t, along_path(t, speed, a_x, kappa)), speed, on_road=True)
 
 
+def lane_change_in_curve(duration: float = 22.0, rate: float = RATE, speed: float = 20.0,
+                         radius: float = 250.0, width: float = 3.5, length: float = 90.0
+                         ) -> tuple[np.ndarray, np.ndarray]:
+    """A lane change of ``width`` m (> 0: to the left) over ``length`` m of road, begun
+    3 s into a curve of ``radius`` (clothoid in over 3 s from 2 s, 12 s held, out): the
+    driver's sway (a one-period sine, as scenarios.lane_change) on top of the road's v²κ,
+    which is all the road tells ahead (Driven.road_lateral); small offsets, so the
+    lane's curvature at the offset is the centreline's."""
+    t = _t(duration, rate)
+    kappa = clothoid_curve(t, 2.0, 3.0, 12.0, radius)
+    road = along_path(t, speed, np.zeros(t.size), kappa)
+    period, t0 = length / speed, 8.0
+    w = 2 * math.pi / period
+    inside = (t >= t0) & (t <= t0 + period)
+    u = road.copy()
+    u[:, 1] += np.where(inside, width * w * w / (2 * math.pi) * np.sin(w * (t - t0)), 0.0)
+    u[:, 5] = np.gradient(u[:, 1] / speed, t)
+    return Driven((t, u), speed, on_road=True, road_lateral=road[:, 1].copy())
+
+
 def roundabout(duration: float = 26.0, rate: float = RATE, speed: float = 14.0,
                ring: float = 20.0) -> tuple[np.ndarray, np.ndarray]:
     """Brake on the approach (from ``speed`` to 6 m/s at 1.6 m/s²), deflect right onto

@@ -24,16 +24,23 @@ class Driven(tuple):
     of accelerations alone does not give.  ``on_road``: its lateral acceleration is the
     road's (v²κ of a curve the truck follows in its lane), which a vehicle model knowing
     the road knows ahead (motion_cueing.road_preview); False: the driver's (a lane change,
-    a slalom, a swerve) on a straight road.  Unpacks as (t, u)."""
+    a slalom, a swerve) on a straight road.  ``road_lateral`` (T,) m/s²: where the truck
+    follows a road but its driver adds a manoeuvre of his own (a lane change within a
+    curve), the road's part of the lateral alone (v²κ of the lane's centreline), which is
+    all the road tells ahead; None: the lateral is the road's.  Unpacks as (t, u)."""
 
     v0: float | None
     on_road: bool
+    road_lateral: np.ndarray | None
 
     def __new__(cls, series: tuple[np.ndarray, np.ndarray], v0: float | None = None,
-                on_road: bool = False) -> 'Driven':
+                on_road: bool = False, road_lateral: np.ndarray | None = None) -> 'Driven':
+        if road_lateral is not None and not on_road:
+            raise ValueError('a road lateral of its own needs on_road')
         out = super().__new__(cls, series)
         out.v0 = v0
         out.on_road = on_road
+        out.road_lateral = road_lateral
         return out
 
 
@@ -43,8 +50,15 @@ def initial_speed(series: tuple[np.ndarray, np.ndarray]) -> float | None:
 
 
 def follows_road(series: tuple[np.ndarray, np.ndarray]) -> bool:
-    """Whether a manoeuvre's lateral acceleration is the road's curvature (Driven)."""
+    """Whether a manoeuvre's lateral acceleration is the road's curvature (Driven), or
+    holds it beside the driver's own (Driven.road_lateral)."""
     return bool(getattr(series, 'on_road', False))
+
+
+def road_lateral(series: tuple[np.ndarray, np.ndarray]) -> np.ndarray | None:
+    """(T,) m/s² the road's part of a manoeuvre's lateral where the driver adds his own
+    (Driven.road_lateral); None: all of it is the road's, or none."""
+    return getattr(series, 'road_lateral', None)
 
 
 def _t(duration: float, rate: float) -> np.ndarray:

@@ -62,6 +62,9 @@ shipped bags' own series):
 - ``holdout12``: holdout11's kinds with new numbers, defined in a commit of its own
   (2026-12-22) before any cueing ran on it, for the next choice.  Run once (2026-12-22)
   as the check of the false cue's margin (README): a check set since.
+- ``holdout13``: lane changes within a curve, a kind no earlier set has (the road tells
+  the curve ahead, not the driver's lane change: path_manoeuvres.lane_change_in_curve),
+  defined in a commit of its own (2026-12-22) before any cueing ran on it.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -472,11 +475,28 @@ def holdout12() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout13() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): lane changes within a curve, a kind no earlier set has, defined
+    (2026-12-22) before any cueing ran on it: to the inside and the outside of left and
+    right curves, at four speeds.  The road's forecast knows the curve, not the lane
+    change, and the sender tells the driver's timing from a lateral that holds both."""
+    return {
+        'lane change to the inside of a 250 m left curve at 20 m/s':
+            pm.lane_change_in_curve(speed=20.0, radius=250.0, width=3.5),
+        'lane change to the outside of a 180 m left curve at 16 m/s':
+            pm.lane_change_in_curve(speed=16.0, radius=180.0, width=-3.5, length=75.0),
+        'lane change to the outside of a 300 m right curve at 24 m/s':
+            pm.lane_change_in_curve(speed=24.0, radius=-300.0, width=3.5, length=110.0),
+        'lane change to the inside of a 120 m right curve at 13 m/s':
+            pm.lane_change_in_curve(speed=13.0, radius=-120.0, width=-3.5, length=65.0),
+    }
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
         'holdout6': holdout6, 'holdout7': holdout7, 'holdout8': holdout8,
         'holdout9': holdout9, 'holdout10': holdout10, 'holdout11': holdout11,
-        'holdout12': holdout12, 'shipped': shipped}
+        'holdout12': holdout12, 'holdout13': holdout13, 'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -523,7 +543,8 @@ def known_ahead(series: tuple[np.ndarray, np.ndarray], from_road: bool,
     (a lane change or a slalom is the driver's: nothing of it is in the road), the curves
     shown ``road_lead`` s early (FromSpeed.road_lead)."""
     road = from_road and sc.follows_road(series)
-    return FromSpeed(sc.initial_speed(series), road=road, road_lead=road_lead if road else 0.0)
+    return FromSpeed(sc.initial_speed(series), road=road, road_lead=road_lead if road else 0.0,
+                     road_lateral=sc.road_lateral(series) if road else None)
 
 
 # the sets the presets have been chosen on (README, "When a braking ends, from the speed")
@@ -607,7 +628,8 @@ def main(argv: list[str] | None = None) -> int:
                     'the check of a choice; holdout10: again, run once as the check of the '
                     'roll held with the road\'s forecast; holdout11: again and more that follow '
                     'the road, run once as the check of the roll\'s look-ahead; holdout12: '
-                    'again, run once as the check of the false cue\'s margin; shipped: the '
+                    'again, run once as the check of the false cue\'s margin; holdout13: '
+                    'lane changes within a curve, a new kind; shipped: the '
                     'shipped bags\' series '
                     '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
