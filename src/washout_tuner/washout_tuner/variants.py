@@ -65,6 +65,9 @@ shipped bags' own series):
 - ``holdout13``: lane changes within a curve, a kind no earlier set has (the road tells
   the curve ahead, not the driver's lane change: path_manoeuvres.lane_change_in_curve),
   defined in a commit of its own (2026-12-22) before any cueing ran on it.
+- ``holdout14``: the same kind with new numbers (and two lane changes back and forth in
+  one curve), defined in a commit of its own (2026-12-22) after holdout13 had been
+  looked at, before any cueing ran on it, as the check of what was built for it.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -492,11 +495,39 @@ def holdout13() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout14() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): holdout13's kind with new numbers, defined (2026-12-22) once holdout13
+    had been looked at, before any cueing ran on it, to check what was built for it."""
+    back_and_forth = pm.lane_change_in_curve(speed=18.0, radius=220.0, width=3.5, length=80.0)
+    t, u = back_and_forth
+    later = pm.lane_change_in_curve(speed=18.0, radius=220.0, width=-3.5, length=80.0)
+    shift = int(round(4.5 * 100.0))           # the second lane change 4.5 s after the first
+    sway = np.roll(later[1][:, 1] - sc.road_lateral(later), shift)
+    sway[:shift] = 0.0
+    u2 = u.copy()
+    u2[:, 1] = u[:, 1] + sway
+    u2[:, 5] = np.gradient(u2[:, 1] / 18.0, t)
+    return {
+        'lane change to the inside of a 200 m left curve at 22 m/s':
+            pm.lane_change_in_curve(speed=22.0, radius=200.0, width=3.5, length=100.0),
+        'lane change to the outside of a 140 m left curve at 14 m/s':
+            pm.lane_change_in_curve(speed=14.0, radius=140.0, width=-3.5, length=60.0),
+        'lane change to the outside of a 260 m right curve at 21 m/s':
+            pm.lane_change_in_curve(speed=21.0, radius=-260.0, width=3.5, length=85.0),
+        'lane change to the inside of a 160 m right curve at 15 m/s':
+            pm.lane_change_in_curve(speed=15.0, radius=-160.0, width=-3.5, length=70.0),
+        'a lane change in a 220 m left curve at 18 m/s and back 4.5 s later':
+            sc.Driven((t, u2), 18.0, on_road=True,
+                      road_lateral=sc.road_lateral(back_and_forth)),
+    }
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
         'holdout6': holdout6, 'holdout7': holdout7, 'holdout8': holdout8,
         'holdout9': holdout9, 'holdout10': holdout10, 'holdout11': holdout11,
-        'holdout12': holdout12, 'holdout13': holdout13, 'shipped': shipped}
+        'holdout12': holdout12, 'holdout13': holdout13, 'holdout14': holdout14,
+        'shipped': shipped}
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
@@ -629,7 +660,8 @@ def main(argv: list[str] | None = None) -> int:
                     'roll held with the road\'s forecast; holdout11: again and more that follow '
                     'the road, run once as the check of the roll\'s look-ahead; holdout12: '
                     'again, run once as the check of the false cue\'s margin; holdout13: '
-                    'lane changes within a curve, a new kind; shipped: the '
+                    'lane changes within a curve, a new kind; holdout14: that kind with new '
+                    'numbers; shipped: the '
                     'shipped bags\' series '
                     '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
