@@ -409,7 +409,9 @@ class MpcCueing:
         """(N, 3) sf reference at the times ``t_mid`` (N, 3) ahead, per axis: the forecast
         up to ``reach`` ahead; beyond it the forecast's end carried on along its rate of
         change and fading, as the trend prediction does from the present (so a short
-        preview joins the live prediction smoothly)."""
+        preview joins the live prediction smoothly); with prediction_forecast_deviation
+        the present's deviation from the forecast added, fading with prediction_decay (the
+        offline bound, the series' whole future, is the present itself: none)."""
         t, u = self._forecast
         a_max = self.params.a_max
 
@@ -420,6 +422,13 @@ class MpcCueing:
         ref = forecast_at(self._t + np.minimum(t_mid, reach))
         if np.isinf(reach):
             return ref
+        if self.params.forecast_deviation > 0.0:
+            # the present's deviation from the forecast, faded as the live prediction fades
+            # the present: a road's forecast knows the curve, not the driver's lane change
+            # in it (measured: README, "A lane change within a curve")
+            deviation = self._u[:3] - forecast_at(np.full((1, 3), self._t))[0]
+            ref = ref + (self.params.forecast_deviation * deviation[None, :]
+                         * np.exp(-t_mid / self.params.decay[None, :]))
         beyond = np.maximum(t_mid - reach, 0.0)
         end = self._t + reach
         back = min(RATE_FILTER, reach)      # the forecast's slope over its last 0.1 s

@@ -124,6 +124,14 @@ def _mpc_specs() -> list[ParamSpec]:
                        'forecast\'s end; 0: no forecast (a truck\'s air brakes give a '
                        'vehicle model up to 0.45 s, README)',
                        tunable=False))
+    s.append(ParamSpec('prediction_forecast_deviation', 'forecast_deviation', None, 1.0, 0.0,
+                       1.0, '1', 'share of the present\'s deviation from the forecast (the '
+                       'input now against the forecast at now, per axis) carried on over the '
+                       'forecast, fading with prediction_decay, as the live prediction carries '
+                       'the present: a forecast of part of the vehicle\'s motion (the road\'s '
+                       'curve) then leaves the driver\'s own (a lane change in the curve) to '
+                       'the prediction; nothing changes where the forecast agrees with the '
+                       'present; 0: the forecast alone', tunable=False))
     return s + _heave_specs() + _limit_specs()
 
 
@@ -268,6 +276,7 @@ class MpcParams:
     hold_after: float
     persistence_speeding_up: float
     preview: float
+    forecast_deviation: float
     heave_split: float
     heave_limit: float
     actuator_omega: float

@@ -700,18 +700,45 @@ def test_the_reference_is_the_forecast_as_far_as_the_preview_then_its_trend_fadi
     m = MpcCueing(p, HX)
     _ramp_forecast(m)
     for k in range(51):                       # the first step sets the start: now = 0.5 s
-        m.step(0.01 if k else 0.0, np.zeros(6))
+        u = np.zeros(6)
+        u[0] = 0.5 * 0.01 * k                 # the present as forecast: no deviation
+        m.step(0.01 if k else 0.0, u)
     assert m.now == pytest.approx(0.5)
-    tau = m._problem.grid.t_mid + 0.2         # x's own lead
+    want = _ramp_reference(p, m._problem.grid.t_mid + 0.2)       # x's own lead
+    np.testing.assert_allclose(m._reference()[:, 0], want, rtol=1e-9, atol=1e-12)
+    assert m.forecast_misses == 0
+
+
+def _ramp_reference(p: MpcParams, tau: np.ndarray, deviation: float = 0.0) -> np.ndarray:
+    """The closed form of the sf-x reference on _ramp_forecast at now = 0.5 s (preview
+    0.3 s), with the present ``deviation`` (scaled) m/s² from the forecast carried as
+    deviation·e^(−τ/τ_d) inside the fading beyond P."""
     a_max = p.a_max[0]
     scaled = lambda a: a_max * np.tanh(a / a_max)      # noqa: E731
     beyond = np.maximum(tau - 0.3, 0.0)
     slope = (scaled(0.5 * 0.8) - scaled(0.5 * 0.7)) / 0.1
     carried = p.trend[0] * (1 - np.exp(-beyond / p.trend[0]))
-    want = (scaled(0.5 * (0.5 + np.minimum(tau, 0.3))) + carried * slope) \
-        * np.exp(-beyond / p.decay[0])
+    return (scaled(0.5 * (0.5 + np.minimum(tau, 0.3))) + carried * slope
+            + deviation * np.exp(-tau / p.decay[0])) * np.exp(-beyond / p.decay[0])
+
+
+@pytest.mark.parametrize('share', [1.0, 0.5, 0.0])
+def test_the_present_s_deviation_from_the_forecast_is_carried_on_fading(share):
+    """The same forecast while the input holds 0 (the vehicle does not do what the
+    forecast says: a road's curve forecast, the driver's lane change in it): the
+    deviation now, 0 − f(0.5 s) scaled, is added share-fold, fading with
+    prediction_decay, to the forecast's reference; share 0 is the forecast alone."""
+    p = MpcParams.defaults().with_values({'prediction_preview': 0.3,
+                                          'prediction_lead.x': 0.2,
+                                          'prediction_forecast_deviation': share})
+    m = MpcCueing(p, HX)
+    _ramp_forecast(m)
+    for k in range(51):
+        m.step(0.01 if k else 0.0, np.zeros(6))
+    a_max = p.a_max[0]
+    deviation = -a_max * np.tanh(0.25 / a_max)
+    want = _ramp_reference(p, m._problem.grid.t_mid + 0.2, share * deviation)
     np.testing.assert_allclose(m._reference()[:, 0], want, rtol=1e-9, atol=1e-12)
-    assert m.forecast_misses == 0
 
 
 def test_with_the_heave_feedthrough_the_forecast_does_not_plan_the_heave():
@@ -724,7 +751,8 @@ def test_with_the_heave_feedthrough_the_forecast_does_not_plan_the_heave():
     refs = {}
     for split in (1.0, 0.0):
         p = MpcParams.defaults().with_values({'prediction_preview': 0.4,
-                                              'heave.split_frequency': split})
+                                              'heave.split_frequency': split,
+                                              'prediction_forecast_deviation': 0.0})
         m, live = MpcCueing(p, HX), MpcCueing(p.with_values({'prediction_preview': 0.0}), HX)
         m.use_forecast(t, f, recorded=True)
         for k in range(10):
