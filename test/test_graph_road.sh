@@ -6,7 +6,8 @@
 # v²κ where an arc lies within it (an S-bend: +v²/R, then −v²/R), to 0.1 %; the pose
 # commands equal the offline MPC's fed the forecasts received, and lie far from those fed
 # nothing; the roll's look-ahead binds only once the S-bend's reversal is within the
-# reach (the offline MPC without it plans the same before, far apart after); a road in another frame
+# reach (the offline MPC without it plans the same before, far apart after); a lane change
+# within the arc is cued by the present's deviation from the forecast; a road in another frame
 # than the odometry's is not used, and says so, and an empty one, one of one point or
 # one with a NaN is refused, and says so; the road sent as a window ahead gives the same
 # forecasts; a driver turning 0.4 s before the road

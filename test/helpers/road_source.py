@@ -48,6 +48,7 @@ QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 DT, V, R, ARC_AT, START, REACH = 0.01, 12.0, 60.0, 60.0, -400.0, 3.1   # REACH: the road's
 AHEAD_BY = 0.4         # s: the last drive's driver turns this much before the road does
 WINDOW_AHEAD = 60.0    # m of road in each window sent (the reach is 37 m at 12 m/s)
+LANE_WIDTH, LANE_LENGTH, LANE_AT = 3.5, 60.0, 20.0   # m: the lane change within the arc
 ARC = R * math.pi / 2                   # m of arc
 LATERAL = V * V / R
 # The road as (length m, curvature 1/m) from (START, 0) heading along x: a straight, a
@@ -132,11 +133,18 @@ class Sender:
             self.road.publish(road_message(frame) if message is None else message)
             spin_for(self.node, 0.1)
 
-    def send(self, s: float, ahead_by: float = 0.0) -> int:
+    def send(self, s: float, ahead_by: float = 0.0,
+             lateral: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> int:
+        """Odometry of the truck at arc length s, turning ``ahead_by`` s before the road
+        does, ``lateral`` = (d m to the left of the centreline, its rate m/s, the sway
+        m/s² that moves it: a lane change, the yaw rate v·κ + sway / v)."""
         import time
         if self.t0 is None:
             self.t0 = time.time_ns()
         x, y, heading = place(s)
+        d, rate, sway = lateral
+        x, y = x - d * math.sin(heading), y + d * math.cos(heading)
+        heading += math.atan2(rate, V)
         m = Odometry()
         ns = self.t0 + self.k * 10_000_000
         set_stamp(m.header, ns)
@@ -145,7 +153,7 @@ class Sender:
         m.pose.pose.orientation.z = math.sin(0.5 * heading)
         m.pose.pose.orientation.w = math.cos(0.5 * heading)
         m.twist.twist.linear.x = V
-        m.twist.twist.angular.z = V * float(curvature(s + V * ahead_by))  # turning ahead_by s early
+        m.twist.twist.angular.z = V * float(curvature(s + V * ahead_by)) + sway / V
         self.odom.publish(m)
         self.k += 1
         spin_for(self.node, DT)
@@ -183,6 +191,7 @@ def main() -> int:
         drive.append(tx.send(s))
         where.append(s)
         s += V * DT
+    lane, lane_at = drive_lane_change(tx)
     tx.send_road('map')                      # the road in another frame: not used
     elsewhere = [tx.send(ENTRY + 0.5 * ARC + V * DT * i) for i in range(50)]
     for bad in _bad_roads():                 # refused: nothing of a road known until the next
@@ -208,8 +217,29 @@ def main() -> int:
     windowed = check_window(window, window_at, forecasts)
     registered = check_registered(early, early_at, forecasts)
     return max(sender, windowed, registered,
-               check_plans(warm + drive, warm_at + where, accel, poses, forecasts,
-                           params_file, tol))
+               check_plans((warm + drive, lane), warm_at + where + lane_at, accel, poses,
+                           forecasts, params_file, tol))
+
+
+def drive_lane_change(tx: Sender) -> tuple[list[int], list[float]]:
+    """The road driven again from 40 m before the arc, with a lane change of LANE_WIDTH m
+    to the left (the inside of the left arc) over LANE_LENGTH m from LANE_AT m into it:
+    a one-period sine of sway on top of the road's v²/R, which the road does not show;
+    the truck then keeps the other lane (its lateral the road's again).  Returns the
+    samples' stamps and arc lengths."""
+    period = LANE_LENGTH / V
+    w = 2 * math.pi / period
+    s, stamps, where = ENTRY - 40.0, [], []
+    while s < EXIT + 20.0:
+        tau = min(max((s - ENTRY - LANE_AT) / V, 0.0), period)
+        inside = 0.0 < tau < period
+        lateral = (LANE_WIDTH * (tau / period - math.sin(w * tau) / (2 * math.pi)),
+                   LANE_WIDTH / period * (1 - math.cos(w * tau)),
+                   LANE_WIDTH * w * w / (2 * math.pi) * math.sin(w * tau) if inside else 0.0)
+        stamps.append(tx.send(s, lateral=lateral))
+        where.append(s)
+        s += V * DT
+    return stamps, where
 
 
 def check_registered(early, early_at, forecasts) -> int:
@@ -295,15 +325,23 @@ def check_window(window, window_at, forecasts) -> int:
     return 0 if ok else 1
 
 
-def check_plans(stamps, where, accel, poses, forecasts, params_file, tol) -> int:
+def check_plans(phases, where, accel, poses, forecasts, params_file, tol) -> int:
     """The live pose commands against the offline MPC fed the recorded /vehicle/accel and
     the forecasts received, in the phase that matches (common.phase_matched), and far
-    from it fed nothing; and the roll's look-ahead (tilt.lookahead) bound where it must:
-    the offline MPC without it, fed the same, equals the live one until the S-bend's
-    reversal comes within the forecast's reach (a lean with the curve ahead is not bound)
-    and lies far from it after."""
+    from it fed nothing, over ``phases`` = (the warm-up and the drive, the lane change's
+    drive after it); the roll's look-ahead (tilt.lookahead) bound where it must: the
+    offline MPC without it, fed the same, equals the live one over the drive until the
+    S-bend's reversal comes within the forecast's reach (a lean with the curve ahead is
+    not bound) and lies far from it after; and the present's deviation from the forecast
+    (prediction_forecast_deviation) carried where it must: without it the plans are
+    nearly the same over the drive (the truck follows the road: the forecast is the
+    present) and lie far from the live ones in the lane change.  Over the drive they
+    differ where the truck's lateral steps at the road's corners a little before or after
+    the forecast's polyline of 1 m chords does (measured 4e-3 to 1.5e-2 in five runs,
+    against 0.2 in the lane change; the check asks less than a fifth of it)."""
     params = load_mpc_params_file(params_file)
     hx = Hexapod(truck_cab_hexapod())
+    stamps = phases[0] + phases[1]
 
     def plan(start: int, t: np.ndarray, u: np.ndarray, fed: bool, mpc=params) -> np.ndarray:
         own = stamps[start:]
@@ -324,15 +362,25 @@ def check_plans(stamps, where, accel, poses, forecasts, params_file, tol) -> int
     first = next(i for i, s in enumerate(stamps) if s in poses)
     start = first - shift
     t = (np.array(stamps[start:], dtype=np.int64) - stamps[start]) * 1e-9
-    bound = plan(start, t, u, True)[shift:]
-    free = plan(start, t, u, True, params.with_values({'tilt.lookahead': 0.0}))[shift:]
-    gap = np.abs(bound - free).max(axis=1)
-    coming = np.array(where[first:]) + V * REACH >= REVERSAL - 1.5
-    before, after = float(gap[~coming].max()), float(gap[coming].max())
+    fed = plan(start, t, u, True)[shift:]
+
+    def gap(values: dict) -> np.ndarray:       # per sample from ``first``: how far apart
+        return np.abs(fed - plan(start, t, u, True, params.with_values(values))[shift:]
+                      ).max(axis=1)
+    drive = np.arange(first, len(stamps)) < len(phases[0])
+    free = gap({'tilt.lookahead': 0.0})[drive]
+    coming = np.array(where[first:len(phases[0])]) + V * REACH >= REVERSAL - 1.5
+    before, after = float(free[~coming].max()), float(free[coming].max())
     print(f'the roll\'s look-ahead ({params.tilt_lookahead:g} s): the plans without it differ '
           f'by {before:.2e} until the reversal is within reach ({int((~coming).sum())} '
           f'samples), by {after:.3f} after it')
-    return 0 if diff <= tol and apart > 10 * tol and before <= tol and after > 10 * tol else 1
+    alone = gap({'prediction_forecast_deviation': 0.0})
+    on_road, in_lane = float(alone[drive].max()), float(alone[~drive].max())
+    print(f'the present\'s deviation from the forecast: the plans without it differ by '
+          f'{on_road:.2e} over the drive along the road (its corners), by {in_lane:.3f} in '
+          'the lane change')
+    return 0 if (diff <= tol and apart > 10 * tol and before <= tol and after > 10 * tol
+                 and on_road < 0.2 * in_lane and in_lane > 10 * tol) else 1
 
 
 if __name__ == '__main__':

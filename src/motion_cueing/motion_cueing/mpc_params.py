@@ -25,7 +25,7 @@ from motion_common.vestibular import PARAMETER_SETS
 from .heave_feedthrough import FeedthroughParams
 from .params import SETTING_BY_NAME, TEXT_SETTINGS, ParamSpec, as_float, check_settings
 from .params import SPEC_BY_NAME as WASHOUT_SPECS
-from .params import is_ros_own, load_params_and_settings, unknown_message
+from .params import is_ros_own, load_params_and_settings, outside, unknown_message
 
 AXES = ('x', 'y', 'z')
 REFERENCES = ('trend', 'decay', 'hold')   # live predictions of the input over the horizon
@@ -349,8 +349,7 @@ def _values_to_fields(values: Mapping[str, Any]) -> dict[str, Any]:
     for p in SPECS:
         v = as_float(p.name, values.get(p.name, p.default))
         if not (math.isfinite(v) and p.low <= v <= p.high):
-            raise ValueError(f'{p.name} = {v:g} {p.unit} is outside [{p.low:g}, '
-                             f'{p.high:g}] {p.unit}')
+            raise outside(p.name, v, p.low, p.high, p.unit)
         if p.index is None:
             out[p.attr] = v
         else:
@@ -380,8 +379,7 @@ def alias_value(old: str, value: Any) -> float:
     spec = SPEC_BY_NAME[ALIASES[old][0]]
     v = as_float(old, value)
     if not (math.isfinite(v) and spec.low <= v <= spec.high):
-        raise ValueError(f'{old} = {v:g} {spec.unit} is outside [{spec.low:g}, '
-                         f'{spec.high:g}] {spec.unit}')
+        raise outside(old, v, spec.low, spec.high, spec.unit)
     return v
 
 

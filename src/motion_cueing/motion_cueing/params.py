@@ -141,8 +141,7 @@ class WashoutParams:
             if np.any(v < p.low) or np.any(v > p.high):
                 bad = np.asarray(v).ravel()
                 bad = bad[(bad < p.low) | (bad > p.high)][0]
-                raise ValueError(f'{p.name} = {bad:g} {p.unit} is outside '
-                                 f'[{p.low:g}, {p.high:g}] {p.unit}')
+                raise outside(p.name, bad, p.low, p.high, p.unit)
 
     def get(self, name: str) -> float:
         p = SPEC_BY_NAME[name]
@@ -253,6 +252,13 @@ def unknown_message(names: Iterable[str], known: Iterable[str] = KNOWN,
     return f'unknown {what} parameter(s): ' + ', '.join(parts)
 
 
+def outside(name: str, value: float, low: float, high: float, unit: str) -> ValueError:
+    """The error of a value out of its range, in the parameter's unit (none written for a
+    ratio, unit '1')."""
+    u = '' if unit == '1' else f' {unit}'
+    return ValueError(f'{name} = {value:g}{u} is outside [{low:g}, {high:g}]{u}')
+
+
 def as_float(name: str, value: Any) -> float:
     """A number for a double parameter: an integer is taken as it is (2 → 2.0)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -265,8 +271,7 @@ def check_settings(values: Mapping[str, float]) -> None:
     for name, v in values.items():
         s = SETTING_BY_NAME[name]
         if not (math.isfinite(v) and s.low <= v <= s.high):
-            raise ValueError(f'{name} = {v:g} {s.unit} is outside [{s.low:g}, {s.high:g}] '
-                             f'{s.unit}')
+            raise outside(name, v, s.low, s.high, s.unit)
     timeout = values.get('input_timeout', SETTING_BY_NAME['input_timeout'].default)
     if values.get('max_dt', SETTING_BY_NAME['max_dt'].default) > timeout:
         raise ValueError('max_dt must not exceed input_timeout')
