@@ -164,11 +164,10 @@ class FromSpeed:
 
 
 def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray,
-               span: float, lead: float = 0.0, lane: np.ndarray | None = None
-               ) -> Forecasts:
+               span: float, lead: float, lane: np.ndarray) -> Forecasts:
     """The stop forecasts with y from the road the series followed (FromSpeed.road): its
-    curvature κ = a_y / v² (a_y the road's part ``lane``, default the series' whole
-    lateral; 0 where the truck is at rest, below MOVING), along the
+    curvature κ = a_y / v² (a_y the road's part ``lane``, (T,) m/s²; 0 where the truck
+    is at rest, below MOVING), along the
     distance it covered, shown ``lead`` s early, on the samples' own spacing ahead; the
     sender registers the driver's timing against the road's from the lateral measured
     so far (road_preview.road_offset, the last offset told held), as vehicle_input does."""
@@ -177,7 +176,6 @@ def _with_road(stops: Forecasts, t: np.ndarray, u: np.ndarray, speed: np.ndarray
     ahead = np.arange(0.0, max(span, dt) + 0.5 * dt, dt)        # (M ≥ 2,) τ
     v = np.nan_to_num(speed)
     moving = v >= MOVING
-    lane = u[:, 1] if lane is None else lane
     kappa = np.where(moving, lane / np.where(moving, v * v, 1.0), 0.0)
     s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(rel))])
     on = np.concatenate([[True], np.diff(s) > 0.0])             # the road where it moved

@@ -7,7 +7,7 @@ the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags.  Twelve sets (and ``shipped``, the
+from the scenario generators, never written as bags.  Fourteen sets (and ``shipped``, the
 shipped bags' own series):
 
 - ``variants`` (the default): looked at over several sessions, and one number was chosen
@@ -88,6 +88,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -409,73 +410,88 @@ def holdout10() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+@dataclass(frozen=True)
+class Kinds:
+    """The numbers of one set of holdout8's kinds and those that follow the road (seeds,
+    levels m/s², speeds m/s, radii m: negative to the right), as holdout11 and holdout12
+    use them (_with_kinds)."""
+    seeds: tuple[int, int]
+    limit: float                                  # the second seed's bound
+    brakings: tuple[float, float]
+    steps: tuple[float, float]
+    lane_change: float                            # over its road, at this speed
+    slalom: float                                 # through its cones, at this speed
+    emergency: tuple[float, float]                # from (speed, decel)
+    slowing: tuple[float, float, float]           # (speed, to, decel), 14 s
+    stop_and_go: tuple[str, tuple, float, float]  # (name, levels, cruise, stand)
+    corners: tuple[float, float]                  # accelerate_and_corner scaled
+    curves: tuple[tuple[float, ...], ...]         # (duration, speed, radius, entry, hold)
+    curve_brakings: tuple[tuple[float, float, float], ...]   # (decel, radius, speed)
+    roundabout: tuple[float, float]               # (speed, ring)
+
+
+def _with_kinds(k: Kinds) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u) of one set of ``k``'s numbers, in the order holdout11 set them."""
+    (s1, s2), (v_e, d_e), (v_s, to, d_s) = k.seeds, k.emergency, k.slowing
+    name, levels, cruise, stand = k.stop_and_go
+    out = {f'random_linear seed {s1}': sc.random_linear(seed=s1),
+           f'random_linear seed {s2} within {k.limit:g} m/s²':
+               sc.random_linear(seed=s2, limit=k.limit)}
+    out.update({f'braking at {b:g} m/s²': _scaled(sc.braking(), b / 3.0) for b in k.brakings})
+    out.update({f'step of {a:g} m/s²': _scaled(sc.unit_step(), a) for a in k.steps})
+    out[f'lane_change over its road at {k.lane_change:g} m/s'] = sc.lane_change(
+        speed=k.lane_change, over_ground=True)
+    out[f'slalom through its cones at {k.slalom:g} m/s'] = sc.slalom(speed=k.slalom,
+                                                                    over_ground=True)
+    out[f'emergency braking from {v_e:g} m/s at {d_e:g} m/s²'] = pm.emergency_braking(
+        duration=10.0, speed=v_e, decel=d_e)
+    out[f'slowing from {v_s:g} to {to:g} m/s at {d_s:g} m/s²'] = pm.slowing_down(
+        duration=14.0, speed=v_s, to=to, decel=d_s)
+    out[f'stop_and_go, {name}'] = pm.stop_and_go(levels, cruise=cruise, stand=stand)
+    out.update({f'accelerate_and_corner {c:g} times': _scaled(sc.accelerate_and_corner(), c)
+                for c in k.corners})
+    for duration, speed, radius, entry, hold in k.curves:
+        side = 'left' if radius > 0.0 else 'right'
+        out[f'long curve {side}, {abs(radius):g} m at {speed:g} m/s'] = pm.long_curve(
+            duration=duration, speed=speed, radius=radius, entry=entry, hold=hold)
+    for decel, radius, speed in k.curve_brakings:
+        out[f'braking at {decel:g} m/s² in a {radius:g} m curve from {speed:g} m/s'] = \
+            pm.braking_in_curve(speed=speed, radius=radius, decel=decel)
+    speed, ring = k.roundabout
+    out[f'roundabout from {speed:g} m/s, {ring:g} m of ring'] = pm.roundabout(speed=speed,
+                                                                               ring=ring)
+    return out
+
+
 def holdout11() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Name → (t, u): an eleventh held-out set, defined (2026-12-15) before any cueing ran
     on it, once holdout10 had been run as the check of the roll held with the road's
     forecast: holdout8's kinds with numbers no earlier set uses, and more of those that
     follow the road (accelerate_and_corner, a second long curve and a second braking in a
     curve), for the next choice.  Never to be used for a choice."""
-    return {
-        'random_linear seed 19': sc.random_linear(seed=19),
-        'random_linear seed 20 within 2.2 m/s²': sc.random_linear(seed=20, limit=2.2),
-        'braking at 2.3 m/s²': _scaled(sc.braking(), 2.3 / 3.0),
-        'braking at 3.7 m/s²': _scaled(sc.braking(), 3.7 / 3.0),
-        'step of 1.1 m/s²': _scaled(sc.unit_step(), 1.1),
-        'step of -1.4 m/s²': _scaled(sc.unit_step(), -1.4),
-        'lane_change over its road at 19 m/s': sc.lane_change(speed=19.0, over_ground=True),
-        'slalom through its cones at 15.5 m/s': sc.slalom(speed=15.5, over_ground=True),
-        'emergency braking from 21 m/s at 4.6 m/s²':
-            pm.emergency_braking(duration=10.0, speed=21.0, decel=4.6),
-        'slowing from 23 to 9 m/s at 2.4 m/s²':
-            pm.slowing_down(duration=14.0, speed=23.0, to=9.0, decel=2.4),
-        'stop_and_go, a brisk and a middling cycle':
-            pm.stop_and_go(((1.4, 3.4, 2.3), (1.0, 4.2, 1.8)), cruise=2.8, stand=2.6),
-        'accelerate_and_corner 0.9 times': _scaled(sc.accelerate_and_corner(), 0.9),
-        'accelerate_and_corner 1.15 times': _scaled(sc.accelerate_and_corner(), 1.15),
-        'long curve left, 200 m at 21 m/s':
-            pm.long_curve(duration=22.0, speed=21.0, radius=200.0, entry=3.2, hold=9.0),
-        'long curve right, 75 m at 12 m/s':
-            pm.long_curve(duration=18.0, speed=12.0, radius=-75.0, entry=2.2, hold=6.5),
-        'braking at 2.2 m/s² in a 240 m curve from 21 m/s':
-            pm.braking_in_curve(speed=21.0, radius=240.0, decel=2.2),
-        'braking at 1.7 m/s² in a 140 m curve from 17 m/s':
-            pm.braking_in_curve(speed=17.0, radius=140.0, decel=1.7),
-        'roundabout from 13.5 m/s, 21 m of ring': pm.roundabout(speed=13.5, ring=21.0),
-    }
+    return _with_kinds(Kinds(
+        seeds=(19, 20), limit=2.2, brakings=(2.3, 3.7), steps=(1.1, -1.4), lane_change=19.0,
+        slalom=15.5, emergency=(21.0, 4.6), slowing=(23.0, 9.0, 2.4),
+        stop_and_go=('a brisk and a middling cycle', ((1.4, 3.4, 2.3), (1.0, 4.2, 1.8)),
+                     2.8, 2.6),
+        corners=(0.9, 1.15), curves=((22.0, 21.0, 200.0, 3.2, 9.0),
+                                     (18.0, 12.0, -75.0, 2.2, 6.5)),
+        curve_brakings=((2.2, 240.0, 21.0), (1.7, 140.0, 17.0)), roundabout=(13.5, 21.0)))
 
 
 def holdout12() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Name → (t, u): a twelfth held-out set, defined (2026-12-22) before any cueing ran
     on it, once holdout11 had been run as the check of the roll's look-ahead: holdout11's
-    kinds with numbers no earlier set uses, for the next choice.  Never to be used for a
-    choice."""
-    return {
-        'random_linear seed 21': sc.random_linear(seed=21),
-        'random_linear seed 22 within 2.7 m/s²': sc.random_linear(seed=22, limit=2.7),
-        'braking at 2.4 m/s²': _scaled(sc.braking(), 2.4 / 3.0),
-        'braking at 4.3 m/s²': _scaled(sc.braking(), 4.3 / 3.0),
-        'step of 1.3 m/s²': _scaled(sc.unit_step(), 1.3),
-        'step of -1.2 m/s²': _scaled(sc.unit_step(), -1.2),
-        'lane_change over its road at 17.5 m/s': sc.lane_change(speed=17.5, over_ground=True),
-        'slalom through its cones at 13.5 m/s': sc.slalom(speed=13.5, over_ground=True),
-        'emergency braking from 18 m/s at 5.2 m/s²':
-            pm.emergency_braking(duration=10.0, speed=18.0, decel=5.2),
-        'slowing from 20 to 7 m/s at 2.1 m/s²':
-            pm.slowing_down(duration=14.0, speed=20.0, to=7.0, decel=2.1),
-        'stop_and_go, a middling and a gentle cycle':
-            pm.stop_and_go(((1.2, 3.8, 2.6), (0.9, 4.6, 1.4)), cruise=3.3, stand=2.2),
-        'accelerate_and_corner 0.75 times': _scaled(sc.accelerate_and_corner(), 0.75),
-        'accelerate_and_corner 1.05 times': _scaled(sc.accelerate_and_corner(), 1.05),
-        'long curve left, 160 m at 19 m/s':
-            pm.long_curve(duration=22.0, speed=19.0, radius=160.0, entry=2.8, hold=8.0),
-        'long curve right, 95 m at 14 m/s':
-            pm.long_curve(duration=18.0, speed=14.0, radius=-95.0, entry=2.5, hold=7.0),
-        'braking at 2.5 m/s² in a 200 m curve from 19 m/s':
-            pm.braking_in_curve(speed=19.0, radius=200.0, decel=2.5),
-        'braking at 1.5 m/s² in a 110 m curve from 15 m/s':
-            pm.braking_in_curve(speed=15.0, radius=110.0, decel=1.5),
-        'roundabout from 12.5 m/s, 25 m of ring': pm.roundabout(speed=12.5, ring=25.0),
-    }
+    kinds with numbers no earlier set uses, for the next choice.  Run once (2026-12-22)
+    as the check of the false cue's margin."""
+    return _with_kinds(Kinds(
+        seeds=(21, 22), limit=2.7, brakings=(2.4, 4.3), steps=(1.3, -1.2), lane_change=17.5,
+        slalom=13.5, emergency=(18.0, 5.2), slowing=(20.0, 7.0, 2.1),
+        stop_and_go=('a middling and a gentle cycle', ((1.2, 3.8, 2.6), (0.9, 4.6, 1.4)),
+                     3.3, 2.2),
+        corners=(0.75, 1.05), curves=((22.0, 19.0, 160.0, 2.8, 8.0),
+                                      (18.0, 14.0, -95.0, 2.5, 7.0)),
+        curve_brakings=((2.5, 200.0, 19.0), (1.5, 110.0, 15.0)), roundabout=(12.5, 25.0)))
 
 
 def holdout13() -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -501,7 +517,7 @@ def holdout14() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     back_and_forth = pm.lane_change_in_curve(speed=18.0, radius=220.0, width=3.5, length=80.0)
     t, u = back_and_forth
     later = pm.lane_change_in_curve(speed=18.0, radius=220.0, width=-3.5, length=80.0)
-    shift = int(round(4.5 * 100.0))           # the second lane change 4.5 s after the first
+    shift = int(round(4.5 * sc.RATE))         # the second lane change 4.5 s after the first
     sway = np.roll(later[1][:, 1] - sc.road_lateral(later), shift)
     sway[:shift] = 0.0
     u2 = u.copy()
