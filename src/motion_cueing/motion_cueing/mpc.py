@@ -466,17 +466,15 @@ class MpcCueing:
         reach = p.tilt_rate_limit * (times - end)
         out = np.full((2, 2), np.nan)
         for c in range(2):
-            if not self._forecast_axes[c]:
-                continue
-            sf = tanh_scale(np.interp(times, t, u[:, c]), p.a_max[c])
-            need = np.clip(sf / G, -p.tilt_max_angle[c], p.tilt_max_angle[c])
             tilt = self.state.tilt[c]
-            if abs(tilt) <= p.tilt_rate_limit * p.control_period:
+            if not self._forecast_axes[c] or abs(tilt) <= p.tilt_rate_limit * p.control_period:
                 continue            # level: nothing to be caught by (and no pre-tilt asked)
+            sf = tanh_scale(np.interp(times, t, u[:, c]), p.a_max[c])
             lean = 1.0 if tilt > 0.0 else -1.0
             other = lean * sf < -TRANSLATIONAL_ACCELERATION_THRESHOLD   # felt the other way
             if other.any():
-                bound = float(np.min(lean * need[other] + reach[other]))
+                need = np.clip(sf[other] / G, -p.tilt_max_angle[c], p.tilt_max_angle[c])
+                bound = float(np.min(lean * need + reach[other]))
                 out[c] = (-np.inf, bound) if lean > 0.0 else (-bound, np.inf)
         return out
 

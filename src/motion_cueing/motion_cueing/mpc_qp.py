@@ -391,7 +391,7 @@ class CueingQP:
             low, high = end_tilt[j]
             if np.isnan(low):
                 continue
-            row = 6 * n + j * n + n - 1          # the simple bounds, then θ_x's, φ's rows
+            row = self.nv + (j + 1) * n - 1      # after the inputs' bounds, θ_x's, φ's rows
             upper[row] = min(upper[row], max(high, s.tilt[j] - reach) - s.tilt[j])
             lower[row] = max(lower[row], min(low, s.tilt[j] + reach) - s.tilt[j])
 

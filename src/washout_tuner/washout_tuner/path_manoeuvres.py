@@ -121,17 +121,18 @@ def braking_in_curve(duration: float = 20.0, rate: float = RATE, speed: float = 
 
 
 def lane_change_in_curve(duration: float = 22.0, rate: float = RATE, speed: float = 20.0,
-                         radius: float = 250.0, width: float = 3.5, length: float = 90.0
-                         ) -> tuple[np.ndarray, np.ndarray]:
-    """A lane change of ``width`` m (> 0: to the left) over ``length`` m of road, begun
-    3 s into a curve of ``radius`` (clothoid in over 3 s from 2 s, 12 s held, out): the
+                         radius: float = 250.0, width: float = 3.5, length: float = 90.0,
+                         start: float = 8.0) -> tuple[np.ndarray, np.ndarray]:
+    """A lane change of ``width`` m (> 0: to the left) over ``length`` m of road, begun at
+    ``start`` s (default 3 s into the curve) in a curve of ``radius`` (clothoid in over 3 s
+    from 2 s, 12 s held, out): the
     driver's sway (a one-period sine, as scenarios.lane_change) on top of the road's v²κ,
     which is all the road tells ahead (Driven.road_lateral); small offsets, so the
     lane's curvature at the offset is the centreline's."""
     t = _t(duration, rate)
     kappa = clothoid_curve(t, 2.0, 3.0, 12.0, radius)
     road = along_path(t, speed, np.zeros(t.size), kappa)
-    period, t0 = length / speed, 8.0
+    period, t0 = length / speed, start
     w = 2 * math.pi / period
     inside = (t >= t0) & (t <= t0 + period)
     u = road.copy()

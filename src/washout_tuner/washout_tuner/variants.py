@@ -514,15 +514,14 @@ def holdout13() -> dict[str, tuple[np.ndarray, np.ndarray]]:
 def holdout14() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Name → (t, u): holdout13's kind with new numbers, defined (2026-12-22) once holdout13
     had been looked at, before any cueing ran on it, to check what was built for it."""
-    back_and_forth = pm.lane_change_in_curve(speed=18.0, radius=220.0, width=3.5, length=80.0)
-    t, u = back_and_forth
-    later = pm.lane_change_in_curve(speed=18.0, radius=220.0, width=-3.5, length=80.0)
-    shift = int(round(4.5 * sc.RATE))         # the second lane change 4.5 s after the first
-    sway = np.roll(later[1][:, 1] - sc.road_lateral(later), shift)
-    sway[:shift] = 0.0
-    u2 = u.copy()
-    u2[:, 1] = u[:, 1] + sway
-    u2[:, 5] = np.gradient(u2[:, 1] / 18.0, t)
+    there = pm.lane_change_in_curve(speed=18.0, radius=220.0, width=3.5, length=80.0)
+    back = pm.lane_change_in_curve(speed=18.0, radius=220.0, width=-3.5, length=80.0,
+                                   start=12.5)             # 4.5 s after the first
+    t, u = there
+    road = sc.road_lateral(there)
+    both = u.copy()
+    both[:, 1] += back[1][:, 1] - road
+    both[:, 5] = np.gradient(both[:, 1] / 18.0, t)
     return {
         'lane change to the inside of a 200 m left curve at 22 m/s':
             pm.lane_change_in_curve(speed=22.0, radius=200.0, width=3.5, length=100.0),
@@ -533,8 +532,7 @@ def holdout14() -> dict[str, tuple[np.ndarray, np.ndarray]]:
         'lane change to the inside of a 160 m right curve at 15 m/s':
             pm.lane_change_in_curve(speed=15.0, radius=-160.0, width=-3.5, length=70.0),
         'a lane change in a 220 m left curve at 18 m/s and back 4.5 s later':
-            sc.Driven((t, u2), 18.0, on_road=True,
-                      road_lateral=sc.road_lateral(back_and_forth)),
+            sc.Driven((t, both), 18.0, on_road=True, road_lateral=road),
     }
 
 
