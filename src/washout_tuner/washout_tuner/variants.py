@@ -68,6 +68,9 @@ shipped bags' own series):
 - ``holdout14``: the same kind with new numbers (and two lane changes back and forth in
   one curve), defined in a commit of its own (2026-12-22) after holdout13 had been
   looked at, before any cueing ran on it, as the check of what was built for it.
+- ``holdout15``: holdout12's kinds with new numbers, two more stop-and-go drives of three
+  cycles with short cruises and a lane change within a curve, defined in a commit of its
+  own (2026-12-22) before any cueing ran on it, for the next choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -536,11 +539,35 @@ def holdout14() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     }
 
 
+def holdout15() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a fifteenth held-out set, defined (2026-12-22) before any cueing ran
+    on it, once holdout14 had been run: holdout12's kinds with numbers no earlier set uses,
+    two more stop-and-go drives of three cycles with short cruises between (the kind of
+    holdout9's miss) and a lane change within a curve, for the next choice.  Never to be
+    used for a choice."""
+    out = _with_kinds(Kinds(
+        seeds=(23, 24), limit=2.4, brakings=(1.8, 3.9), steps=(0.9, -1.6), lane_change=22.5,
+        slalom=16.5, emergency=(20.0, 4.4), slowing=(22.0, 11.0, 1.6),
+        stop_and_go=('a long gentle and a brisk cycle', ((0.8, 5.5, 1.3), (1.5, 2.9, 2.7)),
+                     3.1, 2.8),
+        corners=(0.85, 1.3), curves=((21.0, 18.0, 150.0, 3.0, 8.5),
+                                     (19.0, 13.0, -85.0, 2.4, 6.0)),
+        curve_brakings=((2.3, 190.0, 20.0), (1.9, 130.0, 16.0)), roundabout=(14.0, 23.0)))
+    out['stop_and_go, three brisk cycles, short cruises'] = pm.stop_and_go(
+        ((1.6, 3.2, 2.4), (1.3, 3.6, 2.1), (1.7, 2.7, 2.9)), cruise=1.8, stand=2.0)
+    out['stop_and_go, three middling cycles, short cruises'] = pm.stop_and_go(
+        ((1.1, 4.4, 1.7), (1.2, 3.9, 1.9), (0.9, 5.2, 1.5)), cruise=2.2, stand=2.7)
+    out['lane change to the inside of a 210 m right curve at 19 m/s'] = \
+        pm.lane_change_in_curve(speed=19.0, radius=-210.0, width=-3.5, length=85.0)
+    return out
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
         'holdout6': holdout6, 'holdout7': holdout7, 'holdout8': holdout8,
         'holdout9': holdout9, 'holdout10': holdout10, 'holdout11': holdout11,
         'holdout12': holdout12, 'holdout13': holdout13, 'holdout14': holdout14,
+        'holdout15': holdout15,
         'shipped': shipped}
 
 
@@ -675,7 +702,8 @@ def main(argv: list[str] | None = None) -> int:
                     'the road, run once as the check of the roll\'s look-ahead; holdout12: '
                     'again, run once as the check of the false cue\'s margin; holdout13: '
                     'lane changes within a curve, a new kind; holdout14: that kind with new '
-                    'numbers; shipped: the '
+                    'numbers; holdout15: holdout12\'s kinds again and more stop-and-go, for '
+                    'the next choice; shipped: the '
                     'shipped bags\' series '
                     '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
