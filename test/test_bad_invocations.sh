@@ -90,6 +90,7 @@ bad=(
   "vehicle_input|motion_cueing vehicle_input --ros-args -p source:=odometry -p stop_forecast_reach:=2.1 -p road_topic:=/road -p road_forecast_reach:=11"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p tilt.lookahead:=-1"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p false_cue.margin:=0.5"
+  "mpc_cueing|motion_cueing mpc_cueing --ros-args -p false_cue.spurious_share:=1.5"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p prediction_forecast_deviation:=2"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p forecast_topic:=bad~~x"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p solver:=cplex"

@@ -493,7 +493,7 @@ class MpcCueing:
         known = tuple(bool(a) for a in self._forecast_axes) if reach > 0.0 else NONE_KNOWN
         prob, solver = self._qp_for(k, self._rate_axes if reach > 0.0 else BOTH, known)
         ref = self._reference(reach)
-        f = prob.gain @ prob.offsets(s, ref, self._felt) + prob.linear
+        f = prob.gain @ prob.offsets(s, ref, self._felt) + prob.linear_for(ref, known, reach)
         a, upper, lower = prob.constraints(s, self.workspace, pose, ref, self._tilt_felt,
                                            self._tilt_lookahead())
         t0 = time.perf_counter()

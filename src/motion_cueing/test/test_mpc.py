@@ -928,17 +928,23 @@ def test_a_preview_moves_the_platform_no_earlier_than_the_forecast_knows():
 
 
 # -- false cues: soft one-sided rows (weight.false_cue) -----------------------------------
-def _tilted_against(w_false: float, vehicle: float = -1.0, margin: float = 0.0
+def _tilted_against(w_false: float, vehicle: float = -1.0, margin: float = 0.0,
+                    spurious: float = 1.0, forecast: float = 0.0
                     ) -> tuple[MpcCueing, np.ndarray, np.ndarray]:
     """A platform tilted to give +0.6 m/s² forward when the vehicle brakes at −1 m/s²:
     the tilt can come back only at 3 °/s, so the plan must choose between translation,
-    an error, and a cue the wrong way.  Returns (mpc, the plan, its sf x per interval)."""
+    an error, and a cue the wrong way.  ``forecast`` s > 0: the vehicle's acceleration
+    forecast to hold that long.  Returns (mpc, the plan, its sf x per interval)."""
     p = MpcParams.defaults().with_values({'weight.false_cue': w_false,
-                                          'false_cue.margin': margin})
+                                          'false_cue.margin': margin,
+                                          'false_cue.spurious_share': spurious,
+                                          'prediction_preview': forecast})
     mpc = MpcCueing(p, HX)
     u = np.zeros(6)
     u[0] = vehicle
     mpc.step(0.0, u)
+    if forecast > 0.0:
+        mpc.use_forecast(np.linspace(0.0, forecast, 201), np.tile(u, (201, 1)))
     mpc.state.tilt[0] = 0.6 / G
     mpc._replan()
     prob = mpc._problem
@@ -990,6 +996,36 @@ def test_the_false_cue_margin_moves_the_bound_below_the_threshold():
         _, x3, sf3 = _tilted_against(3.0, vehicle, margin=0.02)
         np.testing.assert_allclose(x3[prob.nv:prob.nv + prob.n],
                                    np.maximum(0.0, np.abs(sf3) - 0.08), atol=1e-6)
+
+
+def test_a_spurious_cue_costs_the_spurious_share_of_the_weight():
+    """false_cue.spurious_share s: with the vehicle at rest now and forecast (or predicted)
+    at rest over the horizon, the plan is that of weight s·w (the slacks' small curvature
+    aside), so more of the tilt's return is felt; against a braking now, held by the
+    forecast or only faded by the live prediction, s changes nothing; the slack cost per
+    interval is w·h·(s + (1 − s)·min(1, level/0.1)), the level the reference's where a
+    forecast gives it, elsewhere the larger of that and the first interval's."""
+    for forecast in (2.0, 0.0):
+        _, _, whole = _tilted_against(3.0, vehicle=0.0, forecast=forecast)
+        mpc, _, half = _tilted_against(3.0, vehicle=0.0, spurious=0.5, forecast=forecast)
+        _, _, weaker = _tilted_against(1.5, vehicle=0.0, forecast=forecast)
+        np.testing.assert_allclose(half, weaker, atol=1e-4)
+        assert half.max() > whole.max() + 0.02
+    for forecast in (0.0, 2.0):
+        _, x_whole, _ = _tilted_against(3.0, -1.0, forecast=forecast)
+        _, x_share, _ = _tilted_against(3.0, -1.0, spurious=0.2, forecast=forecast)
+        np.testing.assert_allclose(x_share, x_whole, atol=1e-9)
+    prob, n = mpc._problem, mpc._problem.n
+    ref = np.zeros((n, 6))
+    ref[:, 0] = np.linspace(-0.2, 0.2, n)
+    ref[:, 1] = np.linspace(0.05, 0.0, n)
+    h = np.concatenate([prob.grid.h] * 2)
+    within = prob.grid.t_mid <= 1.0
+    cost = prob.linear_for(ref, (True, False, False), 1.0)[prob.nv:] / (3.0 * h)
+    x_level = np.where(within, np.abs(ref[:, 0]), np.maximum(np.abs(ref[:, 0]), 0.2))
+    want = np.concatenate([0.5 + 0.5 * np.minimum(1.0, x_level / 0.1), np.full(n, 0.75)])
+    assert 0 < within.sum() < n
+    np.testing.assert_allclose(cost, want, rtol=1e-12)
 
 
 def test_daqp_and_osqp_agree_with_the_false_cue_slacks():
