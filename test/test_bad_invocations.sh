@@ -30,7 +30,7 @@ helps=(
   "platform_sim identify" "vestibular_monitor monitor" "washout_tuner make_bags"
   "washout_tuner evaluate" "washout_tuner tune" "washout_tuner play" "washout_tuner record"
   "washout_tuner latency" "washout_tuner latency_relay" "washout_tuner variants"
-  "washout_tuner preset_search")
+  "washout_tuner preset_search" "washout_tuner variants_diff")
 for h in "${helps[@]}"; do
   rc=0; timeout 120 ros2 run $h --help > help.out 2>&1 || rc=$?
   { [ "$rc" = 0 ] && ! grep -q Traceback help.out && grep -qi "usage\|parameters of" help.out; } \
@@ -103,6 +103,10 @@ bad=(
   "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --params-file typo.yaml"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
   "variants|washout_tuner variants missing.yaml"
+  "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --rows /"
+  "variants_diff|washout_tuner variants_diff missing.csv"
+  "variants_diff|washout_tuner variants_diff $MC_ROOT/src/motion_cueing/config/washout.yaml"
+  "variants_diff|washout_tuner variants_diff --rms-tol -1 missing.csv"
   "variants|washout_tuner variants typo.yaml"
   "variants|washout_tuner variants typo.yaml --set unseen"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --set choice,typo"

@@ -7,7 +7,7 @@ the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags.  Fourteen sets (and ``shipped``, the
+from the scenario generators, never written as bags.  Fifteen sets (and ``shipped``, the
 shipped bags' own series):
 
 - ``variants`` (the default): looked at over several sessions, and one number was chosen
@@ -90,6 +90,7 @@ shipped bags' own series, for the same table there.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from dataclasses import dataclass
 
@@ -109,6 +110,7 @@ from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
 from .problem import Scenario
 from .reporting import scenario_report
+from .variant_rows import Row, write_rows
 
 TIER = 'linear'
 
@@ -573,14 +575,16 @@ SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
             which: str = 'variants', forecast_error: ForecastError | None = None,
-            from_speed: bool = False, from_road: bool = False, road_lead: float = 0.0
+            from_speed: bool = False, from_road: bool = False, road_lead: float = 0.0,
+            rows: list[Row] | None = None
             ) -> tuple[list[str], dict[str, tuple[int, int, int]]]:
     """(a line per manoeuvre of the set ``which``, per MPC (axes, meeting the criteria,
     meeting them with the lower RMS error)); an MPC with a preview is fed each series'
     forecast as ``forecast_error`` makes it (default: exact), or with ``from_speed`` what
     its speed tells (FromSpeed: a braking to standstill), with ``from_road`` that and, on a
     manoeuvre that follows the road's curves (scenarios.follows_road), the road's lateral
-    ahead (motion_cueing.road_preview), its curves shown ``road_lead`` s early."""
+    ahead (motion_cueing.road_preview), its curves shown ``road_lead`` s early.  ``rows``:
+    a Row per MPC and counted axis is appended to it (variant_rows)."""
     reference, weights = WashoutParams(), Weights()
     tally = {label: [0, 0, 0] for label in mpcs}
     lines = []
@@ -599,6 +603,10 @@ def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexap
                 lower = a['vehicle_rms_error'] < c
                 n = tally[label]
                 n[0], n[1], n[2] = n[0] + 1, n[1] + ok, n[2] + (ok and lower)
+                if rows is not None:
+                    rows.append(Row(label, which, name, ax, a['vehicle_rms_error'], c,
+                                    a['vehicle_correlation'], a['vehicle_delay'],
+                                    a['false_cues'], a['spurious_cues'], ok))
                 cells.append(f"{label} {ax}: {a['vehicle_rms_error']:.3f}{' ↓' if lower else ''}"
                              f" (classical {c:.3f}, {ca['vehicle_delay']:+.2f} s"
                              f"{spurious(ca)}), {a['vehicle_correlation']:.2f}, "
@@ -637,14 +645,14 @@ def set_names(text: str) -> list[str]:
 
 def _report(classical: WashoutParams, mpcs: dict[str, MpcParams], sets: list[str],
             error: ForecastError, from_speed: bool, from_road: bool = False,
-            road_lead: float = 0.0) -> None:
+            road_lead: float = 0.0, rows: list[Row] | None = None) -> None:
     """Each set's lines and tallies; with more than one set, each under its name and the
     tallies summed at the end."""
     total = {label: [0, 0, 0] for label in mpcs}
     hexapod = Hexapod(truck_cab_hexapod())
     for which in sets:
         lines, tally = compare(classical, mpcs, hexapod, which, error, from_speed, from_road,
-                               road_lead)
+                               road_lead, rows)
         if len(sets) > 1:
             print(f'[{which}]')
         print('\n'.join(lines))
@@ -729,6 +737,9 @@ def main(argv: list[str] | None = None) -> int:
                     help='with --forecast-from-road: the road\'s curves shown D s before the '
                     'truck meets them (a driver off the road\'s timing: > 0 one who turns '
                     'in late, < 0 one who cuts in early; within ±2; default 0)')
+    ap.add_argument('--rows', metavar='ROWS.csv',
+                    help='also write a row per MPC, manoeuvre and counted axis there, for '
+                    'variants_diff (variant_rows.py)')
     args = ap.parse_args(argv)
     try:
         classical = load_params_file(args.classical)
@@ -743,11 +754,28 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError('--road-lead is the road\'s forecast\'s: it needs '
                              '--forecast-from-road')
         FromSpeed(None, road=True, road_lead=args.road_lead)      # its range, before the run
+        if args.rows:
+            _check_rows_path(args.rows)
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
+    rows: list[Row] = []
     _report(classical, mpcs, args.which, error, args.forecast_from_speed,
-            args.forecast_from_road, args.road_lead)
+            args.forecast_from_road, args.road_lead, rows)
+    if args.rows:
+        try:
+            write_rows(args.rows, rows)
+        except OSError as exc:
+            return fail('variants', exc)
     return 0
+
+
+def _check_rows_path(path: str) -> None:
+    """Before a run of minutes: a ValueError if ``path`` cannot take the rows."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise ValueError(f'--rows {path}: a folder, not a file')
+    if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+        raise ValueError(f'--rows {path}: cannot write in {folder}')
 
 
 if __name__ == '__main__':
