@@ -27,5 +27,6 @@ mpc_cueing:
     weight.specific_force.x: 1.24
     weight.specific_force.y: 0.976
     weight.false_cue: 1.26
+    false_cue.spurious_share: 1.0   # as measured, before the share's default of 0.5
     tilt.x.max_angle: 0.112         # pitch
     tilt.y.max_angle: 0.106         # roll

@@ -108,14 +108,14 @@ def _mpc_specs() -> list[ParamSpec]:
                        'beyond the linear plan there by 0.003-0.005 m/s^2 (median) and '
                        '0.009-0.012 (90th percentile; random_linear), so that at 0 such a cue '
                        'is felt; 0: at the threshold', tunable=False))
-    s.append(ParamSpec('false_cue.spurious_share', 'false_spurious', None, 1.0, 0.0, 1.0, '1',
+    s.append(ParamSpec('false_cue.spurious_share', 'false_spurious', None, 0.5, 0.0, 1.0, '1',
                        'the share of weight.false_cue a cue costs where the predicted '
-                       'vehicle\'s is nil (spurious: a tilt coming back, a platform making '
-                       'room), rising to the whole weight as the vehicle\'s reaches the 0.1 '
-                       'm/s^2 threshold (a cue the wrong way): below 1 the plan lets a tilt\'s '
-                       'return be felt a little rather than run the platform to a stop, where '
-                       'the next manoeuvre finds no room and is felt the wrong way; 1: the same',
-                       tunable=False))
+                       'vehicle\'s x and y are nil (spurious: a tilt coming back, a platform '
+                       'making room), rising to the whole weight as the larger reaches the '
+                       '0.1 m/s^2 threshold (a cue the wrong way): below 1 the plan lets a '
+                       'tilt\'s return be felt a little rather than run the platform to a '
+                       'stop, where the next braking finds no room and is felt the wrong way '
+                       '(stop-and-go); 1: as much as a cue the wrong way', tunable=False))
     s.append(ParamSpec('weight.specific_force_rate', 'w_force_rate', None, 0.0, 0.0, 1e4,
                        '1/(m^2 s)',
                        'weight of the specific force\'s (x, y) rate-of-change error against '

@@ -220,26 +220,28 @@ class CueingQP:
                    reach: float = 0.0) -> np.ndarray:
         """(nx,) the linear cost for the reference ref (N, 6): the slacks' exact penalty
         w_false·h per interval times s + (1 − s)·min(1, level/0.1), s the
-        false_cue.spurious_share, ``level`` the reference's |x| or |y| there where a
-        forecast gives it (the axes ``known`` within ``reach`` s), elsewhere the larger
-        of that and the first interval's (the live prediction fades what is now, so its
-        nil ahead is not known: a vehicle turning now is not predicted to give nothing).
-        Continuous, so the plan does not jump as the reference crosses 0.1 m/s².  Why: a
-        cue felt where the vehicle gives nothing to feel (a tilt coming back after a
-        pull-away) is an error the driver can place, one against the vehicle is the wrong
-        way, and keeping the first unfelt by translation can run the platform to a stop
-        where the next manoeuvre finds no room and is felt the wrong way (holdout9's
-        stop-and-go)."""
+        false_cue.spurious_share.  ``level``, per interval, the larger of the reference's
+        |x| and |y|, each where a forecast gives it (the axes ``known`` within ``reach``
+        s) as it is, elsewhere at least the first interval's (the live prediction fades
+        what is now, so its nil ahead is not known: a vehicle turning now is not taken
+        to give nothing).  Continuous, so the plan does not jump as the reference
+        crosses 0.1 m/s².  Why: a cue felt where the vehicle gives nothing to feel (a
+        tilt coming back after a pull-away) is an error the driver can place, one against
+        the vehicle is the wrong way, and keeping the first unfelt by translation can run
+        the platform to a stop where the next manoeuvre finds no room and is felt the
+        wrong way (holdout9's stop-and-go).  Both axes' level, since the strokes are
+        shared: with x's own level alone, x freed its strokes in a turn, y took them and
+        was late at the ring's reversal (the speed-fed roundabout, +0.08 → +0.16 s)."""
         share = self.params.false_spurious
         if not self.ns or share >= 1.0:
             return self.linear
         level = np.abs(ref[:, :2]).T                                  # (2, N)
         faded = np.maximum(level, level[:, :1])
         forecast = (self.grid.t_mid <= reach + 1e-9)[None, :] & np.array(known[:2])[:, None]
-        level = np.where(forecast, level, faded)
-        near = np.minimum(1.0, level / FALSE_CUE_THRESHOLD)
+        level = np.where(forecast, level, faded).max(axis=0)          # (N,), x and y
+        factor = share + (1.0 - share) * np.minimum(1.0, level / FALSE_CUE_THRESHOLD)
         out = self.linear.copy()
-        out[self.nv:] = self.slack_cost * (share + (1.0 - share) * near).ravel()
+        out[self.nv:] = self.slack_cost * np.concatenate([factor, factor])
         return out
 
     def _rate_mask(self, reach: float) -> np.ndarray:

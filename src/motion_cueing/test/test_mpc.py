@@ -1003,8 +1003,9 @@ def test_a_spurious_cue_costs_the_spurious_share_of_the_weight():
     at rest over the horizon, the plan is that of weight s·w (the slacks' small curvature
     aside), so more of the tilt's return is felt; against a braking now, held by the
     forecast or only faded by the live prediction, s changes nothing; the slack cost per
-    interval is w·h·(s + (1 − s)·min(1, level/0.1)), the level the reference's where a
-    forecast gives it, elsewhere the larger of that and the first interval's."""
+    interval is w·h·(s + (1 − s)·min(1, level/0.1)) on both axes' rows, the level the
+    larger of x's and y's, each the reference's where a forecast gives it, elsewhere the
+    larger of that and the first interval's."""
     for forecast in (2.0, 0.0):
         _, _, whole = _tilted_against(3.0, vehicle=0.0, forecast=forecast)
         mpc, _, half = _tilted_against(3.0, vehicle=0.0, spurious=0.5, forecast=forecast)
@@ -1023,7 +1024,9 @@ def test_a_spurious_cue_costs_the_spurious_share_of_the_weight():
     within = prob.grid.t_mid <= 1.0
     cost = prob.linear_for(ref, (True, False, False), 1.0)[prob.nv:] / (3.0 * h)
     x_level = np.where(within, np.abs(ref[:, 0]), np.maximum(np.abs(ref[:, 0]), 0.2))
-    want = np.concatenate([0.5 + 0.5 * np.minimum(1.0, x_level / 0.1), np.full(n, 0.75)])
+    level = np.maximum(x_level, 0.05)               # y's faded: at least its first 0.05
+    factor = 0.5 + 0.5 * np.minimum(1.0, level / 0.1)
+    want = np.concatenate([factor, factor])         # both axes' rows, one level
     assert 0 < within.sum() < n
     np.testing.assert_allclose(cost, want, rtol=1e-12)
 

@@ -70,7 +70,8 @@ shipped bags' own series):
   looked at, before any cueing ran on it, as the check of what was built for it.
 - ``holdout15``: holdout12's kinds with new numbers, two more stop-and-go drives of three
   cycles with short cruises and a lane change within a curve, defined in a commit of its
-  own (2026-12-22) before any cueing ran on it, for the next choice.
+  own (2026-12-22) before any cueing ran on it, for the next choice.  Run once
+  (2026-12-22) as the check of the spurious cue's share (README): a check set since.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -545,8 +546,8 @@ def holdout15() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Name → (t, u): a fifteenth held-out set, defined (2026-12-22) before any cueing ran
     on it, once holdout14 had been run: holdout12's kinds with numbers no earlier set uses,
     two more stop-and-go drives of three cycles with short cruises between (the kind of
-    holdout9's miss) and a lane change within a curve, for the next choice.  Never to be
-    used for a choice."""
+    holdout9's miss) and a lane change within a curve, for the next choice.  Run once
+    (2026-12-22) as the check of the spurious cue's share."""
     out = _with_kinds(Kinds(
         seeds=(23, 24), limit=2.4, brakings=(1.8, 3.9), steps=(0.9, -1.6), lane_change=22.5,
         slalom=16.5, emergency=(20.0, 4.4), slowing=(22.0, 11.0, 1.6),
@@ -710,8 +711,8 @@ def main(argv: list[str] | None = None) -> int:
                     'the road, run once as the check of the roll\'s look-ahead; holdout12: '
                     'again, run once as the check of the false cue\'s margin; holdout13: '
                     'lane changes within a curve, a new kind; holdout14: that kind with new '
-                    'numbers; holdout15: holdout12\'s kinds again and more stop-and-go, for '
-                    'the next choice; shipped: the '
+                    'numbers; holdout15: holdout12\'s kinds again and more stop-and-go, run '
+                    'once as the check of the spurious cue\'s share; shipped: the '
                     'shipped bags\' series '
                     '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
