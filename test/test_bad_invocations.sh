@@ -104,6 +104,7 @@ bad=(
   "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
   "variants|washout_tuner variants missing.yaml"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --rows /"
+  "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --rows $MC_ROOT/README.md"
   "variants_diff|washout_tuner variants_diff missing.csv"
   "variants_diff|washout_tuner variants_diff $MC_ROOT/src/motion_cueing/config/washout.yaml"
   "variants_diff|washout_tuner variants_diff --rms-tol -1 missing.csv"

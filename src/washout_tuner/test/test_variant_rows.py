@@ -71,7 +71,8 @@ def test_the_same_label_in_two_runs_is_named_by_its_file(tmp_path, capsys):
 
 def test_variants_writes_a_row_per_counted_axis_as_it_prints(tmp_path, monkeypatch, capsys):
     """A 6 s braking step through the MPC defaults: the row's figures are the printed
-    line's, and a folder given as the rows' file is refused before the run."""
+    line's; a folder, or a file that exists, given as the rows' file is refused before
+    the run (an earlier run's rows are kept)."""
     from washout_tuner import scenarios as sc
     from washout_tuner import variants as v
     t, u = sc.unit_step()
@@ -87,6 +88,8 @@ def test_variants_writes_a_row_per_counted_axis_as_it_prints(tmp_path, monkeypat
                                                              'a braking step', 'x')
     assert f'default x: {row.rms:.3f}' in line and f'{row.delay:+.2f} s' in line
     assert (' ✓' in line) == row.meets and np.isfinite(row.correlation)
-    assert v.main([str(classical), '--set', 'tiny', '--rows', str(tmp_path)]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and 'a folder, not a file' in err[0]
+    for given, why in ((tmp_path, 'a folder, not a file'), (rows, 'exists')):
+        assert v.main([str(classical), '--set', 'tiny', '--rows', str(given)]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and why in err[0]
+    assert vr.read_rows(rows) == [row]                      # the earlier rows kept

@@ -54,7 +54,8 @@ _NUMBERS = ('rms', 'classical_rms', 'correlation', 'delay', 'false_cues', 'spuri
 
 
 def write_rows(path: str | Path, rows: list[Row]) -> None:
-    with open(path, 'w', newline='', encoding='utf-8') as f:
+    """The rows to a new file (FileExistsError if ``path`` exists: nothing is lost)."""
+    with open(path, 'x', newline='', encoding='utf-8') as f:
         w = csv.writer(f)
         w.writerow(FIELDS)
         for r in rows:

@@ -775,6 +775,9 @@ def _check_rows_path(path: str) -> None:
     folder = os.path.dirname(os.path.abspath(path))
     if os.path.isdir(path):
         raise ValueError(f'--rows {path}: a folder, not a file')
+    if os.path.lexists(path):
+        raise ValueError(f'--rows {path}: exists (an earlier run\'s rows are not '
+                         'overwritten: give a new name)')
     if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
         raise ValueError(f'--rows {path}: cannot write in {folder}')
 
