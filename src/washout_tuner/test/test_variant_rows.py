@@ -69,6 +69,14 @@ def test_the_same_label_in_two_runs_is_named_by_its_file(tmp_path, capsys):
     assert len(err) == 1 and err[0].startswith('variants_diff: error: --base nope')
 
 
+def test_files_of_one_name_are_told_apart_by_their_folders():
+    assert vr.file_names(['a/h15/road.csv', 'a/h2/road.csv', 'speed.csv']) == \
+        ['h15/road', 'h2/road', 'speed']
+    assert vr.file_names(['x/road.csv', 'y.csv']) == ['road', 'y']
+    with pytest.raises(ValueError, match='given twice'):
+        vr.file_names(['road.csv', './road.csv'])
+
+
 def test_variants_writes_a_row_per_counted_axis_as_it_prints(tmp_path, monkeypatch, capsys):
     """A 6 s braking step through the MPC defaults: the row's figures are the printed
     line's; a folder, or a file that exists, given as the rows' file is refused before

@@ -110,9 +110,26 @@ def summarize(rows: list[Row]) -> Summary:
                    math.fsum(r.spurious_cues for r in rows) / n if n else 0.0)
 
 
+def file_names(paths: list[str]) -> list[str]:
+    """A short name per file that tells them apart: its stem, or with as many of its
+    folders as it takes (``h15/road`` and ``h2/road``, ``speed``); a ValueError for one
+    file given twice."""
+    parts = [Path(p).resolve().with_suffix('').parts for p in paths]
+    if len(set(parts)) < len(parts):
+        raise ValueError('one file is given twice')
+    names = []
+    for i, mine in enumerate(parts):
+        depth = 1
+        while any(other[-depth:] == mine[-depth:] for j, other in enumerate(parts) if j != i):
+            depth += 1
+        names.append('/'.join(mine[-depth:]))
+    return names
+
+
 def labelled(files: dict[str, list[Row]]) -> dict[str, dict[tuple, Row]]:
-    """Label → key → row over several files; a label that is in more than one file is
-    named by its file too (``stem/label``), so that two runs of one preset compare."""
+    """Label → key → row over several files (by their names: file_names); a label that
+    is in more than one file is named by its file too (``name/label``), so that two runs
+    of one preset compare."""
     seen: dict[str, int] = {}
     for rows in files.values():
         for label in {r.label for r in rows}:
@@ -184,10 +201,8 @@ def main(argv: list[str] | None = None) -> int:
         for name, v in (('--rms-tol', args.rms_tol), ('--false-tol', args.false_tol)):
             if not math.isfinite(v) or v < 0.0:
                 raise ValueError(f'{name} {v:g}: must be finite and at least 0')
-        stems = [Path(p).stem for p in args.rows]
-        if len(set(stems)) < len(stems):
-            raise ValueError('two files of one name: their labels could not be told apart')
-        files = {stem: read_rows(p) for stem, p in zip(stems, args.rows)}
+        names = file_names(args.rows)
+        files = {name: read_rows(p) for name, p in zip(names, args.rows)}
         empty = [p for p, rows in zip(args.rows, files.values()) if not rows]
         if empty:
             raise ValueError(f'{", ".join(empty)}: no rows')
