@@ -125,7 +125,9 @@ def plot_series(path: Path, name: str, s: dict, title_extra: str = '') -> None:
     axs[3].set_ylabel('extension h (m)')
     axs[3].set_xlabel('time (s)')
     axs[3].grid(True, alpha=0.3)
-    fig.tight_layout()
+    # fixed margins rather than tight_layout, which measured every label again: a fifth of
+    # each plot's time, and an evaluation of the eight bags draws eight
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.05, top=0.97, hspace=0.08)
     fig.savefig(path, dpi=90)
     plt.close(fig)
 
