@@ -57,8 +57,7 @@ from .washout import WashoutOutput, tanh_scale
 
 OMEGA_LEAK = 2.0      # s: the vehicle's angular velocity, from its α, forgets its drift
 RATE_FILTER = 0.1     # s: low-pass of the input's rate of change (reference:=trend)
-HEAVE_ONLY = np.array([0.0, 0.0, 1.0])     # the heave feedthrough's share of x, y, z
-HEAVE_ONLY.flags.writeable = False
+HEAVE_ONLY = (0.0, 0.0, 1.0)     # the heave feedthrough's share of x, y, z
 HOLD_BAND = 0.05      # m/s²: the input stays within this (+ HOLD_SHARE of the level) of a
 HOLD_SHARE = 0.05     # level for it to count as held (prediction_persistence)
 FORECAST_MAX_AGE = 0.5   # s: a forecast that began longer ago is stale (its sender stopped)
@@ -300,27 +299,38 @@ class MpcCueing:
                          a[AZ] - scaled[2], a[RX] + w[1], a[RY] - w[0], s.yaw_rate - w[2]])
 
     def _advance(self, dt: float, scaled: np.ndarray) -> None:
+        """The state one sample on, the plan's input held.  Written on the components as
+        floats: the same operations in the same order as on the (3,) arrays, so the same
+        numbers to the bit, in a third of the time (numpy's call costs more than the
+        arithmetic on three numbers, and this runs at every sample)."""
         perception = self._problem.perception
         if perception is not None:
             e0 = self._errors(self._u)
-        s, a = self.state, self.state.held
-        s.p = s.p + s.v * dt + 0.5 * a[:3] * dt * dt
-        s.v = s.v + a[:3] * dt
+        s = self.state
+        a = s.held.tolist()
+        p, v, tilt = s.p.tolist(), s.v.tolist(), s.tilt.tolist()
+        s.p = np.array([p[i] + v[i] * dt + 0.5 * a[i] * dt * dt for i in range(3)])
+        s.v = np.array([v[i] + a[i] * dt for i in range(3)])
         if self._tilt_felt is not None:     # the canals fed the tilt rates held
             self._tilt_felt = [c.advance(x, dt, r, r) for c, x, r in
-                               zip(self._problem.tilt_canals, self._tilt_felt, a[3:5])]
-        s.tilt = s.tilt + a[3:5] * dt
-        s.yaw += s.yaw_rate * dt + 0.5 * a[5] * dt * dt
-        s.yaw_rate += a[5] * dt
-        s.omega = s.omega + (scaled[3:] - s.omega / OMEGA_LEAK) * dt
+                               zip(self._problem.tilt_canals, self._tilt_felt, s.held[3:5])]
+        s.tilt = np.array([tilt[0] + a[RX] * dt, tilt[1] + a[RY] * dt])
+        s.yaw += s.yaw_rate * dt + 0.5 * a[YAW] * dt * dt
+        s.yaw_rate += a[YAW] * dt
+        now, before = scaled.tolist(), self._u.tolist()
+        w = s.omega.tolist()
+        s.omega = np.array([w[i] + (now[3 + i] - w[i] / OMEGA_LEAK) * dt for i in range(3)])
         # the input's rate of change, low-passed over RATE_FILTER (a noisy input's slope)
-        rate = (scaled[:3] - self._u[:3]) / dt
         if dt != self._slope_dt:     # the same factor while the samples come regularly
-            self._slope_dt, self._slope_keep = dt, np.exp(-dt / RATE_FILTER)
-        s.slope = rate + (s.slope - rate) * self._slope_keep
-        held = np.abs(scaled[:3] - s.level) <= HOLD_BAND + HOLD_SHARE * np.abs(s.level)
-        s.held_for = np.where(held, s.held_for + dt, 0.0)
-        s.level = np.where(held, s.level, scaled[:3])
+            self._slope_dt, self._slope_keep = dt, float(np.exp(-dt / RATE_FILTER))
+        keep, slope = self._slope_keep, s.slope.tolist()
+        rate = [(now[i] - before[i]) / dt for i in range(3)]
+        s.slope = np.array([rate[i] + (slope[i] - rate[i]) * keep for i in range(3)])
+        level, held_for = s.level.tolist(), s.held_for.tolist()
+        held = [abs(now[i] - level[i]) <= HOLD_BAND + HOLD_SHARE * abs(level[i])
+                for i in range(3)]
+        s.held_for = np.array([held_for[i] + dt if held[i] else 0.0 for i in range(3)])
+        s.level = np.array([level[i] if held[i] else now[i] for i in range(3)])
         self._since_plan += dt
         self._t += dt
         if perception is not None:
@@ -494,13 +504,13 @@ class MpcCueing:
         prob, solver = self._qp_for(k, self._rate_axes if reach > 0.0 else BOTH, known)
         ref = self._reference(reach)
         f = prob.gain @ prob.offsets(s, ref, self._felt) + prob.linear_for(ref, known, reach)
-        a, upper, lower = prob.constraints(s, self.workspace, pose, ref, self._tilt_felt,
-                                           self._tilt_lookahead())
+        a_ws, upper, lower = prob.constraints(s, self.workspace, pose, ref, self._tilt_felt,
+                                              self._tilt_lookahead(), workspace_only=True)
         t0 = time.perf_counter()
-        x = solver.solve(f, a, upper, lower)
+        x = solver.solve_workspace(f, a_ws, upper, lower)
         if x is None:       # the yaw the vehicle asks may be beyond the workspace
             self.yaw_relaxed += 1
-            x = solver.solve(f, a, *prob.relaxed(s, ref, upper, lower))
+            x = solver.solve_workspace(f, a_ws, *prob.relaxed(s, ref, upper, lower))
         took = time.perf_counter() - t0
         self.solves += 1
         self.solve_seconds.append(took)
@@ -557,22 +567,28 @@ class MpcCueing:
         rate then peaks at 3.37 °/s on the step against 3.14 °/s commanded plainly,
         README)."""
         p, s, hv = self.params, self.state, self._heave
-        a = s.held
-        tilt = np.array([s.tilt[1], -s.tilt[0], 0.0])
-        feed = HEAVE_ONLY
-        rpy_rate = np.array([a[RY], -a[RX], s.yaw_rate])
+        a = s.held.tolist()
+        th = s.tilt.tolist()
+        tilt = np.array([th[1], -th[0], 0.0])
+        rate = [a[RY], -a[RX], s.yaw_rate]
         # the tilt's rate steps at a replan: its acceleration as one step's impulse
-        rpy_accel = np.array([0.0, 0.0, a[YAW]])
+        accel = [0.0, 0.0, a[YAW]]
         if self._dt > 0.0:
-            rpy_accel[:2] = (rpy_rate[:2] - self._last_rate) / self._dt
-        self._last_rate = rpy_rate[:2].copy()
+            last = self._last_rate
+            accel[:2] = [(rate[i] - last[i]) / self._dt for i in range(2)]
+        self._last_rate = rate[:2]
         k, w, z = self._lead_share, p.actuator_omega, p.actuator_zeta
-        position = s.p + k * actuator_lead(s.v, a[:3], w, z) + hv.offset * feed
-        rpy = self._rpy() + k * actuator_lead(rpy_rate, rpy_accel, w, z)
-        return WashoutOutput(desired=self._desired.copy(), position=position,
-                             velocity=s.v + hv.velocity * feed,
-                             accel=a[:3] + hv.accel * feed, rpy=rpy,
-                             rpy_rate=rpy_rate, tilt=tilt)
+        # on floats, the same operations in the same order as on arrays (_advance)
+        pos, vel, feed = s.p.tolist(), s.v.tolist(), HEAVE_ONLY
+        position = [pos[i] + k * actuator_lead(vel[i], a[i], w, z) + hv.offset * feed[i]
+                    for i in range(3)]
+        rpy = [th[1], -th[0], s.yaw]
+        rpy = [rpy[i] + k * actuator_lead(rate[i], accel[i], w, z) for i in range(3)]
+        return WashoutOutput(desired=self._desired.copy(), position=np.array(position),
+                             velocity=np.array([vel[i] + hv.velocity * feed[i]
+                                                for i in range(3)]),
+                             accel=np.array([a[i] + hv.accel * feed[i] for i in range(3)]),
+                             rpy=np.array(rpy), rpy_rate=np.array(rate), tilt=tilt)
 
 
 Forecasts = Callable[[int], tuple[np.ndarray, np.ndarray]]

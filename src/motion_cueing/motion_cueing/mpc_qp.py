@@ -319,9 +319,12 @@ class CueingQP:
     def constraints(self, s: MpcState, ws: Workspace, pose: np.ndarray,
                     ref: np.ndarray | None = None,
                     canal_states: list[np.ndarray] | None = None,
-                    end_tilt: np.ndarray | None = None
+                    end_tilt: np.ndarray | None = None, workspace_only: bool = False
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(A, upper, lower) of the general rows, the simple bounds first in upper/lower;
+        """(A, upper, lower) of the general rows, the simple bounds first in upper/lower
+        (``workspace_only``: of A only the workspace's rows, (6N, nv), the only ones that
+        change from plan to plan: full_rows makes A of them, a solver's solve_workspace
+        takes them as they are);
         with false-cue slacks, ``ref`` (N, ≥2) gives the sign each interval's sf x, y
         should have; with tilt.felt_rate_limit, ``canal_states`` the two tilt canals'
         states now (zero if not given); ``end_tilt`` (2, 2) rad, [low, high] of θ_x and φ
@@ -351,11 +354,22 @@ class CueingQP:
             self._faster_back(s, upper, lower)
         if end_tilt is not None:
             self._bound_end_tilt(s, upper, lower, end_tilt)
-        a = self._template.copy()
-        a[self.workspace_rows, :self.nv] = a_ws
+        a = a_ws if workspace_only else self.full_rows(a_ws)
         if not self.ns:
             return a, upper, lower
         return self._with_false_cue_bounds(s, a, upper, lower, ref)
+
+    @property
+    def general_rows(self) -> int:
+        """How many rows A has (the simple bounds are not among them)."""
+        return self._template.shape[0]
+
+    def full_rows(self, a_ws: np.ndarray) -> np.ndarray:
+        """A (rows, nx) with the workspace's rows ``a_ws`` (6N, nv) and the rest as they are
+        in every plan (_rows_template)."""
+        a = self._template.copy()
+        a[self.workspace_rows, :self.nv] = a_ws
+        return a
 
     def _rows_template(self) -> np.ndarray:
         """A with the workspace's rows zero: the rows that do not change from plan to plan

@@ -36,6 +36,12 @@ class DaqpSolver:
         self._m: np.ndarray | None = None                    # [R⁻¹ (simple bounds); A R⁻¹]
         self._a_kept: tuple[np.ndarray, np.ndarray] | None = None   # A's unchanging rows
         self._zero = np.zeros(problem.nx)
+        # whether M's rows outside the workspace's are the problem's own (_rows_template),
+        # and the workspace's rows at their full width (the slacks' columns zero): what
+        # solve_workspace multiplies, the same product as _ldp_rows' on A's rows
+        self._m_template = False
+        self._ws_block = np.zeros((problem.workspace_rows.stop - problem.workspace_rows.start,
+                                   problem.nx))
 
     def _ldp_rows(self, a: np.ndarray, bounds: int) -> np.ndarray:
         """M for ``a``: the rows of A R⁻¹ that the problem says change (and all of them
@@ -46,6 +52,7 @@ class DaqpSolver:
         kept = self._a_kept
         if (self._m is None or self._m.shape[0] != bounds or not np.array_equal(top, kept[0])
                 or not np.array_equal(bottom, kept[1])):
+            self._m_template = False
             self._m = np.empty((bounds, nx))
             self._m[:simple] = self._rinv[:simple]
             np.matmul(a, self._rinv, out=self._m[simple:])
@@ -58,8 +65,29 @@ class DaqpSolver:
               ) -> np.ndarray | None:
         if self._rinv is None:
             return None
+        return self._solve_ldp(f, self._ldp_rows(a, upper.shape[0]), upper, lower)
+
+    def solve_workspace(self, f: np.ndarray, a_ws: np.ndarray, upper: np.ndarray,
+                        lower: np.ndarray) -> np.ndarray | None:
+        """As solve, given of A only the workspace's rows (CueingQP.constraints'
+        ``workspace_only``), the rest the problem's own: M's other rows are not compared
+        with the last plan's (two array comparisons and a copy of A, 7 % of a plan)."""
+        if self._rinv is None:
+            return None
+        rows, bounds = self._problem.workspace_rows, upper.shape[0]
+        if not self._m_template or self._m.shape[0] != bounds:
+            m = self._ldp_rows(self._problem.full_rows(a_ws), bounds)
+            self._m_template = True
+            return self._solve_ldp(f, m, upper, lower)
+        simple = bounds - self._problem.general_rows
+        block = self._ws_block
+        block[:, :a_ws.shape[1]] = a_ws
+        np.matmul(block, self._rinv, out=self._m[simple + rows.start:simple + rows.stop])
+        return self._solve_ldp(f, self._m, upper, lower)
+
+    def _solve_ldp(self, f: np.ndarray, m: np.ndarray, upper: np.ndarray,
+                   lower: np.ndarray) -> np.ndarray | None:
         v = self._rinv.T @ f
-        m = self._ldp_rows(a, upper.shape[0])
         shift = m @ v
         up, lo = upper + shift, lower + shift
         if self._model is None:
@@ -85,6 +113,10 @@ class OsqpSolver:
         nv = problem.nx
         self._eye = sparse.identity(nv, format='csc')
         self._nb = nv
+
+    def solve_workspace(self, f, a_ws, upper, lower):
+        """As solve, given of A only the workspace's rows (DaqpSolver.solve_workspace)."""
+        return self.solve(f, self._problem.full_rows(a_ws), upper, lower)
 
     def solve(self, f, a, upper, lower):
         sp = self._sparse

@@ -433,6 +433,43 @@ def test_the_least_distance_form_gives_daqp_s_own_plan(false_cue):
     assert bound[0] == pytest.approx(direct[0] - 0.1, abs=1e-9)
 
 
+@pytest.mark.parametrize('false_cue', [0.0, 3.0])
+def test_the_workspace_rows_alone_give_the_plan_of_the_whole_a(false_cue):
+    """solve_workspace, given of A only the workspace's rows (the rest the problem's own),
+    gives to the bit the plan solve gives on the whole A along an aggressive run (two
+    solvers fed the same sequence, so their warm starts agree); and after a solve on
+    another A (a fixed row changed), it does not keep that A's row."""
+    t, u = _vehicle('aggressive', 3.0)
+    p = dataclasses.replace(MpcParams.defaults(), w_false=false_cue)
+    mpc = MpcCueing(p, workspace=HX, solver='daqp')
+    fast, whole = DaqpSolver(mpc._problem), DaqpSolver(mpc._problem)
+    checked = 0
+    for k in range(t.size):
+        mpc.step(0.0 if k == 0 else 0.01, u[k])
+        if k % 25 == 24:
+            prob, f, (a, upper, lower) = _qp_at(mpc)
+            a_ws, up_ws, lo_ws = prob.constraints(mpc.state, HX, mpc._pose(), mpc._reference(),
+                                                  workspace_only=True)
+            assert a_ws.shape == (prob.workspace_rows.stop - prob.workspace_rows.start,
+                                  prob.nv)
+            np.testing.assert_array_equal(prob.full_rows(a_ws), a)
+            np.testing.assert_array_equal(up_ws, upper)
+            np.testing.assert_array_equal(lo_ws, lower)
+            assert np.array_equal(fast.solve_workspace(f, a_ws, upper, lower),
+                                  whole.solve(f, a, upper, lower))
+            checked += 1
+    assert checked == 12
+    other = a.copy()
+    other[0] = 0.0
+    other[0, 0] = 1.0
+    up2 = upper.copy()
+    up2[upper.size - a.shape[0]] = 0.0
+    assert np.array_equal(fast.solve(f, other, up2, lower), whole.solve(f, other, up2, lower))
+    again = fast.solve_workspace(f, a_ws, upper, lower)
+    assert np.array_equal(again, whole.solve(f, a, upper, lower))
+    np.testing.assert_allclose(again, _daqp_direct(prob, f, a, upper, lower), atol=1e-8)
+
+
 def test_a_hessian_that_cannot_be_factored_fails_each_solve_and_raises_nothing():
     """The least-distance form factors H itself: where it cannot (not positive definite),
     every solve fails as DAQP's own setup would, and the caller falls back."""
@@ -450,7 +487,7 @@ def test_a_failed_solve_never_reaches_the_platform():
     mpc = MpcCueing(workspace=HX)
     for k in range(50):
         mpc.step(0.0 if k == 0 else 0.01, [1.0, 0.5, 0, 0, 0, 0])
-    mpc._solver.solve = lambda *a: None                        # the solver fails from now
+    mpc._solver.solve_workspace = lambda *a: None              # the solver fails from now
     before = mpc.fallbacks
     for k in range(50):
         out = mpc.step(0.01, [1.0, 0.5, 0, 0, 0, 0])
@@ -474,7 +511,7 @@ def test_a_solver_that_keeps_failing_leaves_the_platform_at_neutral_within_its_l
     for k in range(501):                                       # 5 s of cueing
         out = mpc.step(0.0 if k == 0 else 0.01, u[k])
     assert np.abs(out.position).max() > 0.05 and np.abs(out.rpy).max() > 0.02
-    mpc._solver.solve = lambda *a: None                        # fails from now on
+    mpc._solver.solve_workspace = lambda *a: None              # fails from now on
     poses = []
     for k in range(1500):
         out = mpc.step(0.01, u[k % t.size])
