@@ -21,7 +21,7 @@ import sys
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from motion_common.ros.cli import fail
+from motion_common.ros.cli import fail, output_file_problem
 
 
 @dataclass(frozen=True)
@@ -51,6 +51,13 @@ class Row:
 
 FIELDS = [f.name for f in fields(Row)]
 _NUMBERS = ('rms', 'classical_rms', 'correlation', 'delay', 'false_cues', 'spurious_cues')
+
+
+def check_rows_path(path: str) -> None:
+    """A ValueError if ``path`` cannot take a new rows file (write_rows), before the run."""
+    problem = output_file_problem(path, new_only=True)
+    if problem:
+        raise ValueError(f'--rows {problem}')
 
 
 def write_rows(path: str | Path, rows: list[Row]) -> None:

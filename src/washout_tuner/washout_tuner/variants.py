@@ -91,7 +91,6 @@ shipped bags' own series, for the same table there.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from dataclasses import dataclass
 
@@ -111,7 +110,7 @@ from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
 from .problem import Scenario
 from .reporting import scenario_report
-from .variant_rows import Row, write_rows
+from .variant_rows import Row, check_rows_path, write_rows
 
 TIER = 'linear'
 
@@ -756,7 +755,7 @@ def main(argv: list[str] | None = None) -> int:
                              '--forecast-from-road')
         FromSpeed(None, road=True, road_lead=args.road_lead)      # its range, before the run
         if args.rows:
-            _check_rows_path(args.rows)
+            check_rows_path(args.rows)
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
     rows: list[Row] = []
@@ -768,18 +767,6 @@ def main(argv: list[str] | None = None) -> int:
         except OSError as exc:
             return fail('variants', exc)
     return 0
-
-
-def _check_rows_path(path: str) -> None:
-    """Before a run of minutes: a ValueError if ``path`` cannot take the rows."""
-    folder = os.path.dirname(os.path.abspath(path))
-    if os.path.isdir(path):
-        raise ValueError(f'--rows {path}: a folder, not a file')
-    if os.path.lexists(path):
-        raise ValueError(f'--rows {path}: exists (an earlier run\'s rows are not '
-                         'overwritten: give a new name)')
-    if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
-        raise ValueError(f'--rows {path}: cannot write in {folder}')
 
 
 if __name__ == '__main__':

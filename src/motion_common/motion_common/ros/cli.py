@@ -30,11 +30,27 @@ PLOT_SUFFIXES = ('.png', '.pdf', '.svg', '.jpg', '.jpeg', '.eps', '.ps', '.tif',
                  '.webp', '.gif')
 
 
-def plot_path_problem(path: str) -> str | None:
-    """Why a plot cannot be written to ``path`` (its folder or its format), or None."""
+def output_file_problem(path: str, new_only: bool = False) -> str | None:
+    """Why a file cannot be written to ``path``, or None: a folder; with ``new_only``, a
+    file that exists (what an earlier run wrote is not overwritten); no such folder, or
+    one this user cannot write in.  Asked before a run of minutes, not after it."""
     folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        return f'{path}: a folder, not a file'
+    if new_only and os.path.lexists(path):
+        return f'{path}: exists (an earlier run\'s file is not overwritten: give a new name)'
     if not os.path.isdir(folder):
         return f'{path}: no folder {folder}'
+    if not os.access(folder, os.W_OK):
+        return f'{path}: cannot write in {folder}'
+    return None
+
+
+def plot_path_problem(path: str) -> str | None:
+    """Why a plot cannot be written to ``path`` (its folder or its format), or None."""
+    problem = output_file_problem(path)
+    if problem:
+        return problem
     if os.path.splitext(path)[1].lower() not in PLOT_SUFFIXES:
         return f'{path}: a plot must end in one of {", ".join(PLOT_SUFFIXES)}'
     return None
