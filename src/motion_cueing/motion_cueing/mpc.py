@@ -301,7 +301,7 @@ class MpcCueing:
     def _advance(self, dt: float, scaled: np.ndarray) -> None:
         """The state one sample on, the plan's input held.  Written on the components as
         floats: the same operations in the same order as on the (3,) arrays, so the same
-        numbers to the bit, in a third of the time (numpy's call costs more than the
+        numbers to the bit, in about 60 % of the time (numpy's call costs more than the
         arithmetic on three numbers, and this runs at every sample)."""
         perception = self._problem.perception
         if perception is not None:
