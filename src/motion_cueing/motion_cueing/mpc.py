@@ -112,6 +112,13 @@ class MpcCueing:
         """New parameters; the platform state is kept, so the pose stays continuous."""
         old = getattr(self, '_problem', None)
         self._problem = CueingQP(params)
+        # which parts of the live prediction these parameters use (_live_reference), asked
+        # once here rather than at every plan: a level's persistence (slowing, speeding
+        # up) and the trend
+        speeding_up = params.persistence * np.array([params.persistence_speeding_up, 1, 1])
+        self._persists = (bool(np.any(params.persistence > 0.0)),
+                          bool(np.any(speeding_up > 0.0)))
+        self._trends = params.reference == 'trend' and bool(np.any(params.trend > 0.0))
         # where no forecast reaches, the rate term would track the live prediction's
         # guessed shape (without any forecast it cost the preview preset 3 of the shipped
         # axes' lower RMS, README): a plan whose forecast reaches k of the intervals the
@@ -372,16 +379,18 @@ class MpcCueing:
         ref = fade * now[None, :]
         sf = t_mid[:, :3]
         persistence = self.params.persistence
-        if now[0] > 0.0 and self.params.persistence_speeding_up != 1.0:   # x only
+        # speeding up (x only) has a persistence of its own
+        speeding_up = bool(now[0] > 0.0) and self.params.persistence_speeding_up != 1.0
+        if speeding_up:
             persistence = persistence * np.array([self.params.persistence_speeding_up, 1, 1])
-        if np.any(persistence > 0.0):    # a level held long lasts longer
+        if self._persists[speeding_up]:    # a level held long lasts longer
             over = np.maximum(self.state.held_for - self.params.hold_after, 0.0)
             tau = decay + persistence * over
             ref[:, :3] = np.exp(-sf / tau[None, :]) * now[None, :3]
-        if self.params.reference == 'trend' and np.any(self.params.trend > 0.0):
+        if self._trends:
             ref[:, :3] += fade[:, :3] * self._carried(sf) * self.state.slope[None, :]
-            a_max = self.params.a_max
-            ref[:, :3] = np.clip(ref[:, :3], -a_max, a_max)
+            a_max = self.params.a_max     # np.clip's own: max, then min (2 µs less)
+            ref[:, :3] = np.minimum(np.maximum(ref[:, :3], -a_max), a_max)
         return ref
 
     def _carried(self, tau: np.ndarray) -> np.ndarray:

@@ -128,6 +128,10 @@ class CueingQP:
         self._build_cost(p)
         self._build_constraints(p)
         self._template = self._rows_template()
+        # the soft rows' constant bounds and their blocks' (side, axis): x +, x −, y +, y −
+        self._false_cue_sides = (np.array([1.0, -1.0, 1.0, -1.0]), [0, 0, 1, 1])
+        self._slack_inf, self._slack_zero = np.full(self.ns, INFINITE), np.zeros(self.ns)
+        self._rows_inf = np.full(4 * n, INFINITE)
 
     @cached_property
     def hessian_factor(self) -> np.ndarray | None:
@@ -267,16 +271,22 @@ class CueingQP:
         if self.perception is not None:
             parts = [flt.l @ c + flt.f @ x
                      for flt, c, x in zip(self.perception.filters, parts, felt)]
-        zero = np.zeros(self.n)
+        # the position, velocity, effort and jerk rows per axis, then the tilt's, the yaw's
+        # and the rest: written into one block of zeros (what most of them are)
+        n, k = self.n, len(parts) * self.n
+        rows = np.zeros(k + 18 * n + (2 * n if self.tracks_rate else 0))
+        rows[:k] = np.concatenate(parts)
+        block = rows[k:k + 18 * n].reshape(18, n)
         for c in range(3):
-            first = zero.copy()
-            first[0] = -s.held[c]
-            parts += [s.p[c] + s.v[c] * g.t_end, np.full(self.n, s.v[c]), zero, first]
-        parts += [np.full(self.n, s.tilt[0]), np.full(self.n, s.tilt[1]),
-                  s.yaw + s.yaw_rate * g.t_end, zero, zero, zero]
+            block[4 * c] = s.p[c] + s.v[c] * g.t_end
+            block[4 * c + 1] = s.v[c]
+            block[4 * c + 3, 0] = -s.held[c]
+        block[12], block[13] = s.tilt[0], s.tilt[1]
+        block[14] = s.yaw + s.yaw_rate * g.t_end
         if self.tracks_rate:      # g·θ0 cancels
-            parts += [-self.mid_diff @ ref[:, 0], -self.mid_diff @ ref[:, 1]]
-        return np.concatenate(parts)
+            rows[k + 18 * n:] = np.concatenate([-self.mid_diff @ ref[:, 0],
+                                                -self.mid_diff @ ref[:, 1]])
+        return rows
 
     def _build_constraints(self, p: MpcParams) -> None:
         g, n = self.grid, self.n
@@ -473,13 +483,14 @@ class CueingQP:
         some |ref| would make the plan jump when the reference crosses it).  A cue too
         small costs only its error.  Why: the quadratic error does not mind the sign, a
         driver minds a cue the wrong way, or out of nowhere, most."""
-        n, nv, ns = self.n, self.nv, self.ns
+        nb = self.nv
         thr = FALSE_CUE_THRESHOLD - self.params.false_margin
-        lows = [-thr - side * G * s.tilt[c]
-                - FELT_ALLOWANCE * np.maximum(0.0, -side * ref[:, c])
-                for c in range(2) for side in (1.0, -1.0)]     # as false_cue_rows
-        nb = nv
-        upper = np.concatenate([upper[:nb], np.full(ns, INFINITE), upper[nb:],
-                                np.full(4 * n, INFINITE)])
-        lower = np.concatenate([lower[:nb], np.zeros(ns), lower[nb:]] + lows)
+        # per row block, as false_cue_rows: x each way, then y (one array operation each,
+        # on the four blocks at once)
+        sides, axes = self._false_cue_sides
+        base = np.array([-thr - side * G * s.tilt[c] for c, side in zip(axes, sides)])
+        against = np.maximum(0.0, -sides[:, None] * ref[:, axes].T)
+        lows = (base[:, None] - FELT_ALLOWANCE * against).ravel()
+        upper = np.concatenate([upper[:nb], self._slack_inf, upper[nb:], self._rows_inf])
+        lower = np.concatenate([lower[:nb], self._slack_zero, lower[nb:], lows])
         return a, upper, lower
