@@ -1,5 +1,6 @@
 """Benchmark of the MPC's live per-step form (``scripts/benchmark mpc``): the QP solvers on
-this problem, and the time of every step at 100 Hz.
+this problem, and the time of every step at 100 Hz; and the offline run of the same series
+(run_mpc), what a tuning's time is made of.
 
 A step is what the node does per /vehicle/accel sample: advance the platform model and,
 every control_period, make the plan again (condense, linearise the workspace, solve).  The
@@ -15,7 +16,7 @@ import numpy as np
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 
-from .mpc import MpcCueing
+from .mpc import MpcCueing, run_mpc
 from .qp_solvers import SOLVERS
 from .mpc_params import MpcParams, load_mpc_params_file
 
@@ -54,6 +55,18 @@ def step_times(solver: str, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
         mpc.step(0.0 if k == 0 else 0.01, u[k])
         steps[k] = time.perf_counter() - t0
     return steps, np.array(mpc.solve_seconds), mpc.fallbacks
+
+
+def offline_seconds(t: np.ndarray, u: np.ndarray, hexapod: Hexapod, params: MpcParams,
+                    repeat: int = 3) -> float:
+    """The best wall time (s) of ``repeat`` offline runs of the series (run_mpc, what the
+    tuner and ``evaluate`` run per candidate and bag): what a tuning's time is made of."""
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        run_mpc(params, t, u, hexapod)
+        best = min(best, time.perf_counter() - t0)
+    return best
 
 
 def _floor(seconds: float = 2.0) -> np.ndarray:
@@ -96,6 +109,9 @@ def main() -> None:
         ms = step_times('daqp', t, u, hexapod, p)[0][1:] * 1e3
         print(f'  {label}: step p50 {np.percentile(ms, 50):.3f} ms, p99 '
               f'{np.percentile(ms, 99):.3f} ms, max {ms.max():.3f} ms')
+    best = offline_seconds(t, u, hexapod, params)
+    print(f'offline run_mpc (the tuner\'s form, one candidate) of the {t[-1]:.0f}-s signal: '
+          f'best of 3 {best:.3f} s, {best / t.size * 1e6:.0f} µs a sample')
     ms = result['daqp'][1:] * 1e3
     print(f'mpc step: p50 {np.percentile(ms, 50):.3f} ms, p99 {np.percentile(ms, 99):.3f} ms, '
           f'max {ms.max():.3f} ms ({ms.size} steps, horizon {params.horizon:g} s)')
