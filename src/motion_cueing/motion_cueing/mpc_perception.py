@@ -22,7 +22,6 @@ over its 5–10 s time constant.
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import tf2ss
 
 from motion_common.lti import StepCache, foh_discretise
 from motion_common.vestibular import VestibularParams
@@ -34,6 +33,10 @@ class HorizonFilter:
     """One SISO transfer function (num, den) over the horizon grid h (N,) s."""
 
     def __init__(self, num: np.ndarray, den: np.ndarray, h: np.ndarray) -> None:
+        # imported here: scipy.signal takes 0.7 s to import, which every start of
+        # mpc_cueing paid (a restart's silence) though only compare:=perceived and
+        # tilt.felt_rate_limit make these filters
+        from scipy.signal import tf2ss
         a, b, c, d = tf2ss(num, den)
         self._a, self._b = a, b[:, 0]
         self._c, self._d = c[0], float(d[0, 0])
