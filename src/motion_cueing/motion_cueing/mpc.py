@@ -112,12 +112,12 @@ class MpcCueing:
         """New parameters; the platform state is kept, so the pose stays continuous."""
         old = getattr(self, '_problem', None)
         self._problem = CueingQP(params)
-        # which parts of the live prediction these parameters use (_live_reference), asked
-        # once here rather than at every plan: a level's persistence (slowing, speeding
-        # up) and the trend
+        # what the live prediction takes of these parameters (_live_reference), made once
+        # here rather than at every plan: a level's persistence while slowing and while
+        # speeding up (x's own share of it), whether either is on, and the trend
         speeding_up = params.persistence * np.array([params.persistence_speeding_up, 1, 1])
-        self._persists = (bool(np.any(params.persistence > 0.0)),
-                          bool(np.any(speeding_up > 0.0)))
+        self._persistence = (params.persistence, speeding_up)
+        self._persists = tuple(bool(np.any(v > 0.0)) for v in self._persistence)
         self._trends = params.reference == 'trend' and bool(np.any(params.trend > 0.0))
         # where no forecast reaches, the rate term would track the live prediction's
         # guessed shape (without any forecast it cost the preview preset 3 of the shipped
@@ -378,11 +378,9 @@ class MpcCueing:
         fade = np.exp(-t_mid / decay[COLUMN_AXIS][None, :])
         ref = fade * now[None, :]
         sf = t_mid[:, :3]
-        persistence = self.params.persistence
         # speeding up (x only) has a persistence of its own
         speeding_up = bool(now[0] > 0.0) and self.params.persistence_speeding_up != 1.0
-        if speeding_up:
-            persistence = persistence * np.array([self.params.persistence_speeding_up, 1, 1])
+        persistence = self._persistence[speeding_up]
         if self._persists[speeding_up]:    # a level held long lasts longer
             over = np.maximum(self.state.held_for - self.params.hold_after, 0.0)
             tau = decay + persistence * over
