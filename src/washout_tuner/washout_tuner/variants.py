@@ -7,7 +7,7 @@ the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags.  Fifteen sets (and ``shipped``, the
+from the scenario generators, never written as bags.  Sixteen sets (and ``shipped``, the
 shipped bags' own series):
 
 - ``variants`` (the default): looked at over several sessions, and one number was chosen
@@ -72,6 +72,9 @@ shipped bags' own series):
   cycles with short cruises and a lane change within a curve, defined in a commit of its
   own (2026-12-22) before any cueing ran on it, for the next choice.  Run once
   (2026-12-22) as the check of the spurious cue's share (README): a check set since.
+- ``holdout16``: holdout15's kinds with new numbers, defined in a commit of its own
+  (2026-12-23) before any cueing ran on it, for the next choice.  Never to be used for
+  a choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -564,12 +567,33 @@ def holdout15() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return out
 
 
+def holdout16() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a sixteenth held-out set, defined (2026-12-23) before any cueing ran
+    on it, once holdout15 had been run as the check of the spurious cue's share:
+    holdout15's kinds with numbers no earlier set uses (among them a step beyond the
+    pitch's reach and one within it, and brisk stop-and-go with short cruises, the kinds
+    of the misses that stay), for the next choice.  Never to be used for a choice."""
+    out = _with_kinds(Kinds(
+        seeds=(25, 26), limit=2.6, brakings=(2.15, 4.1), steps=(1.25, -0.85),
+        lane_change=20.5, slalom=12.5, emergency=(17.0, 5.6), slowing=(21.0, 8.0, 2.0),
+        stop_and_go=('a brisk and a gentle cycle', ((1.5, 3.0, 2.5), (0.85, 5.0, 1.5)),
+                     2.5, 2.3),
+        corners=(0.65, 1.35), curves=((20.0, 20.0, -170.0, 3.1, 8.2),
+                                      (17.0, 11.0, 70.0, 2.3, 6.2)),
+        curve_brakings=((2.6, 170.0, 18.5), (1.6, 120.0, 14.0)), roundabout=(15.5, 19.0)))
+    out['stop_and_go, three brisk cycles, short cruises'] = pm.stop_and_go(
+        ((1.55, 3.1, 2.6), (1.45, 3.3, 2.2), (1.65, 2.9, 2.8)), cruise=1.9, stand=2.1)
+    out['lane change to the outside of a 230 m left curve at 17 m/s'] = \
+        pm.lane_change_in_curve(speed=17.0, radius=230.0, width=-3.5, length=80.0)
+    return out
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
         'holdout6': holdout6, 'holdout7': holdout7, 'holdout8': holdout8,
         'holdout9': holdout9, 'holdout10': holdout10, 'holdout11': holdout11,
         'holdout12': holdout12, 'holdout13': holdout13, 'holdout14': holdout14,
-        'holdout15': holdout15,
+        'holdout15': holdout15, 'holdout16': holdout16,
         'shipped': shipped}
 
 
@@ -711,7 +735,8 @@ def main(argv: list[str] | None = None) -> int:
                     'again, run once as the check of the false cue\'s margin; holdout13: '
                     'lane changes within a curve, a new kind; holdout14: that kind with new '
                     'numbers; holdout15: holdout12\'s kinds again and more stop-and-go, run '
-                    'once as the check of the spurious cue\'s share; shipped: the '
+                    'once as the check of the spurious cue\'s share; holdout16: again, for the '
+                    'next choice, never used for one; shipped: the '
                     'shipped bags\' series '
                     '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
