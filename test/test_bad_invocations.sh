@@ -109,6 +109,7 @@ bad=(
   "variants_diff|washout_tuner variants_diff $MC_ROOT/src/motion_cueing/config/washout.yaml"
   "variants_diff|washout_tuner variants_diff --rms-tol -1 missing.csv"
   "variants|washout_tuner variants typo.yaml"
+  "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --jobs 0"
   "variants|washout_tuner variants typo.yaml --set unseen"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --set choice,typo"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml default default"

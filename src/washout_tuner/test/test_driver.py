@@ -306,7 +306,7 @@ def test_variants_over_several_sets_sums_their_tallies(capsys, monkeypatch):
     monkeypatch.setattr(v, 'SETS', {**v.SETS, **short})
     washout = str(Path(__file__).resolve().parents[2] / 'motion_cueing' / 'config'
                   / 'washout.yaml')
-    assert v.main([washout, 'default', '--set', 'a,b']) == 0
+    assert v.main([washout, 'default', '--set', 'a,b', '--jobs', '1']) == 0
     out = capsys.readouterr().out.splitlines()
     tallies = [line for line in out if line.startswith('default: ')]
     assert out[0] == '[a]' and '[b]' in out and out[-2] == '[a,b]'
@@ -318,6 +318,27 @@ def test_variants_over_several_sets_sums_their_tallies(capsys, monkeypatch):
     with pytest.raises(SystemExit) as exc:
         v.main([washout, '--set', 'a,unseen'])
     assert exc.value.code == 2
+
+
+def test_variants_shared_among_processes_gives_the_lines_and_rows_of_one(monkeypatch):
+    """--jobs 2: the manoeuvres of all the sets run in two processes, and the lines and
+    rows come out equal, in the same order, to those of one process."""
+    from hexapod_kinematics.geometry import truck_cab_hexapod
+    from hexapod_kinematics.kinematics import Hexapod
+    from motion_cueing.mpc_params import MpcParams
+    from motion_cueing.params import WashoutParams
+    from washout_tuner import variants as v
+    from washout_tuner.scenarios import braking, unit_step
+    short = {'a': lambda: {'step': unit_step(duration=3.0)},
+             'b': lambda: {'braking': braking(duration=4.0),
+                           'step down': (unit_step(duration=3.0)[0],
+                                         -unit_step(duration=3.0)[1])}}
+    monkeypatch.setattr(v, 'SETS', {**v.SETS, **short})
+    mpcs, hx = {'default': MpcParams.defaults()}, Hexapod(truck_cab_hexapod())
+    one = v.compare_sets(WashoutParams(), mpcs, hx, ['a', 'b'], jobs=1)
+    two = v.compare_sets(WashoutParams(), mpcs, hx, ['a', 'b'], jobs=2)
+    assert [r.manoeuvre for r in one['b'][1]] == ['braking', 'step down']
+    assert one == two and len(one['a'][0]) == 1 and len(one['b'][0]) == 2
 
 
 def test_variants_refuses_an_mpc_without_a_label_or_a_label_given_twice(capsys):

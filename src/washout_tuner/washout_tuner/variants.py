@@ -1,7 +1,7 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
 [--set SET[,SET…]|choice] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]
-[--forecast-from-road [--road-lead D]]``:
+[--forecast-from-road [--road-lead D]] [--rows ROWS.csv] [--jobs N]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
@@ -94,8 +94,11 @@ shipped bags' own series, for the same table there.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from multiprocessing import get_context
 
 import numpy as np
 
@@ -597,47 +600,101 @@ SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'shipped': shipped}
 
 
+@dataclass(frozen=True)
+class Feed:
+    """What each MPC with a preview is told ahead (compare): ``forecast_error`` (None:
+    exact) makes each series' forecast, or with ``from_speed`` what its speed tells
+    (FromSpeed: a braking to standstill), with ``from_road`` that and, on a manoeuvre that
+    follows the road's curves (scenarios.follows_road), the road's lateral ahead
+    (motion_cueing.road_preview), its curves shown ``road_lead`` s early."""
+    forecast_error: ForecastError | None = None
+    from_speed: bool = False
+    from_road: bool = False
+    road_lead: float = 0.0
+
+    def scenario(self, name: str, series: tuple[np.ndarray, np.ndarray]) -> Scenario:
+        t, u = series
+        if self.from_speed or self.from_road:
+            return Scenario(name, t, u, known_ahead(series, self.from_road, self.road_lead))
+        return Scenario(name, t, u, self.forecast_error)
+
+
+@dataclass(frozen=True)
+class _Task:
+    """One manoeuvre of one set, every MPC and the classical filter on it: what a worker
+    process is handed (compare_sets)."""
+    classical: WashoutParams
+    mpcs: dict[str, MpcParams]
+    hexapod: Hexapod
+    which: str
+    scenario: Scenario
+
+
+def _run(task: _Task) -> tuple[str, list[Row]]:
+    """(the manoeuvre's line, a Row per MPC and counted axis)."""
+    reference, weights, scen = WashoutParams(), Weights(), task.scenario
+    base, _ = scenario_report(task.classical, scen, task.hexapod, TIER, weights,
+                              reference=reference)
+    cells, rows = [], []
+    for label, params in task.mpcs.items():
+        r, _ = scenario_report(params, scen, task.hexapod, TIER, weights, reference=reference)
+        for ax, a in counted(r['axes']).items():
+            ok = meets(a)
+            ca = base['axes'][ax]
+            c = ca['vehicle_rms_error']
+            lower = a['vehicle_rms_error'] < c
+            rows.append(Row(label, task.which, scen.name, ax, a['vehicle_rms_error'], c,
+                            a['vehicle_correlation'], a['vehicle_delay'], a['false_cues'],
+                            a['spurious_cues'], ok))
+            cells.append(f"{label} {ax}: {a['vehicle_rms_error']:.3f}{' ↓' if lower else ''}"
+                         f" (classical {c:.3f}, {ca['vehicle_delay']:+.2f} s"
+                         f"{spurious(ca)}), {a['vehicle_correlation']:.2f}, "
+                         f"{a['vehicle_delay']:+.2f} s, {100 * a['false_cues']:.1f} %"
+                         f"{spurious(a)} {'✓' if ok else '✗'}")
+    return f'{scen.name}: ' + '; '.join(cells), rows
+
+
+def tally(mpcs: dict[str, MpcParams], rows: list[Row]) -> dict[str, tuple[int, int, int]]:
+    """Per MPC (axes, meeting the criteria, meeting them with the lower RMS error)."""
+    out = {label: [0, 0, 0] for label in mpcs}
+    for r in rows:
+        n = out[r.label]
+        n[0], n[1], n[2] = n[0] + 1, n[1] + r.meets, n[2] + (r.meets and r.lower)
+    return {k: tuple(v) for k, v in out.items()}
+
+
+def compare_sets(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
+                 sets: list[str], feed: Feed = Feed(), jobs: int = 1
+                 ) -> dict[str, tuple[list[str], list[Row]]]:
+    """Set → (a line per manoeuvre, a Row per MPC, manoeuvre and counted axis), in the
+    sets' and their manoeuvres' order.  With ``jobs`` > 1 the manoeuvres of all the sets
+    are shared among that many processes: each runs alone and the same way, so the lines
+    and rows are those of one process (a choice's run over the six choice sets is 3 min
+    of one core here; the tuner's GA shares its candidates the same way)."""
+    tasks = [_Task(classical, mpcs, hexapod, which, feed.scenario(name, series))
+             for which in sets for name, series in SETS[which]().items()]
+    if jobs > 1 and len(tasks) > 1:
+        # the longest series first, so that no core is left idle behind a minute-long one
+        order = sorted(range(len(tasks)), key=lambda i: -tasks[i].scenario.t.size)
+        with ProcessPoolExecutor(min(jobs, len(tasks)), get_context('fork')) as pool:
+            ran = dict(zip(order, pool.map(_run, [tasks[i] for i in order])))
+        done = [ran[i] for i in range(len(tasks))]
+    else:
+        done = [_run(task) for task in tasks]
+    out: dict[str, tuple[list[str], list[Row]]] = {which: ([], []) for which in sets}
+    for task, (line, rows) in zip(tasks, done):
+        out[task.which][0].append(line)
+        out[task.which][1].extend(rows)
+    return out
+
+
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
-            which: str = 'variants', forecast_error: ForecastError | None = None,
-            from_speed: bool = False, from_road: bool = False, road_lead: float = 0.0,
-            rows: list[Row] | None = None
+            which: str = 'variants', feed: Feed = Feed(), jobs: int = 1
             ) -> tuple[list[str], dict[str, tuple[int, int, int]]]:
     """(a line per manoeuvre of the set ``which``, per MPC (axes, meeting the criteria,
-    meeting them with the lower RMS error)); an MPC with a preview is fed each series'
-    forecast as ``forecast_error`` makes it (default: exact), or with ``from_speed`` what
-    its speed tells (FromSpeed: a braking to standstill), with ``from_road`` that and, on a
-    manoeuvre that follows the road's curves (scenarios.follows_road), the road's lateral
-    ahead (motion_cueing.road_preview), its curves shown ``road_lead`` s early.  ``rows``:
-    a Row per MPC and counted axis is appended to it (variant_rows)."""
-    reference, weights = WashoutParams(), Weights()
-    tally = {label: [0, 0, 0] for label in mpcs}
-    lines = []
-    for name, series in SETS[which]().items():
-        t, u = series
-        known = known_ahead(series, from_road, road_lead)
-        scen = Scenario(name, t, u, known if from_speed or from_road else forecast_error)
-        base, _ = scenario_report(classical, scen, hexapod, TIER, weights, reference=reference)
-        cells = []
-        for label, params in mpcs.items():
-            r, _ = scenario_report(params, scen, hexapod, TIER, weights, reference=reference)
-            for ax, a in counted(r['axes']).items():
-                ok = meets(a)
-                ca = base['axes'][ax]
-                c = ca['vehicle_rms_error']
-                lower = a['vehicle_rms_error'] < c
-                n = tally[label]
-                n[0], n[1], n[2] = n[0] + 1, n[1] + ok, n[2] + (ok and lower)
-                if rows is not None:
-                    rows.append(Row(label, which, name, ax, a['vehicle_rms_error'], c,
-                                    a['vehicle_correlation'], a['vehicle_delay'],
-                                    a['false_cues'], a['spurious_cues'], ok))
-                cells.append(f"{label} {ax}: {a['vehicle_rms_error']:.3f}{' ↓' if lower else ''}"
-                             f" (classical {c:.3f}, {ca['vehicle_delay']:+.2f} s"
-                             f"{spurious(ca)}), {a['vehicle_correlation']:.2f}, "
-                             f"{a['vehicle_delay']:+.2f} s, {100 * a['false_cues']:.1f} %"
-                             f"{spurious(a)} {'✓' if ok else '✗'}")
-        lines.append(f'{name}: ' + '; '.join(cells))
-    return lines, {k: tuple(v) for k, v in tally.items()}
+    meeting them with the lower RMS error)), each MPC told what ``feed`` says."""
+    lines, rows = compare_sets(classical, mpcs, hexapod, [which], feed, jobs)[which]
+    return lines, tally(mpcs, rows)
 
 
 def known_ahead(series: tuple[np.ndarray, np.ndarray], from_road: bool,
@@ -668,25 +725,25 @@ def set_names(text: str) -> list[str]:
 
 
 def _report(classical: WashoutParams, mpcs: dict[str, MpcParams], sets: list[str],
-            error: ForecastError, from_speed: bool, from_road: bool = False,
-            road_lead: float = 0.0, rows: list[Row] | None = None) -> None:
+            feed: Feed, jobs: int = 1) -> list[Row]:
     """Each set's lines and tallies; with more than one set, each under its name and the
-    tallies summed at the end."""
+    tallies summed at the end.  Returns every set's rows."""
     total = {label: [0, 0, 0] for label in mpcs}
-    hexapod = Hexapod(truck_cab_hexapod())
-    for which in sets:
-        lines, tally = compare(classical, mpcs, hexapod, which, error, from_speed, from_road,
-                               road_lead, rows)
+    every: list[Row] = []
+    runs = compare_sets(classical, mpcs, Hexapod(truck_cab_hexapod()), sets, feed, jobs)
+    for which, (lines, rows) in runs.items():
         if len(sets) > 1:
             print(f'[{which}]')
         print('\n'.join(lines))
-        for label, counts in tally.items():
+        for label, counts in tally(mpcs, rows).items():
             _tally_line(label, counts)
             total[label] = [a + b for a, b in zip(total[label], counts)]
+        every.extend(rows)
     if len(sets) > 1:
         print(f'[{",".join(sets)}]')
         for label, counts in total.items():
             _tally_line(label, counts)
+    return every
 
 
 def _tally_line(label: str, counts: tuple[int, int, int] | list[int]) -> None:
@@ -765,6 +822,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--rows', metavar='ROWS.csv',
                     help='also write a row per MPC, manoeuvre and counted axis there, for '
                     'variants_diff (variant_rows.py)')
+    ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1, metavar='N',
+                    help='processes the manoeuvres are shared among (the same lines and '
+                    'rows as one; default: the cores, %(default)s here)')
     args = ap.parse_args(argv)
     try:
         classical = load_params_file(args.classical)
@@ -781,11 +841,12 @@ def main(argv: list[str] | None = None) -> int:
         FromSpeed(None, road=True, road_lead=args.road_lead)      # its range, before the run
         if args.rows:
             check_rows_path(args.rows)
+        if args.jobs < 1:
+            raise ValueError(f'--jobs {args.jobs}: at least one process')
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
-    rows: list[Row] = []
-    _report(classical, mpcs, args.which, error, args.forecast_from_speed,
-            args.forecast_from_road, args.road_lead, rows)
+    feed = Feed(error, args.forecast_from_speed, args.forecast_from_road, args.road_lead)
+    rows = _report(classical, mpcs, args.which, feed, args.jobs)
     if args.rows:
         try:
             write_rows(args.rows, rows)
