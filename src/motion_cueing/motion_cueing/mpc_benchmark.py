@@ -98,7 +98,7 @@ def main() -> None:
         steps, solves, fallbacks = step_times(name, t, u, hexapod, params)
         s = solves * 1e3
         result[name] = steps
-        print(f'{name:5s} solve: p50 {np.percentile(s, 50):.3f} ms, p99 '
+        print(f'{name:8s} solve: p50 {np.percentile(s, 50):.3f} ms, p99 '
               f'{np.percentile(s, 99):.3f} ms, max {s.max():.3f} ms, {fallbacks} failed of '
               f'{s.size}')
     for label, p in (('compare:=perceived', params.with_values({'compare': 'perceived'})),

@@ -7,8 +7,8 @@ stroke), with the MPC of mpc.py.  Parameters: the MPC's table (mpc_params.py: we
 horizon, prediction, limits; may be set at run time without a jump), the node settings it
 shares with the washout, ``reference`` (trend | decay | hold), ``compare``
 (specific_force | perceived) and ``vestibular_model``, ``geometry_file`` (the
-hexapod whose workspace the plan keeps to), ``solver`` (daqp | osqp), ``step_budget``,
-``forecast_topic``.
+hexapod whose workspace the plan keeps to), ``solver`` (daqp | osqp | clarabel),
+``step_budget``, ``forecast_topic``.
 It also subscribes ``forecast_topic`` (trajectory_msgs/MultiDOFJointTrajectory,
 motion_common.ros.messages.forecast_of: what the vehicle model knows of its acceleration
 ahead, stamped on the /vehicle/accel time base), used with ``prediction_preview`` > 0 (and

@@ -1,8 +1,9 @@
 """Solvers of the cueing QP (mpc_qp.CueingQP): DAQP on the condensed dense form, handed as
-the least-distance problem (the one used, chosen by scripts/benchmark mpc: README), and
-OSQP on the same problem in sparse form (the benchmark's comparison).  Each keeps its
-workspace between solves (warm start) and returns None where it finds no solution: the
-caller falls back."""
+the least-distance problem (the one used, chosen by scripts/benchmark mpc: README), and the
+benchmark's comparisons on the same problem in sparse form: OSQP (operator splitting) and
+Clarabel (interior point).  DAQP and OSQP keep their workspace between solves (warm
+start); an interior-point method starts each solve afresh.  Each returns None where it
+finds no solution: the caller falls back."""
 from __future__ import annotations
 
 import numpy as np
@@ -133,4 +134,40 @@ class OsqpSolver:
         return r.x if r.info.status_val in (1, 2) else None
 
 
-SOLVERS = {'daqp': DaqpSolver, 'osqp': OsqpSolver}
+class ClarabelSolver:
+    """Clarabel on the same QP in sparse conic form: [I; A] x ≤ upper and −[I; A] x ≤
+    −lower as one nonnegative cone, the rows whose bound is infinite left out.  An
+    interior-point method, so no warm start: the benchmark's third family, beside the
+    active-set and the first-order one."""
+
+    name = 'clarabel'
+
+    def __init__(self, problem: CueingQP) -> None:
+        import clarabel
+        from scipy import sparse
+        self._clarabel, self._sparse = clarabel, sparse
+        self._problem = problem
+        self._p = sparse.csc_matrix(np.triu(problem.hessian))
+        self._eye = np.eye(problem.nx)
+        self._settings = clarabel.DefaultSettings()
+        self._settings.verbose = False
+
+    def solve_workspace(self, f, a_ws, upper, lower):
+        """As solve, given of A only the workspace's rows (DaqpSolver.solve_workspace)."""
+        return self.solve(f, self._problem.full_rows(a_ws), upper, lower)
+
+    def solve(self, f, a, upper, lower):
+        cl = self._clarabel
+        rows = np.vstack([self._eye, a])
+        up, lo = np.isfinite(upper), np.isfinite(lower)
+        g = self._sparse.csc_matrix(np.vstack([rows[up], -rows[lo]]))
+        b = np.concatenate([upper[up], -lower[lo]])
+        try:
+            solution = cl.DefaultSolver(self._p, f, g, b, [cl.NonnegativeConeT(b.size)],
+                                        self._settings).solve()
+        except (ValueError, RuntimeError):   # data it refuses: a failure, as no solution
+            return None
+        return np.asarray(solution.x) if solution.status == cl.SolverStatus.Solved else None
+
+
+SOLVERS = {'daqp': DaqpSolver, 'osqp': OsqpSolver, 'clarabel': ClarabelSolver}

@@ -11,7 +11,7 @@ from hexapod_kinematics.kinematics import Hexapod
 from motion_common.constants import G
 from motion_cueing.mpc import MpcCueing, run_mpc
 from motion_cueing.mpc_qp import RY, CueingQP, Integrators
-from motion_cueing.qp_solvers import DaqpSolver, OsqpSolver
+from motion_cueing.qp_solvers import ClarabelSolver, DaqpSolver, OsqpSolver
 from motion_cueing.mpc_params import MpcParams, horizon_grid, validate
 from motion_cueing.supervisor import CueingSupervisor, Mode
 
@@ -361,9 +361,10 @@ def test_without_its_forecast_the_rate_term_is_left_out_of_the_plan():
     assert none == 0 and np.abs(fed - poses(without, True)[0]).max() > 1e-3
 
 
-def test_daqp_and_osqp_find_the_same_plan():
+@pytest.mark.parametrize('other', [OsqpSolver, ClarabelSolver])
+def test_daqp_and_the_sparse_solvers_find_the_same_plan(other):
     """The same QP (an aggressive moment: constraints active) solved by the dense active-set
-    solver and by the operator-splitting one: the same optimum."""
+    solver and by the operator-splitting and the interior-point ones: the same optimum."""
     t, u = _vehicle('aggressive', 3.0)
     mpc = MpcCueing(workspace=HX, solver='daqp')
     for k in range(t.size):
@@ -373,7 +374,7 @@ def test_daqp_and_osqp_find_the_same_plan():
     f = prob.gain @ prob.offsets(s, ref) + prob.linear
     a, upper, lower = prob.constraints(s, HX, mpc._pose(), ref)
     x_d = mpc._solver.solve(f, a, upper, lower)
-    x_o = OsqpSolver(prob).solve(f, a, upper, lower)
+    x_o = other(prob).solve(f, a, upper, lower)
     assert x_d is not None and x_o is not None
 
     def cost(x):
