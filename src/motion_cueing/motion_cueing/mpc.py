@@ -314,30 +314,41 @@ class MpcCueing:
         if perception is not None:
             e0 = self._errors(self._u)
         s = self.state
-        a = s.held.tolist()
-        p, v, tilt = s.p.tolist(), s.v.tolist(), s.tilt.tolist()
-        s.p = np.array([p[i] + v[i] * dt + 0.5 * a[i] * dt * dt for i in range(3)])
-        s.v = np.array([v[i] + a[i] * dt for i in range(3)])
+        ax, ay, az, rx, ry, yaw = s.held.tolist()
+        px, py, pz = s.p.tolist()
+        vx, vy, vz = s.v.tolist()
+        tx, ty = s.tilt.tolist()
+        # each component written out (a comprehension over range(3) is a call of its own)
+        s.p = np.array((px + vx * dt + 0.5 * ax * dt * dt, py + vy * dt + 0.5 * ay * dt * dt,
+                        pz + vz * dt + 0.5 * az * dt * dt))
+        s.v = np.array((vx + ax * dt, vy + ay * dt, vz + az * dt))
         if self._tilt_felt is not None:     # the canals fed the tilt rates held
             self._tilt_felt = [c.advance(x, dt, r, r) for c, x, r in
                                zip(self._problem.tilt_canals, self._tilt_felt, s.held[3:5])]
-        s.tilt = np.array([tilt[0] + a[RX] * dt, tilt[1] + a[RY] * dt])
-        s.yaw += s.yaw_rate * dt + 0.5 * a[YAW] * dt * dt
-        s.yaw_rate += a[YAW] * dt
-        now, before = scaled.tolist(), self._u.tolist()
-        w = s.omega.tolist()
-        s.omega = np.array([w[i] + (now[3 + i] - w[i] / OMEGA_LEAK) * dt for i in range(3)])
+        s.tilt = np.array((tx + rx * dt, ty + ry * dt))
+        s.yaw += s.yaw_rate * dt + 0.5 * yaw * dt * dt
+        s.yaw_rate += yaw * dt
+        nx, ny, nz, n3, n4, n5 = scaled.tolist()
+        bx, by, bz = self._u[:3].tolist()
+        wx, wy, wz = s.omega.tolist()
+        s.omega = np.array((wx + (n3 - wx / OMEGA_LEAK) * dt, wy + (n4 - wy / OMEGA_LEAK) * dt,
+                            wz + (n5 - wz / OMEGA_LEAK) * dt))
         # the input's rate of change, low-passed over RATE_FILTER (a noisy input's slope)
         if dt != self._slope_dt:     # the same factor while the samples come regularly
             self._slope_dt, self._slope_keep = dt, float(np.exp(-dt / RATE_FILTER))
-        keep, slope = self._slope_keep, s.slope.tolist()
-        rate = [(now[i] - before[i]) / dt for i in range(3)]
-        s.slope = np.array([rate[i] + (slope[i] - rate[i]) * keep for i in range(3)])
-        level, held_for = s.level.tolist(), s.held_for.tolist()
-        held = [abs(now[i] - level[i]) <= HOLD_BAND + HOLD_SHARE * abs(level[i])
-                for i in range(3)]
-        s.held_for = np.array([held_for[i] + dt if held[i] else 0.0 for i in range(3)])
-        s.level = np.array([level[i] if held[i] else now[i] for i in range(3)])
+        keep = self._slope_keep
+        sx, sy, sz = s.slope.tolist()
+        dx, dy, dz = (nx - bx) / dt, (ny - by) / dt, (nz - bz) / dt    # its rate now
+        s.slope = np.array((dx + (sx - dx) * keep, dy + (sy - dy) * keep,
+                            dz + (sz - dz) * keep))
+        lx, ly, lz = s.level.tolist()
+        fx, fy, fz = s.held_for.tolist()
+        on_x = abs(nx - lx) <= HOLD_BAND + HOLD_SHARE * abs(lx)     # still on its level
+        on_y = abs(ny - ly) <= HOLD_BAND + HOLD_SHARE * abs(ly)
+        on_z = abs(nz - lz) <= HOLD_BAND + HOLD_SHARE * abs(lz)
+        s.held_for = np.array((fx + dt if on_x else 0.0, fy + dt if on_y else 0.0,
+                               fz + dt if on_z else 0.0))
+        s.level = np.array((lx if on_x else nx, ly if on_y else ny, lz if on_z else nz))
         self._since_plan += dt
         self._t += dt
         if perception is not None:
@@ -574,28 +585,33 @@ class MpcCueing:
         rate then peaks at 3.37 °/s on the step against 3.14 °/s commanded plainly,
         README)."""
         p, s, hv = self.params, self.state, self._heave
-        a = s.held.tolist()
-        th = s.tilt.tolist()
-        tilt = np.array([th[1], -th[0], 0.0])
-        rate = [a[RY], -a[RX], s.yaw_rate]
+        ax, ay, az, rx, ry, yaw = s.held.tolist()
+        tx, ty = s.tilt.tolist()
+        roll_rate, pitch_rate, yaw_rate = ry, -rx, s.yaw_rate
         # the tilt's rate steps at a replan: its acceleration as one step's impulse
-        accel = [0.0, 0.0, a[YAW]]
+        roll_acc = pitch_acc = 0.0
         if self._dt > 0.0:
-            last = self._last_rate
-            accel[:2] = [(rate[i] - last[i]) / self._dt for i in range(2)]
-        self._last_rate = rate[:2]
+            last, dt = self._last_rate, self._dt
+            roll_acc, pitch_acc = (roll_rate - last[0]) / dt, (pitch_rate - last[1]) / dt
+        self._last_rate = [roll_rate, pitch_rate]
         k, w, z = self._lead_share, p.actuator_omega, p.actuator_zeta
-        # on floats, the same operations in the same order as on arrays (_advance)
-        pos, vel, feed = s.p.tolist(), s.v.tolist(), HEAVE_ONLY
-        position = [pos[i] + k * actuator_lead(vel[i], a[i], w, z) + hv.offset * feed[i]
-                    for i in range(3)]
-        rpy = [th[1], -th[0], s.yaw]
-        rpy = [rpy[i] + k * actuator_lead(rate[i], accel[i], w, z) for i in range(3)]
+        # on floats, the same operations in the same order as on arrays (_advance), each
+        # component written out; the heave feedthrough is z's alone (HEAVE_ONLY)
+        (px, py, pz), (vx, vy, vz), (fx, fy, fz) = s.p.tolist(), s.v.tolist(), HEAVE_ONLY
+        position = (px + k * actuator_lead(vx, ax, w, z) + hv.offset * fx,
+                    py + k * actuator_lead(vy, ay, w, z) + hv.offset * fy,
+                    pz + k * actuator_lead(vz, az, w, z) + hv.offset * fz)
+        rpy = (ty + k * actuator_lead(roll_rate, roll_acc, w, z),
+               -tx + k * actuator_lead(pitch_rate, pitch_acc, w, z),
+               s.yaw + k * actuator_lead(yaw_rate, yaw, w, z))
         return WashoutOutput(desired=self._desired.copy(), position=np.array(position),
-                             velocity=np.array([vel[i] + hv.velocity * feed[i]
-                                                for i in range(3)]),
-                             accel=np.array([a[i] + hv.accel * feed[i] for i in range(3)]),
-                             rpy=np.array(rpy), rpy_rate=np.array(rate), tilt=tilt)
+                             velocity=np.array((vx + hv.velocity * fx, vy + hv.velocity * fy,
+                                                vz + hv.velocity * fz)),
+                             accel=np.array((ax + hv.accel * fx, ay + hv.accel * fy,
+                                             az + hv.accel * fz)),
+                             rpy=np.array(rpy), rpy_rate=np.array((roll_rate, pitch_rate,
+                                                                   yaw_rate)),
+                             tilt=np.array((ty, -tx, 0.0)))
 
 
 Forecasts = Callable[[int], tuple[np.ndarray, np.ndarray]]
