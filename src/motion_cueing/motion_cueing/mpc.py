@@ -525,10 +525,10 @@ class MpcCueing:
         a_ws, upper, lower = prob.constraints(s, self.workspace, pose, ref, self._tilt_felt,
                                               self._tilt_lookahead(), workspace_only=True)
         t0 = time.perf_counter()
-        x = solver.solve_workspace(f, a_ws, upper, lower)
+        x = _solved(solver, f, a_ws, upper, lower)
         if x is None:       # the yaw the vehicle asks may be beyond the workspace
             self.yaw_relaxed += 1
-            x = solver.solve_workspace(f, a_ws, *prob.relaxed(s, ref, upper, lower))
+            x = _solved(solver, f, a_ws, *prob.relaxed(s, ref, upper, lower))
         took = time.perf_counter() - t0
         self.solves += 1
         self.solve_seconds.append(took)
@@ -612,6 +612,22 @@ class MpcCueing:
                              rpy=np.array(rpy), rpy_rate=np.array((roll_rate, pitch_rate,
                                                                    yaw_rate)),
                              tilt=np.array((ty, -tx, 0.0)))
+
+
+def _solved(solver, f: np.ndarray, a_ws: np.ndarray, upper: np.ndarray,
+            lower: np.ndarray) -> np.ndarray | None:
+    """The solver's plan, or None (a failure: the caller falls back and counts it) where
+    a row's bounds contradict each other or the solver raises.  Why: given bounds with
+    lower > upper, DAQP refuses the update, keeps the last problem and solves that again
+    (its old plan, flagged optimal), or fails to set up and then raises; OSQP raises.  The
+    constraints are built so that this does not happen; a plan must not reach the
+    platform, nor the node stop, if it ever does."""
+    if np.any(lower > upper):
+        return None
+    try:
+        return solver.solve_workspace(f, a_ws, upper, lower)
+    except Exception:       # a solver's own error (OSQP's, DAQP's) is a failed solve
+        return None
 
 
 Forecasts = Callable[[int], tuple[np.ndarray, np.ndarray]]

@@ -92,10 +92,15 @@ class DaqpSolver:
         shift = m @ v
         up, lo = upper + shift, lower + shift
         if self._model is None:
-            self._model = self._daqp.Model()
-            self._model.setup(np.eye(self._zero.size), self._zero, m, up, lo)
-        else:
-            self._model.update(A=m, bupper=up, blower=lo)
+            model = self._daqp.Model()
+            if model.setup(np.eye(self._zero.size), self._zero, m, up, lo)[0] < 0:
+                return None               # no model set up: solve() would raise
+            self._model = model
+        elif self._model.update(A=m, bupper=up, blower=lo) < 0:
+            # refused (bounds that contradict each other): DAQP keeps the last problem's
+            # data and would solve that again, its old plan flagged optimal
+            self._model = None            # set up afresh at the next plan
+            return None
         z, _, flag, _ = self._model.solve()
         return self._rinv @ (np.asarray(z) - v) if flag > 0 else None
 

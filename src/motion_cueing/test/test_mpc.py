@@ -484,6 +484,61 @@ def test_a_hessian_that_cannot_be_factored_fails_each_solve_and_raises_nothing()
     assert DaqpSolver(prob).solve(f, a, upper, lower) is not None
 
 
+def test_bounds_that_contradict_each_other_are_a_failed_solve_not_the_last_plan():
+    """DAQP refuses an update whose bounds contradict each other (a row's lower above its
+    upper), keeps the last problem and would solve that again, its old plan flagged
+    optimal; set up cold on such bounds, it has no model and its solve raises.  Both are
+    failures (None), and the solver plans again once the bounds are sound."""
+    mpc = MpcCueing(workspace=HX)
+    for k in range(20):
+        mpc.step(0.0 if k == 0 else 0.01, np.array([1.0, 0.5, 0.0, 0.0, 0.0, 0.0]))
+    prob, f, (a, upper, lower) = _qp_at(mpc)
+    crossed = upper.copy()
+    crossed[prob.nx + 5] = lower[prob.nx + 5] - 1.0       # a general row, lower > upper
+    warm = DaqpSolver(prob)
+    good = warm.solve(f, a, upper, lower)
+    assert good is not None
+    assert warm.solve(f, a, crossed, lower) is None        # not the last plan again
+    np.testing.assert_allclose(warm.solve(f, a, upper, lower), good, atol=1e-9)
+    assert DaqpSolver(prob).solve(f, a, crossed, lower) is None   # cold: raises nothing
+
+
+@pytest.mark.parametrize('failure', ['raises', 'crossed bounds'])
+def test_a_solver_error_or_crossed_bounds_is_a_counted_fallback(failure):
+    """The plan's solve guarded whatever the solver: a solver that raises (OSQP on bounds
+    that contradict each other) and bounds with a row's lower above its upper never reach
+    the solver's plan into the platform's command: each is a fallback, counted."""
+    mpc = MpcCueing(workspace=HX)
+    for k in range(50):
+        mpc.step(0.0 if k == 0 else 0.01, [1.0, 0.5, 0, 0, 0, 0])
+    called = []
+    if failure == 'raises':
+        def solve(*args):
+            called.append(1)
+            raise RuntimeError('solver error')
+    else:
+        prob = mpc._problem
+        build = prob.constraints
+
+        def crossed(*args, **kwargs):
+            a_ws, upper, lower = build(*args, **kwargs)
+            upper = upper.copy()
+            upper[0] = lower[0] - 1.0
+            return a_ws, upper, lower
+        prob.constraints = crossed
+
+        def solve(*args):
+            called.append(1)
+            return np.zeros(prob.nx)        # what a solver that ignored them might give
+    mpc._solver.solve_workspace = solve
+    before = mpc.fallbacks
+    for k in range(50):
+        out = mpc.step(0.01, [1.0, 0.5, 0, 0, 0, 0])
+        assert np.all(np.isfinite(out.position)) and np.all(np.isfinite(out.rpy))
+    assert mpc.fallbacks - before == 10                        # every 50 ms, counted
+    assert bool(called) == (failure == 'raises')               # crossed: not even asked
+
+
 def test_a_failed_solve_never_reaches_the_platform():
     mpc = MpcCueing(workspace=HX)
     for k in range(50):
