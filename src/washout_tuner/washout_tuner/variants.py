@@ -669,23 +669,37 @@ def compare_sets(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: 
     """Set → (a line per manoeuvre, a Row per MPC, manoeuvre and counted axis), in the
     sets' and their manoeuvres' order.  With ``jobs`` > 1 the manoeuvres of all the sets
     are shared among that many processes: each runs alone and the same way, so the lines
-    and rows are those of one process (a choice's run over the six choice sets is 3 min
-    of one core here; the tuner's GA shares its candidates the same way)."""
+    and rows are those of one process (the six choice sets with two MPCs fed the road
+    take 3 min of one core here; the tuner's GA shares its candidates the same way).
+    On a terminal, how many have run so far is shown on stderr."""
     tasks = [_Task(classical, mpcs, hexapod, which, feed.scenario(name, series))
              for which in sets for name, series in SETS[which]().items()]
+    # the longest series first, so that no core is left idle behind a minute-long one
+    order = sorted(range(len(tasks)), key=lambda i: -tasks[i].scenario.t.size)
+    ran: dict[int, tuple[str, list[Row]]] = {}
     if jobs > 1 and len(tasks) > 1:
-        # the longest series first, so that no core is left idle behind a minute-long one
-        order = sorted(range(len(tasks)), key=lambda i: -tasks[i].scenario.t.size)
         with ProcessPoolExecutor(min(jobs, len(tasks)), get_context('fork')) as pool:
-            ran = dict(zip(order, pool.map(_run, [tasks[i] for i in order])))
-        done = [ran[i] for i in range(len(tasks))]
+            for i, result in zip(order, pool.map(_run, [tasks[i] for i in order])):
+                ran[i] = result
+                _progress(len(ran), len(tasks))
     else:
-        done = [_run(task) for task in tasks]
+        for i in order:
+            ran[i] = _run(tasks[i])
+            _progress(len(ran), len(tasks))
+    done = [ran[i] for i in range(len(tasks))]
     out: dict[str, tuple[list[str], list[Row]]] = {which: ([], []) for which in sets}
     for task, (line, rows) in zip(tasks, done):
         out[task.which][0].append(line)
         out[task.which][1].extend(rows)
     return out
+
+
+def _progress(done: int, total: int) -> None:
+    """``done`` of ``total`` manoeuvres run, on stderr where that is a terminal (a log or
+    the demo's output gets nothing)."""
+    if sys.stderr.isatty():
+        print(f'\rvariants: {done} of {total} manoeuvres run', end='\n' if done == total
+              else '', file=sys.stderr, flush=True)
 
 
 def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
