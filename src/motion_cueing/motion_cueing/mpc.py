@@ -328,11 +328,12 @@ class MpcCueing:
         s.tilt = np.array((tx + rx * dt, ty + ry * dt))
         s.yaw += s.yaw_rate * dt + 0.5 * yaw * dt * dt
         s.yaw_rate += yaw * dt
-        nx, ny, nz, n3, n4, n5 = scaled.tolist()
-        bx, by, bz = self._u[:3].tolist()
+        nx, ny, nz, alpha_x, alpha_y, alpha_z = scaled.tolist()    # the input now
+        bx, by, bz = self._u[:3].tolist()                              # and before
         wx, wy, wz = s.omega.tolist()
-        s.omega = np.array((wx + (n3 - wx / OMEGA_LEAK) * dt, wy + (n4 - wy / OMEGA_LEAK) * dt,
-                            wz + (n5 - wz / OMEGA_LEAK) * dt))
+        s.omega = np.array((wx + (alpha_x - wx / OMEGA_LEAK) * dt,
+                            wy + (alpha_y - wy / OMEGA_LEAK) * dt,
+                            wz + (alpha_z - wz / OMEGA_LEAK) * dt))
         # the input's rate of change, low-passed over RATE_FILTER (a noisy input's slope)
         if dt != self._slope_dt:     # the same factor while the samples come regularly
             self._slope_dt, self._slope_keep = dt, float(np.exp(-dt / RATE_FILTER))
