@@ -16,6 +16,7 @@ import numpy as np
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
 
+from .benchmark import best_of
 from .mpc import MpcCueing, run_mpc
 from .qp_solvers import SOLVERS
 from .mpc_params import MpcParams, load_mpc_params_file
@@ -55,18 +56,6 @@ def step_times(solver: str, t: np.ndarray, u: np.ndarray, hexapod: Hexapod,
         mpc.step(0.0 if k == 0 else 0.01, u[k])
         steps[k] = time.perf_counter() - t0
     return steps, np.array(mpc.solve_seconds), mpc.fallbacks
-
-
-def offline_seconds(t: np.ndarray, u: np.ndarray, hexapod: Hexapod, params: MpcParams,
-                    repeat: int = 3) -> float:
-    """The best wall time (s) of ``repeat`` offline runs of the series (run_mpc, what the
-    tuner and ``evaluate`` run per candidate and bag): what a tuning's time is made of."""
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        run_mpc(params, t, u, hexapod)
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def _floor(seconds: float = 2.0) -> np.ndarray:
@@ -109,7 +98,9 @@ def main() -> None:
         ms = step_times('daqp', t, u, hexapod, p)[0][1:] * 1e3
         print(f'  {label}: step p50 {np.percentile(ms, 50):.3f} ms, p99 '
               f'{np.percentile(ms, 99):.3f} ms, max {ms.max():.3f} ms')
-    best = offline_seconds(t, u, hexapod, params)
+    # the offline form the tuner and evaluate run per candidate and bag: what a tuning's
+    # time is made of
+    best = best_of(lambda: run_mpc(params, t, u, hexapod), 3)
     print(f'offline run_mpc (the tuner\'s form, one candidate) of the {t[-1]:.0f}-s signal: '
           f'best of 3 {best:.3f} s, {best / t.size * 1e6:.0f} µs a sample')
     ms = result['daqp'][1:] * 1e3

@@ -167,11 +167,8 @@ class ClarabelSolver:
         up, lo = np.isfinite(upper), np.isfinite(lower)
         g = self._sparse.csc_matrix(np.vstack([rows[up], -rows[lo]]))
         b = np.concatenate([upper[up], -lower[lo]])
-        try:
-            solution = cl.DefaultSolver(self._p, f, g, b, [cl.NonnegativeConeT(b.size)],
-                                        self._settings).solve()
-        except (ValueError, RuntimeError):   # data it refuses: a failure, as no solution
-            return None
+        solution = cl.DefaultSolver(self._p, f, g, b, [cl.NonnegativeConeT(b.size)],
+                                    self._settings).solve()
         return np.asarray(solution.x) if solution.status == cl.SolverStatus.Solved else None
 
 

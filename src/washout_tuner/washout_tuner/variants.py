@@ -602,7 +602,7 @@ SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
 
 @dataclass(frozen=True)
 class Feed:
-    """What each MPC with a preview is told ahead (compare): ``forecast_error`` (None:
+    """What each MPC with a preview is told ahead (compare_sets): ``forecast_error`` (None:
     exact) makes each series' forecast, or with ``from_speed`` what its speed tells
     (FromSpeed: a braking to standstill), with ``from_road`` that and, on a manoeuvre that
     follows the road's curves (scenarios.follows_road), the road's lateral ahead
@@ -700,15 +700,6 @@ def _progress(done: int, total: int) -> None:
     if sys.stderr.isatty():
         print(f'\rvariants: {done} of {total} manoeuvres run', end='\n' if done == total
               else '', file=sys.stderr, flush=True)
-
-
-def compare(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
-            which: str = 'variants', feed: Feed = Feed(), jobs: int = 1
-            ) -> tuple[list[str], dict[str, tuple[int, int, int]]]:
-    """(a line per manoeuvre of the set ``which``, per MPC (axes, meeting the criteria,
-    meeting them with the lower RMS error)), each MPC told what ``feed`` says."""
-    lines, rows = compare_sets(classical, mpcs, hexapod, [which], feed, jobs)[which]
-    return lines, tally(mpcs, rows)
 
 
 def known_ahead(series: tuple[np.ndarray, np.ndarray], from_road: bool,
