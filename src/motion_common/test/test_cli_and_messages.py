@@ -5,7 +5,7 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from motion_common.refusal import Refusal, RefusalKind
-from motion_common.ros.cli import fail, own_args, split_ros_args
+from motion_common.ros.cli import ctrl_c_ends, fail, own_args, split_ros_args
 from motion_common.ros.messages import diagnostic_value, pose_of, set_pose, set_stamp, stamp_ns
 
 
@@ -20,6 +20,25 @@ def test_fail_prints_one_line_and_returns_2(capsys):
     assert capsys.readouterr().err == 'tool: error: first line\n'
     assert fail('tool', Refusal(RefusalKind.NOT_FINITE)) == 2
     assert capsys.readouterr().err == 'tool: error: NaN or infinity\n'
+
+
+def test_ctrl_c_is_one_line_and_the_shells_status_130_the_rest_passes_through(capsys):
+    @ctrl_c_ends('tool')
+    def main(kept=''):
+        if kept == 'error':
+            raise ValueError('not a Ctrl-C')
+        raise KeyboardInterrupt(kept) if kept else KeyboardInterrupt
+    assert main() == 130 == 128 + 2                  # 128 + SIGINT
+    assert capsys.readouterr().err == 'tool: interrupted\n'
+    assert main('out/run.pkl holds what was done') == 130
+    assert capsys.readouterr().err == 'tool: interrupted: out/run.pkl holds what was done\n'
+    try:
+        main('error')
+    except ValueError:
+        pass
+    else:
+        raise AssertionError('another error must not be taken for a Ctrl-C')
+    assert main.__name__ == 'main'
 
 
 def test_stamps_round_trip_in_integer_nanoseconds():

@@ -1,4 +1,4 @@
-"""``ros2 run washout_tuner make_bags | evaluate | tune``: arguments and dispatch only (the
+"""``ros2 run washout_tuner evaluate | tune``: arguments and dispatch only (the
 chain is chain.py, the reports reporting.py, the graph live.py).  Any bad bag, file,
 argument or unanswering graph is one line ``<tool>: error: …`` and exit 2; outputs appear
 only when complete (reporting.Output).
@@ -8,7 +8,6 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import shutil
 import time
 from pathlib import Path
 
@@ -16,19 +15,17 @@ import numpy as np
 
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.cli import fail, own_args
+from motion_common.ros.cli import ctrl_c_ends, fail, own_args
 from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file
 
 from . import reporting
-from .bags import write_accel_bag
 from .chain import FITNESSES, RETURN_CUES, TIERS, Weights, candidate
 from .driven_bags import add_speed_arguments, check_speed_use, load_scenarios
 from .errors import ToolError, UsageError
 from .ga import GaSettings, run
 from .genes import decode, encode, mpc_genes, washout_genes
 from .problem import DaskEvaluator, Evaluator, PopulationScorer, Problem, Scenario
-from .scenarios import SCENARIOS, initial_speed
 
 
 def _main(fn, prog: str, argv) -> int:
@@ -237,6 +234,9 @@ def _tune(argv) -> int:
     try:
         hof, logs = run(evaluator, len(genes), settings, checkpoint, args.resume, seed,
                         config)
+    except KeyboardInterrupt:   # the generations done are saved after each
+        raise KeyboardInterrupt(f'{checkpoint} holds the generations done; --resume '
+                                'goes on from them') from None
     finally:
         evaluator.close()
     wall = time.monotonic() - t0
@@ -264,32 +264,9 @@ def _tune(argv) -> int:
     return _wrote(written, args.out)
 
 
-def _make_bags(argv) -> int:
-    ap = argparse.ArgumentParser(prog='make_bags', description='Write the scenario bags '
-                                 '(/vehicle/accel, AccelStamped, 100 Hz) into a folder.')
-    ap.add_argument('--out', required=True)
-    ap.add_argument('--only', action='append', choices=sorted(SCENARIOS))
-    ap.add_argument('--force', action='store_true', help='replace existing bags')
-    args = ap.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    for name in args.only or sorted(SCENARIOS):
-        t, u = series = SCENARIOS[name]()
-        v0 = initial_speed(series)
-        path = out / name
-        if path.exists():
-            if not args.force:
-                print(f'{path}: exists, kept (use --force to replace)')
-                continue
-            shutil.rmtree(path)
-        write_accel_bag(path, t, u)
-        print(f'{path}: {t.size} samples, {t[-1]:.1f} s; --initial-speed '
-              f'{name}={"none" if v0 is None else f"{v0:.4g}"}')
-    return 0
-
-
 def _entry(fn, prog: str):
     """The console entry point ``prog`` (setup.py) of the tool ``fn``."""
+    @ctrl_c_ends(prog)
     def main(argv=None) -> int:
         return _main(fn, prog, argv)
     return main
@@ -297,4 +274,3 @@ def _entry(fn, prog: str):
 
 evaluate_main = _entry(_evaluate, 'evaluate')
 tune_main = _entry(_tune, 'tune')
-make_bags_main = _entry(_make_bags, 'make_bags')

@@ -27,14 +27,13 @@ import argparse
 import json
 import math
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.cli import fail
+from motion_common.ros.cli import ctrl_c_ends, fail
 from motion_cueing.mpc_params import spec_of
 from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file, write_params_file
@@ -43,6 +42,7 @@ from .bags import read_scenario, uniform
 from .chain import Weights
 from .driver import GOOD, counted, meets
 from .errors import ToolError
+from .pools import worker_pool
 from .problem import Scenario
 from .reporting import scenario_report
 from .variants import variants
@@ -163,6 +163,7 @@ def _evaluate(values: dict[str, float]) -> dict:
     return {'met': met, 'soft': round(soft, 4), 'values': values, 'axes': axes}
 
 
+@ctrl_c_ends('preset_search')
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='preset_search', description=__doc__.split('\n\n')[0])
     ap.add_argument('classical', help='the tuned classical washout (tuned.yaml of tune)')
@@ -201,14 +202,19 @@ def main(argv: list[str] | None = None) -> int:
     else:
         candidates = [draw(rng) for _ in range(args.samples)]
     best: dict | None = None
-    with ProcessPoolExecutor(args.jobs, initializer=_start, initargs=(bags, base)) \
-            as pool, open(out / 'candidates.jsonl', 'w', encoding='utf-8') as log:
-        for i, result in enumerate(pool.map(_evaluate, candidates), 1):
-            log.write(json.dumps(result) + '\n')
-            if best is None or (result['met'], result['soft']) > (best['met'], best['soft']):
-                best = result
-                print(f'{i}/{args.samples}: {best["met"]} axes meet every criterion '
-                      f'(margins {best["soft"]:.2f})', flush=True)
+    i = 0
+    with worker_pool(args.jobs, _start, (bags, base)) as pool, \
+            open(out / 'candidates.jsonl', 'w', encoding='utf-8') as log:
+        try:
+            for i, result in enumerate(pool.imap(_evaluate, candidates), 1):
+                log.write(json.dumps(result) + '\n')
+                if best is None or (result['met'], result['soft']) > (best['met'],
+                                                                     best['soft']):
+                    best = result
+                    print(f'{i}/{args.samples}: {best["met"]} axes meet every criterion '
+                          f'(margins {best["soft"]:.2f})', flush=True)
+        except KeyboardInterrupt:
+            raise KeyboardInterrupt(f'{log.name} holds the {i} candidates scored') from None
     assert best is not None
     n_axes = len(best['axes'])
     write_params_file(str(out / 'best.yaml'), base.with_values(best['values']),

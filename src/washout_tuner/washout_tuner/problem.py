@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from multiprocessing import get_context
 from typing import Protocol
 
 import numpy as np
@@ -21,6 +20,7 @@ from motion_cueing.params import WashoutParams
 from .chain import Weights, candidate, candidates, evaluate_batch
 from .forecast_error import ForecastError, FromSpeed
 from .genes import Gene, decode
+from .pools import worker_pool
 
 
 @dataclass
@@ -99,13 +99,19 @@ class Evaluator:
         self.workers = max(1, int(workers))
         self._pool = None
         if self.workers > 1:
-            self._pool = get_context('fork').Pool(self.workers, _init_worker, (problem, genes))
+            self._pool = worker_pool(self.workers, _init_worker, (problem, genes))
 
     def __call__(self, population: np.ndarray):
         if self._pool is None or population.shape[0] < 2:
             return self.problem.score(self.genes, population)
         chunks = np.array_split(population, min(self.workers, population.shape[0]))
-        parts = self._pool.map(_score_chunk, chunks)
+        try:
+            parts = self._pool.map(_score_chunk, chunks)
+        except KeyboardInterrupt:     # Ctrl-C: the workers' chunks are not waited for
+            self._pool.terminate()
+            self._pool.join()
+            self._pool = None
+            raise
         return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
                 np.concatenate([p[2] for p in parts]))
 

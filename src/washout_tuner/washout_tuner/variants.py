@@ -96,15 +96,13 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
-from multiprocessing import get_context
 
 import numpy as np
 
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.cli import fail
+from motion_common.ros.cli import ctrl_c_ends, fail
 from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file
 
@@ -114,6 +112,7 @@ from .chain import Weights
 from .comparison import spurious
 from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
+from .pools import worker_pool
 from .problem import Scenario
 from .reporting import scenario_report
 from .variant_rows import Row, check_rows_path, write_rows
@@ -678,8 +677,8 @@ def compare_sets(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: 
     order = sorted(range(len(tasks)), key=lambda i: -tasks[i].scenario.t.size)
     ran: dict[int, tuple[str, list[Row]]] = {}
     if jobs > 1 and len(tasks) > 1:
-        with ProcessPoolExecutor(min(jobs, len(tasks)), get_context('fork')) as pool:
-            for i, result in zip(order, pool.map(_run, [tasks[i] for i in order])):
+        with worker_pool(min(jobs, len(tasks))) as pool:   # its end: terminate
+            for i, result in zip(order, pool.imap(_run, [tasks[i] for i in order])):
                 ran[i] = result
                 _progress(len(ran), len(tasks))
     else:
@@ -772,6 +771,7 @@ def _mpcs(specs: list[str]) -> dict[str, MpcParams]:
     return out
 
 
+@ctrl_c_ends('variants')
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='variants', description=__doc__.split('\n\n')[0])
     ap.add_argument('classical', help='the tuned classical washout (tuned.yaml of tune)')

@@ -4,9 +4,10 @@ No rclpy here: the offline tools use it too.
 """
 from __future__ import annotations
 
+import functools
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 ROS_ARGS = '--ros-args'
 
@@ -62,3 +63,24 @@ def fail(prog: str, what: object) -> int:
     line = text.splitlines()[0] if text else type(what).__name__
     print(f'{prog}: error: {line}', file=sys.stderr)
     return 2
+
+
+INTERRUPTED = 130   # 128 + SIGINT: what a shell reports for a command Ctrl-C stopped
+
+
+def ctrl_c_ends(prog: str) -> Callable[[Callable[..., int]], Callable[..., int]]:
+    """Decorator of an offline tool's ``main``: Ctrl-C (SIGINT) ends it with one line
+    ``PROG: interrupted`` on stderr (``: WHAT`` after it if the tool raised
+    ``KeyboardInterrupt(WHAT)``: what it kept) and exit status 130, not a traceback.  A
+    tool writes its outputs only when they are complete, so nothing half-written is left."""
+    def wrap(main: Callable[..., int]) -> Callable[..., int]:
+        @functools.wraps(main)
+        def run(*args, **kwargs) -> int:
+            try:
+                return main(*args, **kwargs)
+            except KeyboardInterrupt as stop:
+                kept = str(stop).strip()
+                print(f'{prog}: interrupted{": " + kept if kept else ""}', file=sys.stderr)
+                return INTERRUPTED
+        return run
+    return wrap

@@ -1,0 +1,86 @@
+"""Ctrl-C on the tuner's tools: SIGINT to the whole process group, as a terminal sends it
+to the tool and its worker processes alike.  Before the workers left SIGINT to the main
+process, ``tune --workers 2`` printed the workers' tracebacks and then waited for their
+lost results for ever."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from washout_tuner.bags import write_accel_bag
+from washout_tuner.scenarios import SCENARIOS
+
+TUNE = 'import sys; from washout_tuner.cli import tune_main; sys.exit(tune_main())'
+
+
+def _tune(out: Path, bag: Path, *extra: str) -> subprocess.Popen:
+    # the MPC, so that a generation takes long enough (about a second) to be stopped in
+    return subprocess.Popen(
+        [sys.executable, '-c', TUNE, '--algorithm', 'mpc', '--bag', str(bag),
+         '--population', '8', '--generations', '3', '--workers', '2', '--out', str(out),
+         *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        start_new_session=True, env={**os.environ, 'PYTHONPATH': os.pathsep.join(sys.path)})
+
+
+def _group_alive(pgid: int) -> bool:
+    try:
+        os.killpg(pgid, 0)
+        return True
+    except ProcessLookupError:
+        return False
+
+
+def test_ctrl_c_stops_a_tuning_and_its_workers_at_once_and_resume_finishes_it(tmp_path):
+    t, u = SCENARIOS['braking']()
+    bag = tmp_path / 'braking'
+    write_accel_bag(bag, t[:801], u[:801])           # 8 s: a generation takes a second
+    out = tmp_path / 'tuned'
+    proc = _tune(out, bag)
+    deadline = time.monotonic() + 120.0
+    while not (out / 'checkpoint.pkl').exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert (out / 'checkpoint.pkl').exists(), proc.communicate(timeout=60)
+    time.sleep(0.3)                                  # into the next generation's scoring
+    os.killpg(proc.pid, signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        raise AssertionError('tune did not stop within 20 s of Ctrl-C') from None
+    assert proc.returncode == 130, err
+    assert 'Traceback' not in err, err
+    assert err.strip().splitlines()[-1] == (f'tune: interrupted: {out / "checkpoint.pkl"} '
+                                            'holds the generations done; --resume goes on '
+                                            'from them')
+    time.sleep(0.5)
+    assert not _group_alive(proc.pid), 'a worker outlived the tuning'
+    assert not (out / 'tuned.yaml').exists()
+    resumed = _tune(out, bag, '--resume')
+    _, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0, err
+    whole = _tune(tmp_path / 'whole', bag)
+    _, err = whole.communicate(timeout=300)
+    assert whole.returncode == 0, err
+    assert (out / 'tuned.yaml').read_text() == (tmp_path / 'whole' / 'tuned.yaml').read_text()
+
+
+def test_make_bags_stopped_while_writing_leaves_no_short_bag(tmp_path, monkeypatch):
+    from washout_tuner import make_bags
+    real = make_bags.write_accel_bag
+
+    def stopped(path, t, u):                # Ctrl-C with a tenth of the bag written
+        real(path, t[:t.size // 10], u[:t.size // 10])
+        raise KeyboardInterrupt
+    monkeypatch.setattr(make_bags, 'write_accel_bag', stopped)
+    assert make_bags.main(['--out', str(tmp_path), '--only', 'braking']) == 130
+    assert not (tmp_path / 'braking').exists()
+    monkeypatch.setattr(make_bags, 'write_accel_bag', real)
+    assert make_bags.main(['--out', str(tmp_path), '--only', 'braking']) == 0
+    from washout_tuner.bags import read_scenario
+    t = read_scenario(tmp_path / 'braking')[0]
+    assert t.size == SCENARIOS['braking']()[0].size
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['braking']
