@@ -84,3 +84,27 @@ def test_make_bags_stopped_while_writing_leaves_no_short_bag(tmp_path, monkeypat
     t = read_scenario(tmp_path / 'braking')[0]
     assert t.size == SCENARIOS['braking']()[0].size
     assert sorted(p.name for p in tmp_path.iterdir()) == ['braking']
+
+
+def test_a_worker_killed_mid_tuning_is_one_error_line_not_a_hang(tmp_path):
+    t, u = SCENARIOS['braking']()
+    bag = tmp_path / 'braking'
+    write_accel_bag(bag, t[:801], u[:801])
+    out = tmp_path / 'tuned'
+    proc = _tune(out, bag)
+    deadline = time.monotonic() + 120.0
+    while not (out / 'checkpoint.pkl').exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    children = Path(f'/proc/{proc.pid}/task/{proc.pid}/children').read_text().split()
+    assert children, proc.communicate(timeout=60)
+    os.kill(int(children[0]), signal.SIGKILL)        # as the out-of-memory killer would
+    try:
+        _, err = proc.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        raise AssertionError('tune waited for its killed worker') from None
+    assert proc.returncode == 2, err
+    assert err.strip().splitlines()[-1] == ('tune: error: a worker process died (killed, '
+                                            'or out of memory?)')
+    time.sleep(0.5)
+    assert not _group_alive(proc.pid), 'a worker outlived the tuning'

@@ -42,7 +42,7 @@ from .bags import read_scenario, uniform
 from .chain import Weights
 from .driver import GOOD, counted, meets
 from .errors import ToolError
-from .pools import worker_pool
+from .pools import WorkerPool
 from .problem import Scenario
 from .reporting import scenario_report
 from .variants import variants
@@ -203,10 +203,10 @@ def main(argv: list[str] | None = None) -> int:
         candidates = [draw(rng) for _ in range(args.samples)]
     best: dict | None = None
     i = 0
-    with worker_pool(args.jobs, _start, (bags, base)) as pool, \
+    with WorkerPool(args.jobs, _start, (bags, base)) as pool, \
             open(out / 'candidates.jsonl', 'w', encoding='utf-8') as log:
         try:
-            for i, result in enumerate(pool.imap(_evaluate, candidates), 1):
+            for i, result in enumerate(pool.map(_evaluate, candidates), 1):
                 log.write(json.dumps(result) + '\n')
                 if best is None or (result['met'], result['soft']) > (best['met'],
                                                                      best['soft']):

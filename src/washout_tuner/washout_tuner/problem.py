@@ -20,7 +20,7 @@ from motion_cueing.params import WashoutParams
 from .chain import Weights, candidate, candidates, evaluate_batch
 from .forecast_error import ForecastError, FromSpeed
 from .genes import Gene, decode
-from .pools import worker_pool
+from .pools import WorkerPool
 
 
 @dataclass
@@ -99,17 +99,16 @@ class Evaluator:
         self.workers = max(1, int(workers))
         self._pool = None
         if self.workers > 1:
-            self._pool = worker_pool(self.workers, _init_worker, (problem, genes))
+            self._pool = WorkerPool(self.workers, _init_worker, (problem, genes))
 
     def __call__(self, population: np.ndarray):
         if self._pool is None or population.shape[0] < 2:
             return self.problem.score(self.genes, population)
         chunks = np.array_split(population, min(self.workers, population.shape[0]))
         try:
-            parts = self._pool.map(_score_chunk, chunks)
-        except KeyboardInterrupt:     # Ctrl-C: the workers' chunks are not waited for
-            self._pool.terminate()
-            self._pool.join()
+            parts = list(self._pool.map(_score_chunk, chunks))
+        except BaseException:         # Ctrl-C, a dead worker: the others not waited for
+            self._pool.end_now()
             self._pool = None
             raise
         return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
@@ -118,7 +117,6 @@ class Evaluator:
     def close(self) -> None:
         if self._pool is not None:
             self._pool.close()
-            self._pool.join()
             self._pool = None
 
 

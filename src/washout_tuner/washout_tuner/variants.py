@@ -112,7 +112,7 @@ from .chain import Weights
 from .comparison import spurious
 from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
-from .pools import worker_pool
+from .pools import WorkerPool
 from .problem import Scenario
 from .reporting import scenario_report
 from .variant_rows import Row, check_rows_path, write_rows
@@ -677,8 +677,8 @@ def compare_sets(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: 
     order = sorted(range(len(tasks)), key=lambda i: -tasks[i].scenario.t.size)
     ran: dict[int, tuple[str, list[Row]]] = {}
     if jobs > 1 and len(tasks) > 1:
-        with worker_pool(min(jobs, len(tasks))) as pool:   # its end: terminate
-            for i, result in zip(order, pool.imap(_run, [tasks[i] for i in order])):
+        with WorkerPool(min(jobs, len(tasks))) as pool:
+            for i, result in zip(order, pool.map(_run, [tasks[i] for i in order])):
                 ran[i] = result
                 _progress(len(ran), len(tasks))
     else:
