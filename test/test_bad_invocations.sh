@@ -9,6 +9,7 @@ printf 'washout: {ros__parameters: [\n' > bad_params.yaml
 printf 'washout:\n  ros__parameters:\n    input_timeout: 0.02\n    max_dt: 0.05\n' > inconsistent.yaml
 printf 'washout:\n  ros__parameters:\n    tilt:\n      x:\n        omga: 2.0\n' > typo.yaml
 mkdir -p truncated empty_bag && cp -r "$bag"/. truncated/
+mkdir -p empty_checkpoint && : > empty_checkpoint/checkpoint.pkl   # a full disk's, say
 for f in truncated/*.db3 truncated/*.mcap; do [ -f "$f" ] && head -c 20000 "$f" > cut && mv cut "$f"; done
 python3 - "$WORK/no_accel" <<'PY'
 import sys
@@ -60,6 +61,7 @@ bad=(
   "evaluate|washout_tuner evaluate --bag $bag --out ev --params-file typo.yaml"
   "evaluate|washout_tuner evaluate --bag truncated --out ev"
   "tune|washout_tuner tune --bag $bag --validate-bag $bag --out tu"
+  "tune|washout_tuner tune --bag $bag --out empty_checkpoint --resume"
   "evaluate|washout_tuner evaluate --bag no_accel --out ev"
   "tune|washout_tuner tune --bag $bag --out tu --population 0"
   "play|washout_tuner play"

@@ -1,5 +1,6 @@
 """Fitness, the genetic algorithm's bookkeeping, and the tune/evaluate tools end to end."""
 import json
+import pickle
 
 import numpy as np
 import pytest
@@ -128,3 +129,18 @@ def test_tune_on_a_dask_cluster_gives_the_local_result(tmp_path):
     assert dask['workers'] == 2
     assert tune_main(common + ['--scheduler', 'tcp://127.0.0.1:9', '--out',
                                str(tmp_path / 'nope')]) == 2
+
+
+def test_a_checkpoint_that_is_not_one_is_refused_with_its_reason_and_kept(tmp_path):
+    s = ga.GaSettings(population=8, generations=2, seed=1)
+    whole = tmp_path / 'whole.pkl'
+    ga.run(sphere, 4, s, whole, progress=False)
+    data = whole.read_bytes()
+    for name, content, reason in (('empty', b'', 'Ran out of input'),
+                                  ('cut', data[:len(data) // 3], 'truncated'),
+                                  ('other', pickle.dumps({'a': 1}), 'not the state')):
+        path = tmp_path / f'{name}.pkl'
+        path.write_bytes(content)
+        with pytest.raises(ValueError, match=f'not a checkpoint of tune.*{reason}'):
+            ga.run(sphere, 4, s, path, resume=True, progress=False)
+        assert path.read_bytes() == content              # the user's file left as it was

@@ -102,13 +102,7 @@ def run(score: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
         return len(todo)
 
     if resume:
-        if not checkpoint.exists():
-            raise FileNotFoundError(f'{checkpoint}: no checkpoint to resume from')
-        with open(checkpoint, 'rb') as f:
-            state = pickle.load(f)
-        if state['config'] != config:
-            raise ValueError(f'{checkpoint} was written by a run with other settings, bags '
-                             'or genes; start afresh (without --resume) or use the same ones')
+        state = _load(checkpoint, config)
         pop, hof, logs = state['population'], state['hof'], state['logs']
         random.setstate(state['random'])
         start = state['generation'] + 1
@@ -147,6 +141,28 @@ def run(score: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
         if progress:
             _progress(logs[-1], settings.generations)
     return list(hof), logs
+
+
+def _load(checkpoint: Path, config: dict) -> dict:
+    """The state a run of this ``config`` saved in ``checkpoint``.  A file that is not one
+    (empty, cut short by a full disk, another file of that name) is a ValueError with the
+    reason, and is left as it is."""
+    if not checkpoint.exists():
+        raise FileNotFoundError(f'{checkpoint}: no checkpoint to resume from')
+    try:
+        with open(checkpoint, 'rb') as f:
+            state = pickle.load(f)
+        keys = ('config', 'population', 'hof', 'logs', 'random', 'generation')
+        if not isinstance(state, dict) or not all(k in state for k in keys):
+            raise ValueError('not the state of a tuning')
+    except (pickle.UnpicklingError, EOFError, ValueError, TypeError, AttributeError,
+            ImportError, IndexError, KeyError) as exc:
+        raise ValueError(f'{checkpoint}: not a checkpoint of tune ({str(exc) or type(exc).__name__}'
+                         '); start afresh with another --out') from None
+    if state['config'] != config:
+        raise ValueError(f'{checkpoint} was written by a run with other settings, bags '
+                         'or genes; start afresh (without --resume) or use the same ones')
+    return state
 
 
 def _log(gen: int, pop: list, n_eval: int, seconds: float) -> GenerationLog:
