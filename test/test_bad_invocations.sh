@@ -10,6 +10,7 @@ printf 'washout:\n  ros__parameters:\n    input_timeout: 0.02\n    max_dt: 0.05\
 printf 'washout:\n  ros__parameters:\n    tilt:\n      x:\n        omga: 2.0\n' > typo.yaml
 mkdir -p truncated empty_bag && cp -r "$bag"/. truncated/
 mkdir -p empty_checkpoint && : > empty_checkpoint/checkpoint.pkl   # a full disk's, say
+mkdir -p earlier_search && echo '{}' > earlier_search/candidates.jsonl
 for f in truncated/*.db3 truncated/*.mcap; do [ -f "$f" ] && head -c 20000 "$f" > cut && mv cut "$f"; done
 python3 - "$WORK/no_accel" <<'PY'
 import sys
@@ -128,6 +129,7 @@ bad=(
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --base typo.yaml --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --samples 0 --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --spread -1 --output ps"
+  "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --output earlier_search"
   "play|washout_tuner play $bag --forecast -1"
   "play|washout_tuner play $bag --forecast 0.5 --forecast-gain -1"
   "play|washout_tuner play $bag --forecast 0.5 --forecast-axes xx"
@@ -152,4 +154,5 @@ done
 cat table.txt
 [ ! -e ev ] || [ -z "$(ls -A ev | grep -v '^\.partial' || true)" ] || fail "a failed evaluate left output"
 [ ! -e ps ] || fail "a failed preset_search left an output folder"
+[ "$(cat earlier_search/candidates.jsonl)" = '{}' ] || fail "preset_search overwrote an earlier search"
 log "PASS (${#bad[@]} bad invocations, each one error line and exit 2)"

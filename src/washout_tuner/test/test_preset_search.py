@@ -92,14 +92,19 @@ def test_a_small_search_writes_every_candidate_and_a_loadable_best(tmp_path, cap
     assert p.persistence == pytest.approx([best['values']['prediction_persistence']] * 3)
     (tmp_path / 'base.yaml').write_text('mpc_cueing:\n  ros__parameters:\n'
                                         '    prediction_preview: 0.2\n')
+    kept = (out / 'candidates.jsonl').read_text()
     assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'step'),
-                 '--samples', '1', '--jobs', '1', '--output', str(out),
-                 '--base', str(tmp_path / 'base.yaml')]) == 0
-    assert load_mpc_params_file(str(out / 'best.yaml')).preview == 0.2   # kept from --base
+                 '--samples', '1', '--jobs', '1', '--output', str(out)]) == 2
+    assert 'not overwritten' in capsys.readouterr().err          # the earlier search kept
+    assert (out / 'candidates.jsonl').read_text() == kept
     assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'step'),
-                 '--samples', '1', '--jobs', '1', '--output', str(out), '--spread', '0.2',
+                 '--samples', '1', '--jobs', '1', '--output', str(tmp_path / 'on_base'),
                  '--base', str(tmp_path / 'base.yaml')]) == 0
-    first = json.loads((out / 'candidates.jsonl').read_text().splitlines()[0])
+    assert load_mpc_params_file(str(tmp_path / 'on_base' / 'best.yaml')).preview == 0.2
+    assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'step'),
+                 '--samples', '1', '--jobs', '1', '--output', str(tmp_path / 'around'),
+                 '--spread', '0.2', '--base', str(tmp_path / 'base.yaml')]) == 0
+    first = json.loads((tmp_path / 'around' / 'candidates.jsonl').read_text().splitlines()[0])
     assert first['values']['prediction_decay'] == 0.8       # the base itself comes first
     assert main([str(tmp_path / 'classical.yaml'), '--bag', str(tmp_path / 'nope')]) == 2
     assert capsys.readouterr().err.strip().splitlines()[-1].startswith('preset_search: error:')

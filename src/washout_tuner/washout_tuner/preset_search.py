@@ -192,6 +192,10 @@ def main(argv: list[str] | None = None) -> int:
         extra = check_set() if args.with_variants else {}
         bags = _Bags(paths, classical, extra)        # a bad bag says so here, once
         out = Path(args.output)
+        kept = [f for f in ('candidates.jsonl', 'best.yaml') if (out / f).exists()]
+        if kept:
+            raise ToolError(f'{out / kept[0]} exists: an earlier search\'s results are not '
+                            'overwritten; give another --output')
         out.mkdir(parents=True, exist_ok=True)
     except (OSError, ValueError, KeyError, ToolError) as exc:
         return fail('preset_search', exc)
