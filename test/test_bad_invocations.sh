@@ -54,6 +54,8 @@ bad=(
   "fk|hexapod_kinematics fk 5 5 5 5 5 5"
   "fk|hexapod_kinematics fk --geometry missing.yaml 0.3 0.3 0.3 0.3 0.3 0.3"
   "workspace|hexapod_kinematics workspace --samples 0"
+  "workspace|hexapod_kinematics workspace --samples 100000000000"
+  "step_response|motion_cueing step_response --duration 1e12 --out sr.png"
   "workspace|hexapod_kinematics workspace --out missing/ws.png"
   "step_response|motion_cueing step_response --out sr.txt"
   "step_response|motion_cueing step_response --params-file typo.yaml"

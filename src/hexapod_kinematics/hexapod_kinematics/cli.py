@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 
-from motion_common.ros.cli import ctrl_c_ends, fail, own_args, plot_path_problem
+from motion_common.ros.cli import fail, offline_tool, own_args, plot_path_problem
 
 from .geometry import HexapodGeometry, truck_cab_hexapod
 from .kinematics import Hexapod
@@ -45,7 +45,7 @@ def _tool(prog: str, body, argv: list[str] | None) -> int:
         return fail(prog, exc)
 
 
-@ctrl_c_ends('ik')
+@offline_tool('ik')
 def ik_main(argv: list[str] | None = None) -> int:
     return _tool('ik', _ik, argv)
 
@@ -77,7 +77,7 @@ def _ik(argv: list[str] | None) -> int:
     return 0
 
 
-@ctrl_c_ends('fk')
+@offline_tool('fk')
 def fk_main(argv: list[str] | None = None) -> int:
     return _tool('fk', _fk, argv)
 
@@ -141,7 +141,7 @@ def slice_boundary(hx: Hexapod, i: int, j: int, n: int = 180) -> np.ndarray:
     return lim[:, [i, j]]
 
 
-@ctrl_c_ends('workspace')
+@offline_tool('workspace')
 def workspace_main(argv: list[str] | None = None) -> int:
     return _tool('workspace', _workspace, argv)
 

@@ -5,7 +5,7 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from motion_common.refusal import Refusal, RefusalKind
-from motion_common.ros.cli import ctrl_c_ends, fail, own_args, split_ros_args
+from motion_common.ros.cli import fail, offline_tool, own_args, split_ros_args
 from motion_common.ros.messages import diagnostic_value, pose_of, set_pose, set_stamp, stamp_ns
 
 
@@ -22,11 +22,13 @@ def test_fail_prints_one_line_and_returns_2(capsys):
     assert capsys.readouterr().err == 'tool: error: NaN or infinity\n'
 
 
-def test_ctrl_c_is_one_line_and_the_shells_status_130_the_rest_passes_through(capsys):
-    @ctrl_c_ends('tool')
+def test_ctrl_c_is_one_line_and_status_130_memory_an_error_line_the_rest_passes(capsys):
+    @offline_tool('tool')
     def main(kept=''):
         if kept == 'error':
             raise ValueError('not a Ctrl-C')
+        if kept == 'memory':
+            raise MemoryError('Unable to allocate 745. GiB')
         raise KeyboardInterrupt(kept) if kept else KeyboardInterrupt
     assert main() == 130 == 128 + 2                  # 128 + SIGINT
     assert capsys.readouterr().err == 'tool: interrupted\n'
@@ -39,6 +41,10 @@ def test_ctrl_c_is_one_line_and_the_shells_status_130_the_rest_passes_through(ca
     else:
         raise AssertionError('another error must not be taken for a Ctrl-C')
     assert main.__name__ == 'main'
+    assert main('memory') == 2                       # a job larger than the memory
+    assert capsys.readouterr().err == ('tool: error: not enough memory for this job (Unable '
+                                       'to allocate 745. GiB); ask for fewer samples or a '
+                                       'shorter series\n')
 
 
 def test_stamps_round_trip_in_integer_nanoseconds():

@@ -15,7 +15,7 @@ import numpy as np
 
 from motion_common.constants import G
 from motion_common.frames import specific_force
-from motion_common.ros.cli import ctrl_c_ends, fail, own_args, plot_path_problem
+from motion_common.ros.cli import fail, offline_tool, own_args, plot_path_problem
 
 from .params import TRANSLATION_AXES, WashoutParams, load_params_file
 from .washout import run_batch
@@ -92,7 +92,7 @@ def plot(series: dict[str, np.ndarray], path: str, title: str) -> None:
     plt.close(fig)
 
 
-@ctrl_c_ends('step_response')
+@offline_tool('step_response')
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='step_response', description=__doc__)
     ap.add_argument('--params-file', help='ROS parameter file of the washout node')

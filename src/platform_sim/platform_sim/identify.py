@@ -14,7 +14,7 @@ from scipy.optimize import least_squares
 
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.cli import ctrl_c_ends, fail, own_args
+from motion_common.ros.cli import fail, offline_tool, own_args
 
 from .tiers import LinearActuator, Platform
 
@@ -41,7 +41,7 @@ def identify(hexapod: Hexapod, step: float = 0.005, dt: float = 0.002,
     return act, rms
 
 
-@ctrl_c_ends('identify')
+@offline_tool('identify')
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='identify', description=__doc__)
     ap.add_argument('--geometry', help='hexapod geometry YAML (default: the truck-cab one)')

@@ -15,7 +15,7 @@ import numpy as np
 
 from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.cli import ctrl_c_ends, fail, own_args
+from motion_common.ros.cli import fail, offline_tool, own_args
 from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file
 
@@ -266,7 +266,7 @@ def _tune(argv) -> int:
 
 def _entry(fn, prog: str):
     """The console entry point ``prog`` (setup.py) of the tool ``fn``."""
-    @ctrl_c_ends(prog)
+    @offline_tool(prog)
     def main(argv=None) -> int:
         return _main(fn, prog, argv)
     return main

@@ -10,7 +10,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from motion_common.ros.cli import ctrl_c_ends, fail, own_args
+from motion_common.ros.cli import fail, offline_tool, own_args
 
 from .bags import write_accel_bag
 from .errors import ToolError
@@ -41,7 +41,7 @@ def write_bags(out: Path, names: list[str], force: bool) -> None:
               f'{name}={"none" if v0 is None else f"{v0:.4g}"}')
 
 
-@ctrl_c_ends('make_bags')
+@offline_tool('make_bags')
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='make_bags', description='Write the scenario bags '
                                  '(/vehicle/accel, AccelStamped, 100 Hz) into a folder.')

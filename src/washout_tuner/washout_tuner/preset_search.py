@@ -33,7 +33,7 @@ import numpy as np
 
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.cli import ctrl_c_ends, fail
+from motion_common.ros.cli import fail, offline_tool
 from motion_cueing.mpc_params import spec_of
 from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file, write_params_file
@@ -163,7 +163,7 @@ def _evaluate(values: dict[str, float]) -> dict:
     return {'met': met, 'soft': round(soft, 4), 'values': values, 'axes': axes}
 
 
-@ctrl_c_ends('preset_search')
+@offline_tool('preset_search')
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='preset_search', description=__doc__.split('\n\n')[0])
     ap.add_argument('classical', help='the tuned classical washout (tuned.yaml of tune)')

@@ -21,7 +21,7 @@ import sys
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from motion_common.ros.cli import ctrl_c_ends, fail, output_file_problem
+from motion_common.ros.cli import fail, offline_tool, output_file_problem
 
 
 @dataclass(frozen=True)
@@ -194,7 +194,7 @@ def report(by_label: dict[str, dict[tuple, Row]], base: str, rms_tol: float,
     return lines
 
 
-@ctrl_c_ends('variants_diff')
+@offline_tool('variants_diff')
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='variants_diff', description=__doc__.split('\n\n')[0])
     ap.add_argument('rows', nargs='+', help='files of variants --rows')

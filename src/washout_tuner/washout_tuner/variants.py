@@ -102,7 +102,7 @@ import numpy as np
 
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from hexapod_kinematics.kinematics import Hexapod
-from motion_common.ros.cli import ctrl_c_ends, fail
+from motion_common.ros.cli import fail, offline_tool
 from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file
 
@@ -771,7 +771,7 @@ def _mpcs(specs: list[str]) -> dict[str, MpcParams]:
     return out
 
 
-@ctrl_c_ends('variants')
+@offline_tool('variants')
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='variants', description=__doc__.split('\n\n')[0])
     ap.add_argument('classical', help='the tuned classical washout (tuned.yaml of tune)')

@@ -68,11 +68,13 @@ def fail(prog: str, what: object) -> int:
 INTERRUPTED = 130   # 128 + SIGINT: what a shell reports for a command Ctrl-C stopped
 
 
-def ctrl_c_ends(prog: str) -> Callable[[Callable[..., int]], Callable[..., int]]:
-    """Decorator of an offline tool's ``main``: Ctrl-C (SIGINT) ends it with one line
-    ``PROG: interrupted`` on stderr (``: WHAT`` after it if the tool raised
-    ``KeyboardInterrupt(WHAT)``: what it kept) and exit status 130, not a traceback.  A
-    tool writes its outputs only when they are complete, so nothing half-written is left."""
+def offline_tool(prog: str) -> Callable[[Callable[..., int]], Callable[..., int]]:
+    """Decorator of an offline tool's ``main``, for what its own checks cannot foresee.
+    Ctrl-C (SIGINT) ends it with one line ``PROG: interrupted`` on stderr (``: WHAT`` after
+    it if the tool raised ``KeyboardInterrupt(WHAT)``: what it kept) and exit status 130;
+    a job larger than the memory (``--samples 1e9``, say) is ``PROG: error: …`` and exit 2;
+    never a traceback.  A tool writes its outputs only when they are complete, so nothing
+    half-written is left."""
     def wrap(main: Callable[..., int]) -> Callable[..., int]:
         @functools.wraps(main)
         def run(*args, **kwargs) -> int:
@@ -82,5 +84,8 @@ def ctrl_c_ends(prog: str) -> Callable[[Callable[..., int]], Callable[..., int]]
                 kept = str(stop).strip()
                 print(f'{prog}: interrupted{": " + kept if kept else ""}', file=sys.stderr)
                 return INTERRUPTED
+            except MemoryError as exc:
+                return fail(prog, f'not enough memory for this job ({str(exc) or "MemoryError"}); '
+                                  'ask for fewer samples or a shorter series')
         return run
     return wrap
