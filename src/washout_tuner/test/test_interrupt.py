@@ -26,15 +26,8 @@ def _tune(out: Path, bag: Path, *extra: str) -> subprocess.Popen:
         start_new_session=True, env={**os.environ, 'PYTHONPATH': os.pathsep.join(sys.path)})
 
 
-def _group_alive(pgid: int) -> bool:
-    try:
-        os.killpg(pgid, 0)
-        return True
-    except ProcessLookupError:
-        return False
-
-
-def test_ctrl_c_stops_a_tuning_and_its_workers_at_once_and_resume_finishes_it(tmp_path):
+def _tuning_under_way(tmp_path: Path) -> tuple[subprocess.Popen, Path, Path]:
+    """(the process, its --out, its bag) once the first generation is saved."""
     t, u = SCENARIOS['braking']()
     bag = tmp_path / 'braking'
     write_accel_bag(bag, t[:801], u[:801])           # 8 s: a generation takes a second
@@ -44,13 +37,31 @@ def test_ctrl_c_stops_a_tuning_and_its_workers_at_once_and_resume_finishes_it(tm
     while not (out / 'checkpoint.pkl').exists() and time.monotonic() < deadline:
         time.sleep(0.05)
     assert (out / 'checkpoint.pkl').exists(), proc.communicate(timeout=60)
-    time.sleep(0.3)                                  # into the next generation's scoring
-    os.killpg(proc.pid, signal.SIGINT)
+    return proc, out, bag
+
+
+def _ends_within(proc: subprocess.Popen, seconds: float, what: str) -> str:
+    """Its stderr once it has ended, or the test fails (and the group is killed)."""
     try:
-        _, err = proc.communicate(timeout=20)
+        return proc.communicate(timeout=seconds)[1]
     except subprocess.TimeoutExpired:
         os.killpg(proc.pid, signal.SIGKILL)
-        raise AssertionError('tune did not stop within 20 s of Ctrl-C') from None
+        raise AssertionError(f'tune did not end within {seconds:g} s of {what}') from None
+
+
+def _group_alive(pgid: int) -> bool:
+    try:
+        os.killpg(pgid, 0)
+        return True
+    except ProcessLookupError:
+        return False
+
+
+def test_ctrl_c_stops_a_tuning_and_its_workers_at_once_and_resume_finishes_it(tmp_path):
+    proc, out, bag = _tuning_under_way(tmp_path)
+    time.sleep(0.3)                                  # into the next generation's scoring
+    os.killpg(proc.pid, signal.SIGINT)
+    err = _ends_within(proc, 20.0, 'Ctrl-C')
     assert proc.returncode == 130, err
     assert 'Traceback' not in err, err
     assert err.strip().splitlines()[-1] == (f'tune: interrupted: {out / "checkpoint.pkl"} '
@@ -87,22 +98,11 @@ def test_make_bags_stopped_while_writing_leaves_no_short_bag(tmp_path, monkeypat
 
 
 def test_a_worker_killed_mid_tuning_is_one_error_line_not_a_hang(tmp_path):
-    t, u = SCENARIOS['braking']()
-    bag = tmp_path / 'braking'
-    write_accel_bag(bag, t[:801], u[:801])
-    out = tmp_path / 'tuned'
-    proc = _tune(out, bag)
-    deadline = time.monotonic() + 120.0
-    while not (out / 'checkpoint.pkl').exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
+    proc, _, _ = _tuning_under_way(tmp_path)
     children = Path(f'/proc/{proc.pid}/task/{proc.pid}/children').read_text().split()
     assert children, proc.communicate(timeout=60)
     os.kill(int(children[0]), signal.SIGKILL)        # as the out-of-memory killer would
-    try:
-        _, err = proc.communicate(timeout=20)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        raise AssertionError('tune waited for its killed worker') from None
+    err = _ends_within(proc, 20.0, 'its worker killed')
     assert proc.returncode == 2, err
     assert err.strip().splitlines()[-1] == ('tune: error: a worker process died (killed, '
                                             'or out of memory?)')
