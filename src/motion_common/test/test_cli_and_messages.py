@@ -1,4 +1,7 @@
 """Argument splitting, the one-line error, and message conversions (duck-typed)."""
+import os
+import signal
+import time
 from types import SimpleNamespace as NS
 
 import numpy as np
@@ -41,6 +44,15 @@ def test_ctrl_c_is_one_line_and_status_130_memory_an_error_line_the_rest_passes(
     else:
         raise AssertionError('another error must not be taken for a Ctrl-C')
     assert main.__name__ == 'main'
+    @offline_tool('tool')
+    def killed():
+        os.kill(os.getpid(), signal.SIGTERM)         # as `kill` or `timeout` sends it
+        time.sleep(5.0)
+        return 0
+    before = signal.getsignal(signal.SIGTERM)
+    assert killed() == 143 == 128 + 15
+    assert capsys.readouterr().err == 'tool: interrupted\n'
+    assert signal.getsignal(signal.SIGTERM) is before  # the handler only while it runs
     assert main('memory') == 2                       # a job larger than the memory
     assert capsys.readouterr().err == ('tool: error: not enough memory for this job (Unable '
                                        'to allocate 745. GiB); ask for fewer samples or a '

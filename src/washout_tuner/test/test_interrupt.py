@@ -108,3 +108,14 @@ def test_a_worker_killed_mid_tuning_is_one_error_line_not_a_hang(tmp_path):
                                             'or out of memory?)')
     time.sleep(0.5)
     assert not _group_alive(proc.pid), 'a worker outlived the tuning'
+
+
+def test_sigterm_to_the_tool_alone_ends_it_and_its_workers_the_same_clean_way(tmp_path):
+    proc, out, _ = _tuning_under_way(tmp_path)      # `timeout` and `kill` signal it alone
+    os.kill(proc.pid, signal.SIGTERM)
+    err = _ends_within(proc, 20.0, 'SIGTERM')
+    assert proc.returncode == 143, err
+    assert 'Traceback' not in err, err
+    assert err.strip().splitlines()[-1].startswith(f'tune: interrupted: {out}')
+    time.sleep(0.5)
+    assert not _group_alive(proc.pid), 'a worker outlived the tuning'

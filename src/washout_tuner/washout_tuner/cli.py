@@ -234,9 +234,9 @@ def _tune(argv) -> int:
     try:
         hof, logs = run(evaluator, len(genes), settings, checkpoint, args.resume, seed,
                         config)
-    except KeyboardInterrupt:   # the generations done are saved after each
-        raise KeyboardInterrupt(f'{checkpoint} holds the generations done; --resume '
-                                'goes on from them') from None
+    except KeyboardInterrupt as stop:   # Ctrl-C or SIGTERM; each generation was saved
+        raise type(stop)(f'{checkpoint} holds the generations done; --resume goes on '
+                         'from them') from None
     finally:
         evaluator.close()
     wall = time.monotonic() - t0

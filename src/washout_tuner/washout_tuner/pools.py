@@ -19,6 +19,9 @@ from multiprocessing import get_context
 
 def _leave_sigint_to_main(initializer: Callable[..., None] | None, initargs: tuple) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # the tool's SIGTERM handler (motion_common.ros.cli.offline_tool) is the main
+    # process's: a worker dies of SIGTERM, as Pool.terminate and end_now expect
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if initializer is not None:
         initializer(*initargs)
 

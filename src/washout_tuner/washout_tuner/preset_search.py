@@ -217,8 +217,8 @@ def main(argv: list[str] | None = None) -> int:
                     best = result
                     print(f'{i}/{args.samples}: {best["met"]} axes meet every criterion '
                           f'(margins {best["soft"]:.2f})', flush=True)
-        except KeyboardInterrupt:
-            raise KeyboardInterrupt(f'{log.name} holds the {i} candidates scored') from None
+        except KeyboardInterrupt as stop:               # Ctrl-C or SIGTERM
+            raise type(stop)(f'{log.name} holds the {i} candidates scored') from None
     assert best is not None
     n_axes = len(best['axes'])
     write_params_file(str(out / 'best.yaml'), base.with_values(best['values']),

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import functools
 import os
+import signal
 import sys
 from collections.abc import Callable, Sequence
 
@@ -66,26 +67,38 @@ def fail(prog: str, what: object) -> int:
 
 
 INTERRUPTED = 130   # 128 + SIGINT: what a shell reports for a command Ctrl-C stopped
+TERMINATED = 143    # 128 + SIGTERM: `kill`, `timeout`, a job scheduler
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, taken as Ctrl-C is: the tool ends the same clean way."""
+
+
+def _terminated(signum, frame) -> None:
+    raise Terminated
 
 
 def offline_tool(prog: str) -> Callable[[Callable[..., int]], Callable[..., int]]:
     """Decorator of an offline tool's ``main``, for what its own checks cannot foresee.
     Ctrl-C (SIGINT) ends it with one line ``PROG: interrupted`` on stderr (``: WHAT`` after
     it if the tool raised ``KeyboardInterrupt(WHAT)``: what it kept) and exit status 130;
-    a job larger than the memory (``--samples 1e9``, say) is ``PROG: error: …`` and exit 2;
-    never a traceback.  A tool writes its outputs only when they are complete, so nothing
-    half-written is left."""
+    SIGTERM the same way with 143; a job larger than the memory (``--samples 1e11``, say)
+    is ``PROG: error: …`` and exit 2; never a traceback.  A tool writes its outputs only
+    when they are complete, so nothing half-written is left."""
     def wrap(main: Callable[..., int]) -> Callable[..., int]:
         @functools.wraps(main)
         def run(*args, **kwargs) -> int:
+            before = signal.signal(signal.SIGTERM, _terminated)
             try:
                 return main(*args, **kwargs)
             except KeyboardInterrupt as stop:
                 kept = str(stop).strip()
                 print(f'{prog}: interrupted{": " + kept if kept else ""}', file=sys.stderr)
-                return INTERRUPTED
+                return TERMINATED if isinstance(stop, Terminated) else INTERRUPTED
             except MemoryError as exc:
                 return fail(prog, f'not enough memory for this job ({str(exc) or "MemoryError"}); '
                                   'ask for fewer samples or a shorter series')
+            finally:
+                signal.signal(signal.SIGTERM, before)
         return run
     return wrap
