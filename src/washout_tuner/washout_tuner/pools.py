@@ -29,7 +29,8 @@ def _leave_sigint_to_main(initializer: Callable[..., None] | None, initargs: tup
 class WorkerPool:
     """``processes`` forked workers (they share the parent's scenarios without pickling
     them), each run through ``initializer(*initargs)`` once.  As a ``with`` block, or
-    ``close()`` when done; an exception (Ctrl-C among them) ends the workers at once."""
+    ``close()`` when done (after ``end_now``, nothing to wait for); an exception, in
+    ``map`` or in the ``with`` block, ends the workers at once."""
 
     def __init__(self, processes: int, initializer: Callable[..., None] | None = None,
                  initargs: tuple = ()) -> None:
@@ -38,11 +39,16 @@ class WorkerPool:
                                              initargs=(initializer, initargs))
 
     def map(self, fn: Callable, items: Iterable) -> Iterator:
-        """fn over items, the results in the items' order as each is ready."""
+        """fn over items, the results in the items' order as each is ready.  Whatever
+        stops it (Ctrl-C, a task's error, a dead worker) ends the workers at once."""
         try:
             yield from self._executor.map(fn, items)
         except BrokenProcessPool:
+            self.end_now()
             raise OSError('a worker process died (killed, or out of memory?)') from None
+        except BaseException:
+            self.end_now()
+            raise
 
     def close(self) -> None:
         """Wait for the workers to end (nothing left to do)."""

@@ -105,12 +105,7 @@ class Evaluator:
         if self._pool is None or population.shape[0] < 2:
             return self.problem.score(self.genes, population)
         chunks = np.array_split(population, min(self.workers, population.shape[0]))
-        try:
-            parts = list(self._pool.map(_score_chunk, chunks))
-        except BaseException:         # Ctrl-C, a dead worker: the others not waited for
-            self._pool.end_now()
-            self._pool = None
-            raise
+        parts = list(self._pool.map(_score_chunk, chunks))  # ends its workers if stopped
         return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
                 np.concatenate([p[2] for p in parts]))
 
