@@ -212,6 +212,7 @@ class VehicleInputNode(Node):
         if reach > 0.0:
             self.pub_forecast = self.create_publisher(
                 MultiDOFJointTrajectory, self.get_parameter('forecast_topic').value, CHAIN_QOS)
+        self._road_refusals: dict[str, float] = {}   # reason → when last said (s)
         self.pub = self.create_publisher(AccelStamped, '/vehicle/accel', CHAIN_QOS)
         self.create_subscription(kind, topic, self._on_imu if source == 'imu'
                                  else self._on_odometry, CHAIN_QOS)
@@ -223,9 +224,13 @@ class VehicleInputNode(Node):
     def _on_road(self, m: Path) -> None:
         xy = np.array([[p.pose.position.x, p.pose.position.y] for p in m.poses], float)
         error = self.core.set_road(xy.reshape(-1, 2), m.header.frame_id)
-        if error is not None:
+        # at most once a second per reason (rclpy throttles per call site: a road refused
+        # for another reason within the second went unsaid)
+        now = time.monotonic()
+        if error is not None and now - self._road_refusals.get(error, -1e9) >= 1.0:
+            self._road_refusals[error] = now
             self.get_logger().warn(f'road refused ({error}): nothing known of it until the '
-                                   'next', throttle_duration_sec=1.0)
+                                   'next')
 
     def _on_imu(self, m: Imu) -> None:
         q = None if m.orientation_covariance[0] == -1.0 else quaternion_of(m.orientation)
