@@ -1,7 +1,7 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
 [--set SET[,SET…]|choice] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]
-[--forecast-from-road [--road-lead D]] [--rows ROWS.csv] [--jobs N]``:
+[--forecast-from-road [--road-lead D]] [--rows ROWS.csv] [--phases] [--jobs N]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
@@ -112,9 +112,10 @@ from .chain import Weights
 from .comparison import spurious
 from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
+from .phases import phases
 from .pools import WorkerPool
 from .problem import Scenario
-from .reporting import scenario_report
+from .reporting import AXES, scenario_report
 from .variant_rows import Row, check_rows_path, write_rows
 
 TIER = 'linear'
@@ -627,18 +628,23 @@ class _Task:
     hexapod: Hexapod
     which: str
     scenario: Scenario
+    by_phase: bool = False      # the missing axes phase by phase (phases.py)
 
 
 def _run(task: _Task) -> tuple[str, list[Row]]:
-    """(the manoeuvre's line, a Row per MPC and counted axis)."""
+    """(the manoeuvre's line, with ``by_phase`` a line more per MPC axis that misses the
+    criteria; a Row per MPC and counted axis)."""
     reference, weights, scen = WashoutParams(), Weights(), task.scenario
     base, _ = scenario_report(task.classical, scen, task.hexapod, TIER, weights,
                               reference=reference)
-    cells, rows = [], []
+    cells, rows, missing = [], [], []
     for label, params in task.mpcs.items():
-        r, _ = scenario_report(params, scen, task.hexapod, TIER, weights, reference=reference)
+        r, series = scenario_report(params, scen, task.hexapod, TIER, weights,
+                                    reference=reference)
         for ax, a in counted(r['axes']).items():
             ok = meets(a)
+            if task.by_phase and not ok:
+                missing.append(_phase_line(label, ax, series, float(scen.t[1] - scen.t[0])))
             ca = base['axes'][ax]
             c = ca['vehicle_rms_error']
             lower = a['vehicle_rms_error'] < c
@@ -650,7 +656,16 @@ def _run(task: _Task) -> tuple[str, list[Row]]:
                          f"{spurious(ca)}), {a['vehicle_correlation']:.2f}, "
                          f"{a['vehicle_delay']:+.2f} s, {100 * a['false_cues']:.1f} %"
                          f"{spurious(a)} {'✓' if ok else '✗'}")
-    return f'{scen.name}: ' + '; '.join(cells), rows
+    return '\n'.join([f'{scen.name}: ' + '; '.join(cells), *missing]), rows
+
+
+def _phase_line(label: str, ax: str, series: dict, dt: float) -> str:
+    """One axis's phases (the vehicle's acceleration against the felt cue, unscaled, as
+    the criteria compare them): where a miss lies."""
+    i = AXES.index(ax)
+    found = phases(series['a_in'][:, i], series['a_out'][:, i], dt)
+    return (f'  {label} {ax} by phase (the vehicle → the cue, the lag, its correlation): '
+            + ('; '.join(p.text() for p in found) or 'none beyond 0.3 m/s²'))
 
 
 def tally(mpcs: dict[str, MpcParams], rows: list[Row]) -> dict[str, tuple[int, int, int]]:
@@ -663,7 +678,7 @@ def tally(mpcs: dict[str, MpcParams], rows: list[Row]) -> dict[str, tuple[int, i
 
 
 def compare_sets(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: Hexapod,
-                 sets: list[str], feed: Feed = Feed(), jobs: int = 1
+                 sets: list[str], feed: Feed = Feed(), jobs: int = 1, by_phase: bool = False
                  ) -> dict[str, tuple[list[str], list[Row]]]:
     """Set → (a line per manoeuvre, a Row per MPC, manoeuvre and counted axis), in the
     sets' and their manoeuvres' order.  With ``jobs`` > 1 the manoeuvres of all the sets
@@ -671,7 +686,7 @@ def compare_sets(classical: WashoutParams, mpcs: dict[str, MpcParams], hexapod: 
     and rows are those of one process (the six choice sets with two MPCs fed the road
     take 3 min of one core here; the tuner's GA shares its candidates the same way).
     On a terminal, how many have run so far is shown on stderr."""
-    tasks = [_Task(classical, mpcs, hexapod, which, feed.scenario(name, series))
+    tasks = [_Task(classical, mpcs, hexapod, which, feed.scenario(name, series), by_phase)
              for which in sets for name, series in SETS[which]().items()]
     # the longest series first, so that no core is left idle behind a minute-long one
     order = sorted(range(len(tasks)), key=lambda i: -tasks[i].scenario.t.size)
@@ -729,12 +744,13 @@ def set_names(text: str) -> list[str]:
 
 
 def _report(classical: WashoutParams, mpcs: dict[str, MpcParams], sets: list[str],
-            feed: Feed, jobs: int = 1) -> list[Row]:
+            feed: Feed, jobs: int = 1, by_phase: bool = False) -> list[Row]:
     """Each set's lines and tallies; with more than one set, each under its name and the
     tallies summed at the end.  Returns every set's rows."""
     total = {label: [0, 0, 0] for label in mpcs}
     every: list[Row] = []
-    runs = compare_sets(classical, mpcs, Hexapod(truck_cab_hexapod()), sets, feed, jobs)
+    runs = compare_sets(classical, mpcs, Hexapod(truck_cab_hexapod()), sets, feed, jobs,
+                        by_phase)
     for which, (lines, rows) in runs.items():
         if len(sets) > 1:
             print(f'[{which}]')
@@ -827,6 +843,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--rows', metavar='ROWS.csv',
                     help='also write a row per MPC, manoeuvre and counted axis there, for '
                     'variants_diff (variant_rows.py)')
+    ap.add_argument('--phases', action='store_true',
+                    help='under each manoeuvre, every MPC axis that misses the criteria '
+                    'phase by phase: each run of the vehicle\'s acceleration beyond 0.3 '
+                    'm/s² of one sign (a pull-away, a braking, a swing), its peak and the '
+                    'cue\'s, the lag that best correlates them there (phases.py)')
     ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1, metavar='N',
                     help='processes the manoeuvres are shared among (the same lines and '
                     'rows as one; default: the cores, %(default)s here)')
@@ -851,7 +872,7 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
     feed = Feed(error, args.forecast_from_speed, args.forecast_from_road, args.road_lead)
-    rows = _report(classical, mpcs, args.which, feed, args.jobs)
+    rows = _report(classical, mpcs, args.which, feed, args.jobs, args.phases)
     if args.rows:
         try:
             write_rows(args.rows, rows)
