@@ -41,7 +41,7 @@ def test_each_phase_gets_the_lag_and_the_size_its_cue_was_given():
 
 def test_a_cue_that_does_not_move_and_a_jolt():
     """No cue at all: each phase is there with no lag to tell (NaN) and a peak of 0; a
-    0.1 s jolt beyond the level is no phase."""
+    0.12 s jolt beyond the level is no phase."""
     t = np.arange(1501) * DT
     vehicle = pulse(t, 2.0, 3.0, -1.5) + pulse(t, 10.0, 0.12, 2.0, ramp=0.01)
     got = phases(vehicle, np.zeros_like(t), DT)

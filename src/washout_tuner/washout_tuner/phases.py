@@ -5,8 +5,8 @@ late and how alike the cue is there.
 Why: the criteria's delay and correlation are those of a whole manoeuvre (driver.py), so
 a stop-and-go late by 0.18 s does not say whether its brakings or its pull-aways are late,
 nor by how much each: what a driver meets is one event after another.  Looking cycle by
-cycle is how holdout15's brisk stop-and-go was found late in its brakings only (+0.24 to
-+0.55 s) while its pull-aways were in time (README, "The misses that stay").
+cycle is how holdout15's brisk stop-and-go was found late in its brakings only (+0.21 to
++0.52 s) while its pull-aways were in time (README, "The misses that stay").
 
 Each phase's lag is the one that best correlates the vehicle's acceleration and the cue
 over the phase and ``pad`` s either side (vestibular_monitor.metrics.delay_estimate,
@@ -28,6 +28,7 @@ MAX_LAG = 0.6       # s, the lag search range (the phases of a stop-and-go are 2
 
 @dataclass(frozen=True)
 class Phase:
+    """One run of the vehicle's acceleration beyond LEVEL, and the cue there."""
     start: float          # s, where the vehicle's |a| rises beyond LEVEL
     end: float            # s, where it falls back below
     vehicle_peak: float   # m/s², the vehicle's largest acceleration in the phase (signed)
