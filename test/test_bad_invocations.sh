@@ -107,6 +107,7 @@ bad=(
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p prediction_persistence_speeding_up:=1.5"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --params-file typo.yaml"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --phases --live"
   "variants|washout_tuner variants missing.yaml"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --rows /"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --rows $MC_ROOT/README.md"

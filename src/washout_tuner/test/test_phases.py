@@ -74,3 +74,22 @@ def test_variants_line_takes_the_axis_it_names():
     assert line.startswith('  base y by phase')
     assert '+1.50 → +0.75 m/s², +0.20 s (1.00)' in line and '-2.00' not in line
     assert 'none beyond' in _phase_line('base', 'z', {'a_in': a_in, 'a_out': a_out}, DT)
+
+
+def test_evaluate_takes_each_counted_axis_event_by_event():
+    """evaluate --phases (reporting.add_phases): the phases of every axis the criteria
+    count go into its report entry and a line each; an axis below 0.5 m/s² gets none."""
+    from washout_tuner.reporting import add_phases
+    t = np.arange(1001) * DT
+    a_in = np.zeros((t.size, 6))
+    a_in[:, 0] = pulse(t, 1.0, 3.0, -1.8)
+    a_in[:, 1] = pulse(t, 5.0, 2.0, 0.4)
+    a_out = np.zeros((t.size, 3))
+    a_out[:, 0] = 0.6 * pulse(t, 1.1, 3.0, -1.8)
+    report = {'dt': DT, 'axes': {'x': {'vehicle_peak': 1.8}, 'y': {'vehicle_peak': 0.4},
+                                 'z': {'vehicle_peak': 0.0}}}
+    lines = add_phases(report, {'a_in': a_in, 'a_out': a_out})
+    assert lines == ['  x by phase (the vehicle → the cue, the lag, its correlation): '
+                     '1.1–4.0 s -1.80 → -1.08 m/s², +0.10 s (1.00)']
+    assert abs(report['axes']['x']['phases'][0]['lag'] - 0.1) < 1e-9
+    assert 'phases' not in report['axes']['y']

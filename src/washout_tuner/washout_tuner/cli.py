@@ -95,9 +95,14 @@ def _evaluate(argv) -> int:
                     '(washout or mpc_cueing, inverse_kinematics and platform, ros2 run)')
     ap.add_argument('--future', action='store_true', help='mpc: plan with the bag\'s own '
                     'future (the bound a predictive vehicle model could reach; offline)')
+    ap.add_argument('--phases', action='store_true', help='also each counted axis event by '
+                    'event (each pull-away, braking or swing beyond 0.3 m/s²: its peak, the '
+                    'cue\'s and the lag there; printed and in metrics.json; offline)')
     args = ap.parse_args(argv)
     if args.future and (args.live or args.algorithm != 'mpc'):
         raise UsageError('--future is for --algorithm mpc offline')
+    if args.phases and args.live:
+        raise UsageError('--phases is for the offline evaluation (without --live)')
     params = _load_params(args.params_file, args.algorithm)
     check_speed_use(args, params)
     reference = _load_reference(args.reference_params) if args.reference_params else None
@@ -107,10 +112,12 @@ def _evaluate(argv) -> int:
         return _evaluate_live(args, params, reference, scenarios, hx, weights)
     out = reporting.Output(args.out)
     with out:
-        reports, rows = {}, []
+        reports, rows, by_phase = {}, [], {}
         for sc in scenarios:
             rep, s = reporting.scenario_report(params, sc, hx, args.platform, weights,
                                                reference, args.future)
+            if args.phases:
+                by_phase[sc.name] = reporting.add_phases(rep, s)
             reports[sc.name] = rep
             rows.append((sc.name, s))
             reporting.plot_series(out.path(f'{sc.name}.png'), sc.name, s,
@@ -129,6 +136,8 @@ def _evaluate(argv) -> int:
               f'J_ear {r["J_ear"]:.4g}), J_driver {r["J_driver"]:.4g}, feasible '
               f'{r["feasible"]}, largest extension {r["largest_extension"]:.3f} m of '
               f'{r["stroke"]:.3f} m')
+        for line in by_phase.get(name, []):
+            print(line)
     print(f'total J = {total["J"]:.4g}')
     return _wrote(out.written, args.out)
 

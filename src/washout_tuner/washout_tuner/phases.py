@@ -68,3 +68,11 @@ def phases(vehicle: np.ndarray, cue: np.ndarray, dt: float, level: float = LEVEL
                          cue_peak=float(s * max(0.0, (s * cue[w]).max())) + 0.0,
                          lag=lag, correlation=corr))
     return out
+
+
+def describe(found: list[Phase]) -> str:
+    """The phases in one line, as the tools print them."""
+    return '; '.join(p.text() for p in found) or f'none beyond {LEVEL} m/s²'
+
+
+PHASES_HEADING = 'by phase (the vehicle → the cue, the lag, its correlation)'

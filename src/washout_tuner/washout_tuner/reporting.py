@@ -7,6 +7,7 @@ import json
 import os
 import shutil
 import tempfile
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +22,7 @@ from .chain import Weights, candidates, evaluate_batch
 from .driver import MAX_DELAY, axis_fitness, counted, driver_view, rotation_felt
 from .forecast_error import ForecastError, FromSpeed
 from .ga import GaSettings
+from .phases import PHASES_HEADING, describe, phases
 from .problem import Scenario
 
 AXES = ('x', 'y', 'z')
@@ -92,6 +94,18 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
               'rotation_felt': rotation_felt(sc.t, s['a_in'][:, 3:6], s['omega_head']),
               'axes': axes, 'duration': float(sc.t[-1]), 'dt': dt}
     return report, s
+
+
+def add_phases(report: dict, s: dict) -> list[str]:
+    """Each counted axis of a scenario_report event by event (phases.py), into its
+    ``axes`` entry as ``phases`` (a dict per phase) and as a line each to print."""
+    lines = []
+    for ax, a in counted(report['axes']).items():
+        i = AXES.index(ax)
+        found = phases(s['a_in'][:, i], s['a_out'][:, i], report['dt'])
+        a['phases'] = [asdict(p) for p in found]
+        lines.append(f'  {ax} {PHASES_HEADING}: {describe(found)}')
+    return lines
 
 
 def write_timeseries(path: Path, rows: list[tuple[str, dict]]) -> None:

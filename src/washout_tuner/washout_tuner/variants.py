@@ -112,7 +112,7 @@ from .chain import Weights
 from .comparison import spurious
 from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
-from .phases import phases
+from .phases import PHASES_HEADING, describe, phases
 from .pools import WorkerPool
 from .problem import Scenario
 from .reporting import AXES, scenario_report
@@ -664,8 +664,7 @@ def _phase_line(label: str, ax: str, series: dict, dt: float) -> str:
     the criteria compare them): where a miss lies."""
     i = AXES.index(ax)
     found = phases(series['a_in'][:, i], series['a_out'][:, i], dt)
-    return (f'  {label} {ax} by phase (the vehicle → the cue, the lag, its correlation): '
-            + ('; '.join(p.text() for p in found) or 'none beyond 0.3 m/s²'))
+    return f'  {label} {ax} {PHASES_HEADING}: {describe(found)}'
 
 
 def tally(mpcs: dict[str, MpcParams], rows: list[Row]) -> dict[str, tuple[int, int, int]]:
