@@ -60,9 +60,10 @@ def test_a_lag_beyond_the_search_is_no_clear_lag():
 
 
 def test_variants_line_takes_the_axis_it_names():
-    """variants --phases: the y axis's line is y's phases (a lateral swing 0.2 s late),
-    not x's (a braking in time)."""
-    from washout_tuner.variants import _phase_line
+    """variants --phases (reporting.axis_phases, phases.describe): the y axis's line is
+    y's phases (a lateral swing 0.2 s late), not x's (a braking in time)."""
+    from washout_tuner.phases import describe
+    from washout_tuner.reporting import axis_phases
     t = np.arange(1001) * DT
     a_in = np.zeros((t.size, 6))
     a_in[:, 0] = pulse(t, 1.0, 2.0, -2.0)
@@ -70,10 +71,11 @@ def test_variants_line_takes_the_axis_it_names():
     a_out = np.zeros((t.size, 3))
     a_out[:, 0] = 0.5 * a_in[:, 0]
     a_out[:, 1] = 0.5 * pulse(t, 5.2, 2.0, 1.5)
-    line = _phase_line('base', 'y', {'a_in': a_in, 'a_out': a_out}, DT)
+    report, series = {'dt': DT}, {'a_in': a_in, 'a_out': a_out}
+    line = describe('base y', axis_phases(report, series, 'y'))
     assert line.startswith('  base y by phase')
     assert '+1.50 → +0.75 m/s², +0.20 s (1.00)' in line and '-2.00' not in line
-    assert 'none beyond' in _phase_line('base', 'z', {'a_in': a_in, 'a_out': a_out}, DT)
+    assert 'none beyond' in describe('base z', axis_phases(report, series, 'z'))
 
 
 def test_evaluate_takes_each_counted_axis_event_by_event():

@@ -70,9 +70,7 @@ def phases(vehicle: np.ndarray, cue: np.ndarray, dt: float, level: float = LEVEL
     return out
 
 
-def describe(found: list[Phase]) -> str:
-    """The phases in one line, as the tools print them."""
-    return '; '.join(p.text() for p in found) or f'none beyond {LEVEL} m/s²'
-
-
-PHASES_HEADING = 'by phase (the vehicle → the cue, the lag, its correlation)'
+def describe(who: str, found: list[Phase]) -> str:
+    """``who``'s phases (an axis, an MPC's axis) in one line, as the tools print them."""
+    listed = '; '.join(p.text() for p in found) or f'none beyond {LEVEL} m/s²'
+    return f'  {who} by phase (the vehicle → the cue, the lag, its correlation): {listed}'

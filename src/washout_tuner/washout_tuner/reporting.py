@@ -22,7 +22,7 @@ from .chain import Weights, candidates, evaluate_batch
 from .driver import MAX_DELAY, axis_fitness, counted, driver_view, rotation_felt
 from .forecast_error import ForecastError, FromSpeed
 from .ga import GaSettings
-from .phases import PHASES_HEADING, describe, phases
+from .phases import Phase, describe, phases
 from .problem import Scenario
 
 AXES = ('x', 'y', 'z')
@@ -96,15 +96,21 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
     return report, s
 
 
+def axis_phases(report: dict, s: dict, ax: str) -> list[Phase]:
+    """One axis of a scenario_report (its series ``s``) event by event: the vehicle's
+    acceleration against the felt cue, unscaled, as the criteria compare them."""
+    i = AXES.index(ax)
+    return phases(s['a_in'][:, i], s['a_out'][:, i], report['dt'])
+
+
 def add_phases(report: dict, s: dict) -> list[str]:
     """Each counted axis of a scenario_report event by event (phases.py), into its
     ``axes`` entry as ``phases`` (a dict per phase) and as a line each to print."""
     lines = []
     for ax, a in counted(report['axes']).items():
-        i = AXES.index(ax)
-        found = phases(s['a_in'][:, i], s['a_out'][:, i], report['dt'])
+        found = axis_phases(report, s, ax)
         a['phases'] = [asdict(p) for p in found]
-        lines.append(f'  {ax} {PHASES_HEADING}: {describe(found)}')
+        lines.append(describe(ax, found))
     return lines
 
 

@@ -112,10 +112,10 @@ from .chain import Weights
 from .comparison import spurious
 from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
-from .phases import PHASES_HEADING, describe, phases
+from .phases import describe
 from .pools import WorkerPool
 from .problem import Scenario
-from .reporting import AXES, scenario_report
+from .reporting import axis_phases, scenario_report
 from .variant_rows import Row, check_rows_path, write_rows
 
 TIER = 'linear'
@@ -643,8 +643,8 @@ def _run(task: _Task) -> tuple[str, list[Row]]:
                                     reference=reference)
         for ax, a in counted(r['axes']).items():
             ok = meets(a)
-            if task.by_phase and not ok:
-                missing.append(_phase_line(label, ax, series, float(scen.t[1] - scen.t[0])))
+            if task.by_phase and not ok:    # where the miss lies
+                missing.append(describe(f'{label} {ax}', axis_phases(r, series, ax)))
             ca = base['axes'][ax]
             c = ca['vehicle_rms_error']
             lower = a['vehicle_rms_error'] < c
@@ -657,14 +657,6 @@ def _run(task: _Task) -> tuple[str, list[Row]]:
                          f"{a['vehicle_delay']:+.2f} s, {100 * a['false_cues']:.1f} %"
                          f"{spurious(a)} {'✓' if ok else '✗'}")
     return '\n'.join([f'{scen.name}: ' + '; '.join(cells), *missing]), rows
-
-
-def _phase_line(label: str, ax: str, series: dict, dt: float) -> str:
-    """One axis's phases (the vehicle's acceleration against the felt cue, unscaled, as
-    the criteria compare them): where a miss lies."""
-    i = AXES.index(ax)
-    found = phases(series['a_in'][:, i], series['a_out'][:, i], dt)
-    return f'  {label} {ax} {PHASES_HEADING}: {describe(found)}'
 
 
 def tally(mpcs: dict[str, MpcParams], rows: list[Row]) -> dict[str, tuple[int, int, int]]:
