@@ -11,6 +11,7 @@ printf 'washout:\n  ros__parameters:\n    tilt:\n      x:\n        omga: 2.0\n' 
 mkdir -p truncated empty_bag && cp -r "$bag"/. truncated/
 mkdir -p empty_checkpoint && : > empty_checkpoint/checkpoint.pkl   # a full disk's, say
 mkdir -p earlier_search && echo '{}' > earlier_search/candidates.jsonl
+mkdir -p earlier_eval && echo '{}' > earlier_eval/metrics.json   # a user's evaluation
 for f in truncated/*.db3 truncated/*.mcap; do [ -f "$f" ] && head -c 20000 "$f" > cut && mv cut "$f"; done
 python3 - "$WORK/no_accel" <<'PY'
 import sys
@@ -108,6 +109,7 @@ bad=(
   "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --params-file typo.yaml"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --phases --live"
+  "evaluate|washout_tuner evaluate --bag $bag --out earlier_eval"
   "variants|washout_tuner variants missing.yaml"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --rows /"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --rows $MC_ROOT/README.md"

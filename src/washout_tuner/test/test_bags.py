@@ -1,4 +1,5 @@
 """Scenario bags: round trip, the other message types, and bad input."""
+import json
 import math
 
 import numpy as np
@@ -122,6 +123,35 @@ def test_evaluate_cli_errors_are_one_line_and_leave_no_output(tmp_path, capsys):
     rng.write_text('washout:\n  ros__parameters:\n    tilt.x.omega: -3.0\n')
     assert evaluate_main(['--bag', str(tmp_path / 'step'), '--params-file', str(rng),
                           '--out', str(out)]) == 2
+
+
+
+def test_evaluate_keeps_an_earlier_evaluation_unless_forced(tmp_path, capsys):
+    """A second evaluation into the same folder is refused and the first kept to the byte;
+    with --force it replaces the first whole: the plot of a bag it does not evaluate goes,
+    a file of the user's stays."""
+    t, u = unit_step(5.0)
+    for name in ('step', 'other'):
+        write_accel_bag(tmp_path / name, t, u)
+    out = tmp_path / 'out'
+    assert evaluate_main(['--bag', str(tmp_path / 'step'), '--bag', str(tmp_path / 'other'),
+                          '--platform', 'ideal', '--out', str(out)]) == 0
+    (out / 'notes.txt').write_text('mine')
+    first = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert {'metrics.json', 'timeseries.csv', 'step.png', 'other.png'} <= set(first)
+    capsys.readouterr()
+    argv = ['--bag', str(tmp_path / 'step'), '--platform', 'ideal', '--q1', '2',
+            '--out', str(out)]
+    assert evaluate_main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and 'metrics.json exists' in err[0] and '--force' in err[0]
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == first
+    assert evaluate_main(argv + ['--force']) == 0
+    assert sorted(p.name for p in out.iterdir()) == ['metrics.json', 'notes.txt',
+                                                     'step.png', 'timeseries.csv']
+    metrics = json.loads((out / 'metrics.json').read_text())
+    assert list(metrics['bags']) == ['step'] and metrics['weights']['q1'] == 2.0
+    assert (out / 'notes.txt').read_text() == 'mine'
 
 
 def test_uniform_resampling():

@@ -98,7 +98,10 @@ def _evaluate(argv) -> int:
     ap.add_argument('--phases', action='store_true', help='also each counted axis event by '
                     'event (each pull-away, braking or swing beyond 0.3 m/s²: its peak, the '
                     'cue\'s and the lag there; printed and in metrics.json; offline)')
+    ap.add_argument('--force', action='store_true', help='replace an earlier evaluation '
+                    'in --out (refused without it)')
     args = ap.parse_args(argv)
+    replaces = reporting.earlier_evaluation(args.out, args.force)
     if args.future and (args.live or args.algorithm != 'mpc'):
         raise UsageError('--future is for --algorithm mpc offline')
     if args.phases and args.live:
@@ -109,8 +112,8 @@ def _evaluate(argv) -> int:
     scenarios, _, geometry, weights = _load(args)
     hx = Hexapod(geometry)
     if args.live:
-        return _evaluate_live(args, params, reference, scenarios, hx, weights)
-    out = reporting.Output(args.out)
+        return _evaluate_live(args, params, reference, scenarios, hx, weights, replaces)
+    out = reporting.Output(args.out, replaces)
     with out:
         reports, rows, by_phase = {}, [], {}
         for sc in scenarios:
@@ -143,12 +146,13 @@ def _evaluate(argv) -> int:
 
 
 def _evaluate_live(args, params: WashoutParams, reference: WashoutParams | None,
-                   scenarios: list[Scenario], hx: Hexapod, weights: Weights) -> int:
+                   scenarios: list[Scenario], hx: Hexapod, weights: Weights,
+                   replaces: list[Path]) -> int:
     import rclpy
     from .live import LiveGraph, cueing_node, evaluate_live
     rclpy.init()
     graph = LiveGraph(cueing_node(params))
-    out = reporting.Output(args.out)
+    out = reporting.Output(args.out, replaces)
     try:
         with out:
             graph.wait_for_graph()

@@ -7,6 +7,7 @@ import json
 import os
 import shutil
 import tempfile
+from collections.abc import Iterable
 from dataclasses import asdict
 from pathlib import Path
 
@@ -20,6 +21,7 @@ from vestibular_monitor.perception import perceive_series
 
 from .chain import Weights, candidates, evaluate_batch
 from .driver import MAX_DELAY, axis_fitness, counted, driver_view, rotation_felt
+from .errors import UsageError
 from .forecast_error import ForecastError, FromSpeed
 from .ga import GaSettings
 from .phases import Phase, describe, phases
@@ -34,11 +36,12 @@ class Output:
     ``with`` block completes; on an error they are discarded, so a failed run leaves
     nothing that looks like a result (and nothing a user made is touched)."""
 
-    def __init__(self, out: str) -> None:
+    def __init__(self, out: str, replaces: Iterable[Path] = ()) -> None:
         self.out = Path(out)
         self.out.mkdir(parents=True, exist_ok=True)
         self.tmp = Path(tempfile.mkdtemp(prefix='.partial-', dir=self.out))
         self.written: list[Path] = []
+        self.replaces = list(replaces)   # an earlier result's files: gone once this is in
 
     def path(self, name: str) -> Path:
         return self.tmp / name
@@ -58,6 +61,28 @@ class Output:
             os.replace(p, self.out / p.name)
             self.written.append(self.out / p.name)
         self.tmp.rmdir()
+        for p in set(self.replaces) - set(self.written):
+            p.unlink(missing_ok=True)
+
+
+def earlier_evaluation(out: str, force: bool) -> list[Path]:
+    """An evaluation already in ``out`` is a user's result, not a scratch file: refused
+    unless ``force`` (as make_bags and ``variants --rows`` refuse what exists); with it,
+    the earlier evaluation's own files (its metrics.json names its bags), to go once the
+    new one is in place, so that the folder never mixes two evaluations' plots."""
+    metrics = Path(out) / 'metrics.json'
+    if not metrics.exists():
+        return []
+    if not force:
+        raise UsageError(f'{metrics} exists (an earlier evaluation): choose another --out, '
+                         'or pass --force to replace it')
+    try:
+        bags = list(json.loads(metrics.read_text(encoding='utf-8'))['bags'])
+    except (OSError, ValueError, KeyError, TypeError):
+        bags = []                   # unreadable: only the files every evaluation writes
+    return [metrics, Path(out) / 'timeseries.csv',
+            *(Path(out) / f'{name}.png' for name in bags
+              if isinstance(name, str) and Path(name).name == name)]   # not a path
 
 
 def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod, tier: str,
