@@ -123,6 +123,13 @@ def test_evaluate_cli_errors_are_one_line_and_leave_no_output(tmp_path, capsys):
     rng.write_text('washout:\n  ros__parameters:\n    tilt.x.omega: -3.0\n')
     assert evaluate_main(['--bag', str(tmp_path / 'step'), '--params-file', str(rng),
                           '--out', str(out)]) == 2
+    capsys.readouterr()
+    a_file = tmp_path / 'a_file'
+    a_file.write_text('mine')
+    assert evaluate_main(['--bag', str(tmp_path / 'step'), '--out', str(a_file)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and 'is a file, not a folder' in err[0]
+    assert a_file.read_text() == 'mine'
 
 
 

@@ -31,14 +31,22 @@ AXES = ('x', 'y', 'z')
 POSE_AXES = ('x', 'y', 'z', 'roll', 'pitch', 'yaw')
 
 
+def output_folder(out: str) -> Path:
+    """``out`` made if need be; a file of that name is a clear refusal, not errno 17."""
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise UsageError(f'{path} is a file, not a folder: give --out a folder')
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
 class Output:
     """Files go to a hidden folder inside ``out`` first and move into place only when the
     ``with`` block completes; on an error they are discarded, so a failed run leaves
     nothing that looks like a result (and nothing a user made is touched)."""
 
     def __init__(self, out: str, replaces: Iterable[Path] = ()) -> None:
-        self.out = Path(out)
-        self.out.mkdir(parents=True, exist_ok=True)
+        self.out = output_folder(out)
         self.tmp = Path(tempfile.mkdtemp(prefix='.partial-', dir=self.out))
         self.written: list[Path] = []
         self.replaces = list(replaces)   # an earlier result's files: gone once this is in
