@@ -132,7 +132,6 @@ def test_evaluate_cli_errors_are_one_line_and_leave_no_output(tmp_path, capsys):
     assert a_file.read_text() == 'mine'
 
 
-
 def test_evaluate_keeps_an_earlier_evaluation_unless_forced(tmp_path, capsys):
     """A second evaluation into the same folder is refused and the first kept to the byte;
     with --force it replaces the first whole: the plot of a bag it does not evaluate goes,
