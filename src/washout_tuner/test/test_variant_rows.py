@@ -48,6 +48,14 @@ def test_rows_written_are_read_back_equal_and_a_bad_file_is_named(tmp_path):
     (tmp_path / 'other.csv').write_text('a,b\n1,2\n')
     with pytest.raises(ValueError, match='no column label'):
         vr.read_rows(tmp_path / 'other.csv')
+    fields = text[2].split(',')                     # a row cut short, one run on
+    (tmp_path / 'cut.csv').write_text('\n'.join(text[:2] + [','.join(fields[:7])]))
+    with pytest.raises(ValueError, match=f'cut.csv, line 3: 7 fields where the header has '
+                                         f'{len(fields)}'):
+        vr.read_rows(tmp_path / 'cut.csv')
+    (tmp_path / 'long.csv').write_text('\n'.join(text[:2] + [text[2] + ',1,2']))
+    with pytest.raises(ValueError, match=f'{len(fields) + 2} fields where'):
+        vr.read_rows(tmp_path / 'long.csv')
 
 
 def test_the_same_label_in_two_runs_is_named_by_its_file(tmp_path, capsys):

@@ -88,6 +88,11 @@ def _rows_of(path: str | Path, reader: csv.DictReader) -> list[Row]:
     for line, raw in enumerate(reader, start=2):
         try:
             values = {n: raw[n] for n in FIELDS}
+            if None in raw.values() or None in raw:     # csv's marks of a short, long row
+                given = sum(v is not None for k, v in raw.items() if k is not None)
+                raise ValueError(f'{given + len(raw.get(None) or [])} fields where the '
+                                 f'header has {len(reader.fieldnames)} (a file cut short, '
+                                 'or edited?)')
             for n in _NUMBERS:
                 values[n] = float(values[n])
             if values['meets'] not in ('0', '1'):
