@@ -68,6 +68,7 @@ bad=(
   "tune|washout_tuner tune --bag $bag --out empty_checkpoint --resume"
   "evaluate|washout_tuner evaluate --bag no_accel --out ev"
   "tune|washout_tuner tune --bag $bag --out tu --population 0"
+  "tune|washout_tuner tune --bag $bag --out tu --population 100001"
   "play|washout_tuner play"
   "play|washout_tuner play truncated"
   "play|washout_tuner play no_accel"

@@ -144,3 +144,25 @@ def test_a_checkpoint_that_is_not_one_is_refused_with_its_reason_and_kept(tmp_pa
         with pytest.raises(ValueError, match=f'not a checkpoint of tune.*{reason}'):
             ga.run(sphere, 4, s, path, resume=True, progress=False)
         assert path.read_bytes() == content              # the user's file left as it was
+
+
+def test_a_population_is_scored_in_bounded_blocks_with_the_whole_result(monkeypatch):
+    """Memory stays bounded however large the population: scored in blocks of a few
+    candidates, the same candidates get the scores they get all at once (each candidate's
+    chain is its own), and a population beyond what a generation may hold is refused."""
+    from washout_tuner import problem as pr
+    t, u = SCENARIOS['braking']()
+    prob = pr.Problem([pr.Scenario('braking', t[:400], u[:400])], truck_cab_hexapod())
+    genes = washout_genes()
+    rng = np.random.default_rng(3)
+    pop = rng.uniform(0.0, 1.0, (7, len(genes)))           # genes are coded in [0, 1]
+    whole = prob.score(genes, pop)
+    monkeypatch.setattr(pr, 'CANDIDATE_SAMPLES', 2 * 400)       # blocks of 2 candidates
+    assert prob.block_size() == 2
+    blocks = prob.score(genes, pop)
+    assert np.ptp(whole[1]) > 0.0                           # candidates that differ
+    for a, b in zip(whole, blocks):
+        np.testing.assert_array_equal(b, a)
+    with pytest.raises(ValueError, match='at most 100000'):
+        ga.GaSettings(population=ga.MAX_POPULATION + 1).validate()
+    ga.GaSettings(population=ga.MAX_POPULATION).validate()

@@ -28,6 +28,12 @@ if not hasattr(creator, 'WashoutFitness'):
     creator.create('WashoutIndividual', list, fitness=creator.WashoutFitness)
 
 
+# A generation's candidates live as DEAP individuals (1.2 kB each with 17 genes): 1e8 of
+# them grew the process by 130 MB/s towards 120 GB on a 24 GiB machine (watched for 20 s,
+# 2026-12-24).
+MAX_POPULATION = 100_000
+
+
 @dataclass(frozen=True)
 class GaSettings:
     population: int = 20
@@ -43,6 +49,10 @@ class GaSettings:
     def validate(self) -> None:
         if self.population < 4 or self.generations < 1:
             raise ValueError('need a population of at least 4 and at least 1 generation')
+        if self.population > MAX_POPULATION:
+            raise ValueError(f'a population of at most {MAX_POPULATION} (each generation '
+                             'is held in memory, about 1.2 kB a candidate: a wider search '
+                             'is more generations)')
         if not (0 <= self.crossover <= 1 and 0 <= self.mutation <= 1):
             raise ValueError('crossover and mutation are probabilities in [0, 1]')
         if not 0 <= self.elite < self.population:

@@ -23,6 +23,13 @@ from .genes import Gene, decode
 from .pools import WorkerPool
 
 
+# Candidates × samples of one call of the vectorised chain: about 0.6 kB of arrays each
+# (measured, 2026-12-24: a worker at 9 GB for 2500 candidates of random_linear's 6001
+# samples), so a block stays near 0.3 GB; the demo's and the paper's populations fit in
+# one block.
+CANDIDATE_SAMPLES = 500_000
+
+
 @dataclass
 class Scenario:
     name: str
@@ -44,7 +51,24 @@ class Problem:
     def score(self, genes: tuple[Gene, ...], population: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(violation (N,), fitness (N,), fitness per scenario (N, S)) of a population
-        (N, genes); the fitness is J or J_driver (weights.fitness)."""
+        (N, genes); the fitness is J or J_driver (weights.fitness).  Scored in blocks of
+        at most block_size() candidates, so that memory stays bounded however large the
+        population (the chain's arrays are (candidates, samples, …))."""
+        size = self.block_size()
+        if population.shape[0] <= size:
+            return self._score(genes, population)
+        parts = [self._score(genes, b)
+                 for b in np.array_split(population, -(-population.shape[0] // size))]
+        return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))
+
+    def block_size(self) -> int:
+        """How many candidates one call of the chain takes: CANDIDATE_SAMPLES over the
+        longest scenario's samples (at least 1)."""
+        longest = max((sc.t.size for sc in self.scenarios), default=1)
+        return max(1, CANDIDATE_SAMPLES // longest)
+
+    def _score(self, genes: tuple[Gene, ...], population: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         params, cor = decode(genes, population, self.base)
         n = population.shape[0]
         per = np.zeros((n, len(self.scenarios)))
