@@ -134,6 +134,7 @@ bad=(
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --bag nope --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --base typo.yaml --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --samples 0 --output ps"
+  "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --samples 1000000000 --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --spread -1 --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --output earlier_search"
   "play|washout_tuner play $bag --forecast -1"

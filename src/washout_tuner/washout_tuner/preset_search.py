@@ -163,6 +163,11 @@ def _evaluate(values: dict[str, float]) -> dict:
     return {'met': met, 'soft': round(soft, 4), 'values': values, 'axes': axes}
 
 
+# The candidates are drawn and queued at once (ProcessPoolExecutor.map submits them all):
+# 1e9 grew the process by 32 MB/s (2026-12-24).  300 took 8 min 53 s (README).
+MAX_SAMPLES = 100_000
+
+
 @offline_tool('preset_search')
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='preset_search', description=__doc__.split('\n\n')[0])
@@ -183,6 +188,10 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.samples < 1 or args.jobs < 1:
         return fail('preset_search', ValueError('--samples and --jobs must be at least 1'))
+    if args.samples > MAX_SAMPLES:
+        return fail('preset_search', ValueError(
+            f'--samples at most {MAX_SAMPLES} (the candidates are drawn and queued at the '
+            'start; at about 1.8 s a candidate that is two days of search)'))
     if not (math.isfinite(args.spread) and 0.0 <= args.spread <= 2.0):
         return fail('preset_search', ValueError('--spread must be within [0, 2]'))
     paths = args.bag or [f'bags/{b}' for b in BAGS]
