@@ -230,8 +230,7 @@ def _tune(argv) -> int:
     scenarios, validation, geometry, weights = _load(args)
     genes = mpc_genes() if args.algorithm == 'mpc' else washout_genes(args.tune_cor)
     problem = Problem(scenarios, geometry, args.platform, weights, base_params)
-    reporting.output_folder(args.out)
-    checkpoint = Path(args.out) / 'checkpoint.pkl'
+    checkpoint = reporting.output_folder(args.out) / 'checkpoint.pkl'
     if checkpoint.exists() and not args.resume:
         raise UsageError(f'{checkpoint} exists: pass --resume to continue that run, or '
                          'choose another --out')
