@@ -111,6 +111,7 @@ bad=(
   "evaluate|washout_tuner evaluate --bag $bag --out ev --future"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --phases --live"
   "evaluate|washout_tuner evaluate --bag $bag --out earlier_eval"
+  "make_bags|washout_tuner make_bags --out typo.yaml --only step"
   "variants|washout_tuner variants missing.yaml"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --rows /"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --rows $MC_ROOT/README.md"

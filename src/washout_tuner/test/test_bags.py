@@ -132,6 +132,16 @@ def test_evaluate_cli_errors_are_one_line_and_leave_no_output(tmp_path, capsys):
     assert a_file.read_text() == 'mine'
 
 
+def test_make_bags_refuses_an_out_that_is_a_file(tmp_path, capsys):
+    from washout_tuner import make_bags
+    a_file = tmp_path / 'a_file'
+    a_file.write_text('mine')
+    assert make_bags.main(['--out', str(a_file), '--only', 'step']) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f'make_bags: error: {a_file} is a file, not a folder: give --out a folder']
+    assert a_file.read_text() == 'mine'
+
+
 def test_evaluate_keeps_an_earlier_evaluation_unless_forced(tmp_path, capsys):
     """A second evaluation into the same folder is refused and the first kept to the byte;
     with --force it replaces the first whole: the plot of a bag it does not evaluate goes,

@@ -14,14 +14,16 @@ from motion_common.ros.cli import fail, offline_tool, own_args
 
 from .bags import write_accel_bag
 from .errors import ToolError
+from .reporting import output_folder
 from .scenarios import SCENARIOS, initial_speed
 
 
 def write_bags(out: Path, names: list[str], force: bool) -> None:
     """Write each named scenario's bag into ``out``, printing a line per bag.  A bag is
     written in ``out/.writing/`` and moved into place when complete, so that a run stopped
-    half-way (Ctrl-C, a full disk) leaves no short bag that a next run would keep."""
-    out.mkdir(parents=True, exist_ok=True)
+    half-way (Ctrl-C, a full disk) leaves no short bag that a next run would keep.  An
+    ``out`` that is a file is refused in one line (output_folder), and left alone."""
+    out = output_folder(str(out))
     staging = out / '.writing'
     for name in names:
         t, u = series = SCENARIOS[name]()
