@@ -24,8 +24,12 @@ ros2 run washout_tuner play "$MC_ROOT/bags/braking" --forecast 0.5 --ros-args \
 wait "$f" || fail "the faults publisher"
 wait "$l" || fail "listener"
 cat "$WORK/faults.log"
+# Within 0.1 mm, as the second pass: the exact forecast overlaps the one before it, so one
+# taken after its sample moves a plan too, though less (2026-12-24, the machine loaded by
+# two other processes: 465 of 1992 pose commands 1e-6 to 2e-5 m apart from the 15th second;
+# quiet, within 1e-6); a node that ignored the forecasts would be 0.48 m off.
 python3 "$HELPERS/check_forecast_play.py" "$WORK/played.json" "$MC_ROOT/bags/braking" \
-  "$preset" 1e-6 || fail "the graph's pose commands differ from the offline MPC with the forecast"
+  "$preset" 1e-4 || fail "the graph's pose commands differ from the offline MPC with the forecast"
 # The node's own count (its warnings are throttled to one a second, so two refusals that a
 # loaded machine handles within a second share a warning).
 refused=$(sed -n 's/^refused (\/diagnostics): //p' "$WORK/faults.log")
