@@ -49,6 +49,7 @@ import numpy as np
 from motion_common.constants import G, TRANSLATIONAL_ACCELERATION_THRESHOLD
 
 from .heave_feedthrough import HeaveFeedthrough, actuator_lead
+from .input_tracker import LevelTracker
 from .mpc_params import MpcParams
 from .mpc_qp import AX, AY, AZ, N_INPUTS, RX, RY, YAW, CueingQP, MpcState, Workspace
 from .neutral_return import NeutralReturn
@@ -60,6 +61,7 @@ RATE_FILTER = 0.1     # s: low-pass of the input's rate of change (reference:=tr
 HEAVE_ONLY = (0.0, 0.0, 1.0)     # the heave feedthrough's share of x, y, z
 HOLD_BAND = 0.05      # m/s²: the input stays within this (+ HOLD_SHARE of the level) of a
 HOLD_SHARE = 0.05     # level for it to count as held (prediction_persistence)
+HOLD_NOISE = 3.0      # with input.noise, the band widened by this × the noise left on the level
 FORECAST_MAX_AGE = 0.5   # s: a forecast that began longer ago is stale (its sender stopped)
 LOOKAHEAD_STEP = 0.1     # s between the points beyond the horizon tilt.lookahead reads
 BOTH = (True, True)   # a forecast that gives x and y (the rate term on both)
@@ -134,8 +136,12 @@ class MpcCueing:
         self._new_solvers()
         if old is None:
             self._heave = HeaveFeedthrough(params.feedthrough())
+            self._tracker = LevelTracker(params.input_noise, params.input_variability)
         else:
             self._heave.set_params(params.feedthrough())
+            self._tracker.set_noise(params.input_noise, params.input_variability)
+        if params.input_noise <= 0.0:       # off (or turned off live): the samples as they come
+            self._hold_band, self._tracking = (HOLD_BAND, HOLD_BAND), False
         self._plan: np.ndarray | None = None
         # the perception filters' state carries over while the same organs are modelled
         if old is None or old.perception is None or self._problem.perception is None \
@@ -187,6 +193,8 @@ class MpcCueing:
         self._heave.reset()
         self._lead_share = 0.0
         self._slope_dt, self._slope_keep = 0.0, 1.0     # dt and e^(−dt/RATE_FILTER)
+        self._hold_band = (HOLD_BAND, HOLD_BAND)        # x, y (input.noise widens them)
+        self._tracking = False      # the tracker follows the input (input.noise > 0)
         self._last_rate = np.zeros(2)     # the tilt rate of the last output (rad/s)
         self._dt = 0.0                    # the last step's length (s)
         self._u = np.zeros(6)
@@ -282,11 +290,14 @@ class MpcCueing:
         u = np.asarray(u_in, dtype=float)
         self._desired = np.concatenate([tanh_scale(u[:3], p.a_max), u[3:]])
         low = self._heave.step(dt if self._started else 0.0, u[2])  # the heave's low band
-        if low == u[2]:              # all of it (the split off): scaled as desired
+        tracked = p.input_noise > 0.0
+        if low == u[2] and not tracked:     # all of it (the split off): scaled as desired
             scaled = self._desired.copy()
         else:
             planned = u[:3].copy()
             planned[2] = low
+            if tracked:                     # x and y: their level through the noise
+                planned[:2] = self._tracked(dt, planned[:2])
             scaled = np.concatenate([tanh_scale(planned, p.a_max), u[3:]])
         if self._started and dt > 0.0:
             self._advance(dt, scaled)
@@ -298,6 +309,19 @@ class MpcCueing:
         if self._since_plan >= p.control_period - 1e-9:
             self._replan()
         return self._output()
+
+    def _tracked(self, dt: float, xy: np.ndarray) -> list[float]:
+        """x and y's levels tracked through input.noise (input_tracker.py), and the band
+        within which a level counts as held widened by the noise left on them."""
+        tracker = self._tracker
+        if not (self._started and self._tracking) or dt <= 0.0:   # a start, or turned on
+            tracker.reset(xy.tolist())
+            self._tracking = True
+            return tracker.level
+        level = tracker.step(dt, xy.tolist())
+        band = HOLD_BAND + HOLD_NOISE * tracker.level_noise()
+        self._hold_band = (band, band)
+        return level
 
     def _errors(self, scaled: np.ndarray) -> np.ndarray:
         """Platform − vehicle now: sf x, y, z (m/s²), θ_x, φ and ψ rates (rad/s)."""
@@ -344,8 +368,9 @@ class MpcCueing:
                             dz + (sz - dz) * keep))
         lx, ly, lz = s.level.tolist()
         fx, fy, fz = s.held_for.tolist()
-        on_x = abs(nx - lx) <= HOLD_BAND + HOLD_SHARE * abs(lx)     # still on its level
-        on_y = abs(ny - ly) <= HOLD_BAND + HOLD_SHARE * abs(ly)
+        band_x, band_y = self._hold_band
+        on_x = abs(nx - lx) <= band_x + HOLD_SHARE * abs(lx)     # still on its level
+        on_y = abs(ny - ly) <= band_y + HOLD_SHARE * abs(ly)
         on_z = abs(nz - lz) <= HOLD_BAND + HOLD_SHARE * abs(lz)
         s.held_for = np.array((fx + dt if on_x else 0.0, fy + dt if on_y else 0.0,
                                fz + dt if on_z else 0.0))

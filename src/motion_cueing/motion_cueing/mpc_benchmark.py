@@ -90,12 +90,16 @@ def main() -> None:
         print(f'{name:8s} solve: p50 {np.percentile(s, 50):.3f} ms, p99 '
               f'{np.percentile(s, 99):.3f} ms, max {s.max():.3f} ms, {fallbacks} failed of '
               f'{s.size}')
-    for label, p in (('compare:=perceived', params.with_values({'compare': 'perceived'})),
-                     ('sustained preset', preset('mpc_sustained.yaml')),
-                     ('preview preset', preset('mpc_preview.yaml')),
-                     ('without the false-cue slacks', params.with_values(
-                         {'weight.false_cue': 0.0}))):
-        ms = step_times('daqp', t, u, hexapod, p)[0][1:] * 1e3
+    noisy = u.copy()      # 0.3 m/s² of white noise on x and y, planned through it
+    noisy[:, :2] += 0.3 * np.random.default_rng(1).standard_normal((t.size, 2))
+    for label, p, signal in (
+            ('compare:=perceived', params.with_values({'compare': 'perceived'}), u),
+            ('sustained preset', preset('mpc_sustained.yaml'), u),
+            ('preview preset', preset('mpc_preview.yaml'), u),
+            ('without the false-cue slacks', params.with_values({'weight.false_cue': 0.0}), u),
+            ('0.3 m/s² of noise on x, y, input.noise 0.3', params.with_values(
+                {'input.noise': 0.3}), noisy)):
+        ms = step_times('daqp', t, signal, hexapod, p)[0][1:] * 1e3
         print(f'  {label}: step p50 {np.percentile(ms, 50):.3f} ms, p99 '
               f'{np.percentile(ms, 99):.3f} ms, max {ms.max():.3f} ms')
     # the offline form the tuner and evaluate run per candidate and bag: what a tuning's

@@ -140,7 +140,23 @@ def _mpc_specs() -> list[ParamSpec]:
                        'curve) then leaves the driver\'s own (a lane change in the curve) to '
                        'the prediction; nothing changes where the forecast agrees with the '
                        'present; 0: the forecast alone', tunable=False))
-    return s + _heave_specs() + _limit_specs()
+    return s + _input_specs() + _heave_specs() + _limit_specs()
+
+
+def _input_specs() -> list[ParamSpec]:
+    """What the input's noise is (input_tracker.py): a property of the vehicle model or
+    sensor that sends it, not tuned."""
+    return [ParamSpec('input.noise', 'input_noise', None, 0.0, 0.0, 2.0, 'm/s^2',
+                      'RMS of the noise on the vehicle\'s x and y acceleration (a sensor\'s, '
+                      'a vibration the platform is not to follow): the live prediction then '
+                      'plans on their level and rate of change tracked through it (an alpha-'
+                      'beta filter), and counts a level as held within 3 times the noise '
+                      'left on it; 0: off, the samples as they come', tunable=False),
+            ParamSpec('input.variability', 'input_variability', None, 20.0, 0.1, 1e4,
+                      'm/s^4', 'how fast the rate of change of the vehicle\'s acceleration '
+                      'changes, for the tracker of input.noise (with the noise it sets how '
+                      'quickly the tracked level follows: natural frequency '
+                      'sqrt(variability/noise), 8.2 rad/s at 20 and 0.3)', tunable=False)]
 
 
 def _prediction_specs() -> list[ParamSpec]:
@@ -286,6 +302,8 @@ class MpcParams:
     persistence_speeding_up: float
     preview: float
     forecast_deviation: float
+    input_noise: float
+    input_variability: float
     heave_split: float
     heave_limit: float
     actuator_omega: float

@@ -38,6 +38,9 @@ class Scenario:
     forecast: ForecastError | FromSpeed | None = None
     """What the vehicle model sends ahead to an MPC with prediction_preview (None: the
     bag's own next P s, exact; FromSpeed: what its speed tells of a braking's stop)."""
+    clean: np.ndarray | None = None
+    """The vehicle's acceleration without the noise ``u`` carries (variants --input-noise):
+    what the driver's criteria compare the cue with; None: ``u`` itself."""
 
 
 @dataclass

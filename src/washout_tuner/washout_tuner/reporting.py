@@ -106,6 +106,7 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
     dt = float(sc.t[1] - sc.t[0])
     pa_v, _ = perceive_series(sc.t, s['a'], np.zeros_like(s['a']))
     pa_p, _ = perceive_series(sc.t, s['a_out'], np.zeros_like(s['a_out']))
+    vehicle = s['a_in'] if sc.clean is None else sc.clean     # without an input's noise
     axes = {}
     for i, ax in enumerate(AXES):
         raw = fidelity(s['a'][:, i], s['a_out'][:, i], dt, max_delay=MAX_DELAY)
@@ -113,7 +114,7 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
         axes[ax] = {'rms_error': raw.rms_error, 'correlation': raw.correlation,
                     'delay': raw.delay, 'perceived_rms_error': per.rms_error,
                     'perceived_correlation': per.correlation, 'perceived_delay': per.delay,
-                    **driver_view(s['a_in'][:, i], s['a_out'][:, i], dt)}
+                    **driver_view(vehicle[:, i], s['a_out'][:, i], dt)}
     pose = s['pose']
     report = {'J': float(r.j[0]), 'J_a': float(r.j_a[0]), 'J_jerk': float(r.j_jerk[0]),
               'J_driver': sum(axis_fitness(a) for a in counted(axes).values()),

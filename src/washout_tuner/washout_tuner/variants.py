@@ -1,7 +1,8 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
 [--set SET[,SET…]|choice] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]
-[--forecast-from-road [--road-lead D]] [--rows ROWS.csv] [--phases] [--jobs N]``:
+[--forecast-from-road [--road-lead D]] [--input-noise SIGMA] [--rows ROWS.csv] [--phases]
+[--jobs N]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
@@ -112,6 +113,7 @@ from .chain import Weights
 from .comparison import spurious
 from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
+from .input_noise import with_noise
 from .phases import describe
 from .pools import WorkerPool
 from .problem import Scenario
@@ -606,17 +608,23 @@ class Feed:
     exact) makes each series' forecast, or with ``from_speed`` what its speed tells
     (FromSpeed: a braking to standstill), with ``from_road`` that and, on a manoeuvre that
     follows the road's curves (scenarios.follows_road), the road's lateral ahead
-    (motion_cueing.road_preview), its curves shown ``road_lead`` s early."""
+    (motion_cueing.road_preview), its curves shown ``road_lead`` s early; with
+    ``input_noise`` the acceleration sent carries white noise of that RMS on x and y
+    (input_noise.py), the criteria still against the vehicle's own."""
     forecast_error: ForecastError | None = None
     from_speed: bool = False
     from_road: bool = False
     road_lead: float = 0.0
+    input_noise: float = 0.0
 
     def scenario(self, name: str, series: tuple[np.ndarray, np.ndarray]) -> Scenario:
         t, u = series
+        sent = with_noise(u, self.input_noise, name) if self.input_noise > 0.0 else u
+        clean = u if self.input_noise > 0.0 else None
         if self.from_speed or self.from_road:
-            return Scenario(name, t, u, known_ahead(series, self.from_road, self.road_lead))
-        return Scenario(name, t, u, self.forecast_error)
+            return Scenario(name, t, sent, known_ahead(series, self.from_road,
+                                                       self.road_lead), clean)
+        return Scenario(name, t, sent, self.forecast_error, clean)
 
 
 @dataclass(frozen=True)
@@ -831,6 +839,12 @@ def main(argv: list[str] | None = None) -> int:
                     help='with --forecast-from-road: the road\'s curves shown D s before the '
                     'truck meets them (a driver off the road\'s timing: > 0 one who turns '
                     'in late, < 0 one who cuts in early; within ±2; default 0)')
+    ap.add_argument('--input-noise', type=float, default=0.0, metavar='SIGMA',
+                    help='white noise of this RMS (m/s²) on every manoeuvre\'s x and y '
+                    'acceleration as sent to the cueing (seeded by its name), the criteria '
+                    'against the vehicle\'s own: a sensor\'s or a vibration\'s '
+                    '(input_noise.py; an MPC told of it plans through it with input.noise; '
+                    'default 0)')
     ap.add_argument('--rows', metavar='ROWS.csv',
                     help='also write a row per MPC, manoeuvre and counted axis there, for '
                     'variants_diff (variant_rows.py)')
@@ -856,13 +870,15 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError('--road-lead is the road\'s forecast\'s: it needs '
                              '--forecast-from-road')
         FromSpeed(None, road=True, road_lead=args.road_lead)      # its range, before the run
+        with_noise(np.zeros((1, 2)), args.input_noise, '')          # likewise
         if args.rows:
             check_rows_path(args.rows)
         if args.jobs < 1:
             raise ValueError(f'--jobs {args.jobs}: at least one process')
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
-    feed = Feed(error, args.forecast_from_speed, args.forecast_from_road, args.road_lead)
+    feed = Feed(error, args.forecast_from_speed, args.forecast_from_road, args.road_lead,
+                args.input_noise)
     rows = _report(classical, mpcs, args.which, feed, args.jobs, args.phases)
     if args.rows:
         try:
