@@ -5,10 +5,11 @@ Why: the live prediction carries the input's present rate of change on over the 
 (reference:=trend) and counts a level as held while the input stays near it
 (prediction_persistence).  Both read the input sample by sample, so noise on it (a sensor's,
 a vehicle model's vibration the platform is not meant to follow) goes straight into the plan:
-white noise of 0.3 m/s² RMS at 100 Hz on the shipped bags' x and y, and the standstill
-preset met the criteria on 9 of their 21 axes instead of 21, felt with nothing to feel up to
-34 % of the time (README, "A noisy input").  The tuned classical filter, whose tilt is a
-low pass, hardly noticed.
+with white noise of 0.3 m/s² RMS at 100 Hz on x and y the standstill preset met the
+criteria on 63 of the 104 choice axes instead of 102, felt with nothing to feel up to 39 %
+of the time (the double lane changes, the brakings in a curve); told the noise, on 91
+(README, "A noisy input").  The tuned classical filter, whose tilt is a low pass, hardly
+noticed.
 
 The tracker is the steady-state Kalman filter of a level with a constant rate of change
 (an α-β filter), whose gains follow from one number, the tracking index

@@ -786,8 +786,7 @@ def _mpcs(specs: list[str]) -> dict[str, MpcParams]:
     return out
 
 
-@offline_tool('variants')
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog='variants', description=__doc__.split('\n\n')[0])
     ap.add_argument('classical', help='the tuned classical washout (tuned.yaml of tune)')
     ap.add_argument('mpc', nargs='*', help='LABEL=PARAMS.yaml of an MPC, or "default" '
@@ -856,7 +855,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1, metavar='N',
                     help='processes the manoeuvres are shared among (the same lines and '
                     'rows as one; default: the cores, %(default)s here)')
-    args = ap.parse_args(argv)
+    return ap
+
+
+@offline_tool('variants')
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
     try:
         classical = load_params_file(args.classical)
         mpcs = _mpcs(args.mpc)
