@@ -7,7 +7,7 @@ Why: the live prediction carries the input's present rate of change on over the 
 a vehicle model's vibration the platform is not meant to follow) goes straight into the plan:
 with white noise of 0.3 m/s² RMS at 100 Hz on x and y the standstill preset met the
 criteria on 63 of the 104 choice axes instead of 102, felt with nothing to feel up to 39 %
-of the time (the double lane changes, the brakings in a curve); told the noise, on 91
+of the time (the double lane changes, the brakings in a curve); told the noise, on 92
 (README, "A noisy input").  The tuned classical filter, whose tilt is a low pass, hardly
 noticed.
 
@@ -19,7 +19,7 @@ m/s²), σ_w how fast the acceleration's rate of change itself changes (``input.
 m/s⁴, white and held over a sample), T the sample period.  Unlike a low pass it follows a
 ramp without a lag once settled; where the rate of change changes it responds as a second
 order filter of natural frequency √(σ_w/σ_v) with damping 1/√2 (the continuous-time limit:
-8.2 rad/s at 20 m/s⁴ and 0.3 m/s²).  Plain floats: it runs at every sample.
+12.9 rad/s at the default 50 m/s⁴ and 0.3 m/s²).  Plain floats: it runs at every sample.
 """
 from __future__ import annotations
 

@@ -152,11 +152,12 @@ def _input_specs() -> list[ParamSpec]:
                       'plans on their level and rate of change tracked through it (an alpha-'
                       'beta filter), and counts a level as held within 3 times the noise '
                       'left on it; 0: off, the samples as they come', tunable=False),
-            ParamSpec('input.variability', 'input_variability', None, 20.0, 0.1, 1e4,
+            ParamSpec('input.variability', 'input_variability', None, 50.0, 0.1, 1e4,
                       'm/s^4', 'how fast the rate of change of the vehicle\'s acceleration '
                       'changes, for the tracker of input.noise (with the noise it sets how '
                       'quickly the tracked level follows: natural frequency '
-                      'sqrt(variability/noise), 8.2 rad/s at 20 and 0.3)', tunable=False)]
+                      'sqrt(variability/noise), 12.9 rad/s at 50 and 0.3; chosen on the choice sets '
+                      'with 0.3 m/s² of noise over 10, 20, 50, 100)', tunable=False)]
 
 
 def _prediction_specs() -> list[ParamSpec]:
