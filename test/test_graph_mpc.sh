@@ -2,7 +2,8 @@
 # mpc_cueing in place of washout: `evaluate --algorithm mpc --live` through the running
 # graph agrees with the offline MPC within 1 % of J (braking, lane change and road bumps, whose
 # heave goes through the feedthrough; comparing raw, then perceived signals,
-# the switch set on the running node; then with a 0.3 s preview fed by forecasts); with
+# the switch set on the running node; then with a 0.3 s preview fed by forecasts; then
+# told of an input's noise, input.noise); with
 # every solve over its step_budget, the fallbacks are counted on /diagnostics and by
 # evaluate --live; composed with inverse_kinematics (cueing_pipeline --algorithm mpc), a
 # bag played at its own 100 Hz loses no sample.
@@ -42,6 +43,8 @@ log "compare:=perceived, set on the running node by evaluate --live"
 live_variant perceived "compare: perceived" "compare:=perceived"
 log "prediction_preview 0.3 s: evaluate --live sends the bag's next 0.4 s as forecasts"
 live_variant preview "prediction_preview: 0.3" "a 0.3 s preview"
+log "input.noise 0.3: x and y planned on their tracked level, set on the running node"
+live_variant noise "input.noise: 0.3" "input.noise 0.3"
 grep -q "forecast refused" "$WORK/mpc.log" && fail "the MPC refused a forecast" || true
 python3 - "$WORK"/live*/metrics.json <<'PY'
 import json, sys
