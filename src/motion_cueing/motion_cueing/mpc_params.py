@@ -156,8 +156,9 @@ def _input_specs() -> list[ParamSpec]:
                       'm/s^4', 'how fast the rate of change of the vehicle\'s acceleration '
                       'changes, for the tracker of input.noise (with the noise it sets how '
                       'quickly the tracked level follows: natural frequency '
-                      'sqrt(variability/noise), 12.9 rad/s at 50 and 0.3; chosen on the choice sets '
-                      'with 0.3 m/s² of noise over 10, 20, 50, 100)', tunable=False)]
+                      'sqrt(variability/noise), 12.9 rad/s at 50 and 0.3; chosen on the '
+                      'choice sets with 0.3 m/s² of noise over 10, 20, 50, 100)',
+                      tunable=False)]
 
 
 def _prediction_specs() -> list[ParamSpec]:

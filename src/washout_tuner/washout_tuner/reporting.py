@@ -107,6 +107,7 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
     pa_v, _ = perceive_series(sc.t, s['a'], np.zeros_like(s['a']))
     pa_p, _ = perceive_series(sc.t, s['a_out'], np.zeros_like(s['a_out']))
     vehicle = s['a_in'] if sc.clean is None else sc.clean     # without an input's noise
+    s['vehicle'] = vehicle
     axes = {}
     for i, ax in enumerate(AXES):
         raw = fidelity(s['a'][:, i], s['a_out'][:, i], dt, max_delay=MAX_DELAY)
@@ -132,9 +133,10 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
 
 def axis_phases(report: dict, s: dict, ax: str) -> list[Phase]:
     """One axis of a scenario_report (its series ``s``) event by event: the vehicle's
-    acceleration against the felt cue, unscaled, as the criteria compare them."""
+    acceleration (without an input's noise) against the felt cue, unscaled, as the criteria
+    compare them."""
     i = AXES.index(ax)
-    return phases(s['a_in'][:, i], s['a_out'][:, i], report['dt'])
+    return phases(s.get('vehicle', s['a_in'])[:, i], s['a_out'][:, i], report['dt'])
 
 
 def add_phases(report: dict, s: dict) -> list[str]:
