@@ -57,6 +57,7 @@ class LevelTracker:
         self.rate = [0.0] * n
         self._dt = 0.0
         self._alpha = self._beta = 1.0
+        self._level_noise = noise       # until the first gains: the input's own
 
     def set_noise(self, noise: float, variability: float) -> None:
         """New parameters (a live change): the estimates carry on, so the level does not
@@ -70,13 +71,13 @@ class LevelTracker:
 
     def level_noise(self) -> float:
         """The RMS (m/s²) of the noise left on the level, at the last sample's gains."""
-        return self.noise * level_noise_share(self._alpha, self._beta) if self._dt else \
-            self.noise
+        return self._level_noise
 
     def step(self, dt: float, u: list[float]) -> list[float]:
         if dt != self._dt:
             self._dt = dt
             self._alpha, self._beta = gains(self.noise, self.variability, dt)
+            self._level_noise = self.noise * level_noise_share(self._alpha, self._beta)
         alpha, beta_dt = self._alpha, self._beta / dt
         for i in range(self.n):
             predicted = self.level[i] + self.rate[i] * dt

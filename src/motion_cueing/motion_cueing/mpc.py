@@ -141,7 +141,7 @@ class MpcCueing:
             self._heave.set_params(params.feedthrough())
             self._tracker.set_noise(params.input_noise, params.input_variability)
         if params.input_noise <= 0.0:       # off (or turned off live): the samples as they come
-            self._hold_band, self._tracking = (HOLD_BAND, HOLD_BAND), False
+            self._hold_band, self._tracking = HOLD_BAND, False
         self._plan: np.ndarray | None = None
         # the perception filters' state carries over while the same organs are modelled
         if old is None or old.perception is None or self._problem.perception is None \
@@ -193,7 +193,7 @@ class MpcCueing:
         self._heave.reset()
         self._lead_share = 0.0
         self._slope_dt, self._slope_keep = 0.0, 1.0     # dt and e^(−dt/RATE_FILTER)
-        self._hold_band = (HOLD_BAND, HOLD_BAND)        # x, y (input.noise widens them)
+        self._hold_band = HOLD_BAND       # m/s², x and y's (input.noise widens it)
         self._tracking = False      # the tracker follows the input (input.noise > 0)
         self._last_rate = np.zeros(2)     # the tilt rate of the last output (rad/s)
         self._dt = 0.0                    # the last step's length (s)
@@ -319,8 +319,7 @@ class MpcCueing:
             self._tracking = True
             return tracker.level
         level = tracker.step(dt, xy.tolist())
-        band = HOLD_BAND + HOLD_NOISE * tracker.level_noise()
-        self._hold_band = (band, band)
+        self._hold_band = HOLD_BAND + HOLD_NOISE * tracker.level_noise()
         return level
 
     def _errors(self, scaled: np.ndarray) -> np.ndarray:
@@ -368,9 +367,9 @@ class MpcCueing:
                             dz + (sz - dz) * keep))
         lx, ly, lz = s.level.tolist()
         fx, fy, fz = s.held_for.tolist()
-        band_x, band_y = self._hold_band
-        on_x = abs(nx - lx) <= band_x + HOLD_SHARE * abs(lx)     # still on its level
-        on_y = abs(ny - ly) <= band_y + HOLD_SHARE * abs(ly)
+        band = self._hold_band
+        on_x = abs(nx - lx) <= band + HOLD_SHARE * abs(lx)     # still on its level
+        on_y = abs(ny - ly) <= band + HOLD_SHARE * abs(ly)
         on_z = abs(nz - lz) <= HOLD_BAND + HOLD_SHARE * abs(lz)
         s.held_for = np.array((fx + dt if on_x else 0.0, fy + dt if on_y else 0.0,
                                fz + dt if on_z else 0.0))

@@ -14,10 +14,16 @@ import zlib
 import numpy as np
 
 
-def with_noise(u: np.ndarray, sigma: float, name: str) -> np.ndarray:
-    """A copy of ``u`` (T, ≥2) with white noise of RMS ``sigma`` (m/s²) on its x and y."""
+def check_sigma(sigma: float) -> float:
+    """``sigma`` if it is an RMS (finite, 0 or more), else the one-line refusal."""
     if not np.isfinite(sigma) or sigma < 0.0:
         raise ValueError(f'--input-noise {sigma}: an RMS of 0 m/s² or more')
+    return sigma
+
+
+def with_noise(u: np.ndarray, sigma: float, name: str) -> np.ndarray:
+    """A copy of ``u`` (T, ≥2) with white noise of RMS ``sigma`` (m/s²) on its x and y."""
+    check_sigma(sigma)
     noisy = np.array(u, dtype=float)
     if sigma > 0.0:
         rng = np.random.default_rng(zlib.crc32(name.encode('utf-8')))

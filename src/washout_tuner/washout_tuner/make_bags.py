@@ -23,7 +23,7 @@ def write_bags(out: Path, names: list[str], force: bool) -> None:
     written in ``out/.writing/`` and moved into place when complete, so that a run stopped
     half-way (Ctrl-C, a full disk) leaves no short bag that a next run would keep.  An
     ``out`` that is a file is refused in one line (output_folder), and left alone."""
-    out = output_folder(str(out))
+    out = output_folder(out)
     staging = out / '.writing'
     for name in names:
         t, u = series = SCENARIOS[name]()

@@ -31,7 +31,7 @@ AXES = ('x', 'y', 'z')
 POSE_AXES = ('x', 'y', 'z', 'roll', 'pitch', 'yaw')
 
 
-def output_folder(out: str) -> Path:
+def output_folder(out: str | Path) -> Path:
     """``out`` made if need be; a file of that name is a clear refusal, not errno 17."""
     path = Path(out)
     if path.exists() and not path.is_dir():

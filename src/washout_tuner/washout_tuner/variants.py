@@ -113,7 +113,7 @@ from .chain import Weights
 from .comparison import spurious
 from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
-from .input_noise import with_noise
+from .input_noise import check_sigma, with_noise
 from .phases import describe
 from .pools import WorkerPool
 from .problem import Scenario
@@ -874,7 +874,7 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError('--road-lead is the road\'s forecast\'s: it needs '
                              '--forecast-from-road')
         FromSpeed(None, road=True, road_lead=args.road_lead)      # its range, before the run
-        with_noise(np.zeros((1, 2)), args.input_noise, '')          # likewise
+        check_sigma(args.input_noise)                                # likewise
         if args.rows:
             check_rows_path(args.rows)
         if args.jobs < 1:
