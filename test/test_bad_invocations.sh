@@ -132,6 +132,8 @@ bad=(
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --road-lead 0.3"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --input-noise -0.1"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p input.noise:=3.0"
+  "mpc_cueing|motion_cueing mpc_cueing --ros-args -p input.noise_window:=-1.0"
+  "make_bags|washout_tuner make_bags --out noisy_bags --only step --input-noise nan"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --forecast-from-road --road-lead 3"
   "preset_search|washout_tuner preset_search typo.yaml --output ps"
   "preset_search|washout_tuner preset_search $MC_ROOT/src/motion_cueing/config/washout.yaml --bag nope --output ps"

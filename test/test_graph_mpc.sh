@@ -3,7 +3,8 @@
 # graph agrees with the offline MPC within 1 % of J (braking, lane change and road bumps, whose
 # heave goes through the feedthrough; comparing raw, then perceived signals,
 # the switch set on the running node; then with a 0.3 s preview fed by forecasts; then
-# told of an input's noise, input.noise); with
+# told of an input's noise, input.noise, then estimating it on a noisy bag,
+# input.noise_window's default); with
 # every solve over its step_budget, the fallbacks are counted on /diagnostics and by
 # evaluate --live; composed with inverse_kinematics (cueing_pipeline --algorithm mpc), a
 # bag played at its own 100 Hz loses no sample.
@@ -43,8 +44,31 @@ log "compare:=perceived, set on the running node by evaluate --live"
 live_variant perceived "compare: perceived" "compare:=perceived"
 log "prediction_preview 0.3 s: evaluate --live sends the bag's next 0.4 s as forecasts"
 live_variant preview "prediction_preview: 0.3" "a 0.3 s preview"
-log "input.noise 0.3: x and y planned on their tracked level, set on the running node"
-live_variant noise "input.noise: 0.3" "input.noise 0.3"
+log "input.noise 0.3 told (input.noise_window 0): x and y planned on their tracked level, set on the running node"
+live_variant noise "input.noise: 0.3
+    input.noise_window: 0.0" "input.noise 0.3"
+log "a noisy braking bag (make_bags --input-noise 0.3), its noise estimated (input.noise_window 2 s, the default)"
+ros2 run washout_tuner make_bags --out "$WORK/noisy" --only braking --input-noise 0.3 \
+  > "$WORK/noisy.log" 2>&1 || { cat "$WORK/noisy.log"; fail "make_bags --input-noise failed"; }
+printf 'mpc_cueing:\n  ros__parameters:\n    input.noise_window: 0.0\n' > "$WORK/fixed.yaml"
+ros2 run washout_tuner evaluate --algorithm mpc --live --bag "$WORK/noisy/braking" \
+  --geometry "$geometry" --out "$WORK/live_window" \
+  > "$WORK/live_window.log" 2>&1 \
+  || { cat "$WORK/live_window.log"; fail "evaluate --live with input.noise_window failed"; }
+cat "$WORK/live_window.log"
+python3 "$HELPERS/check_live.py" "$WORK/live_window/metrics.json" 0.01 \
+  || fail "live and offline MPC (input.noise_window) disagree"
+ros2 run washout_tuner evaluate --algorithm mpc --bag "$WORK/noisy/braking" \
+  --params-file "$WORK/fixed.yaml" --geometry "$geometry" --out "$WORK/noisy_raw" \
+  > "$WORK/noisy_raw.log" 2>&1 \
+  || { cat "$WORK/noisy_raw.log"; fail "evaluate of the noisy bag failed"; }
+python3 - "$WORK/noisy_raw/metrics.json" "$WORK/live_window/metrics.json" <<'PY' \
+  || fail "input.noise_window had no effect on the noisy bag"
+import json, sys
+raw, est = (json.load(open(p))['bags']['braking']['J'] for p in sys.argv[1:3])
+print(f'noisy braking J: on the samples {raw:.4g}, the noise estimated {est:.4g}')
+assert abs(raw - est) > 1e-3 * raw
+PY
 grep -q "forecast refused" "$WORK/mpc.log" && fail "the MPC refused a forecast" || true
 python3 - "$WORK"/live*/metrics.json <<'PY'
 import json, sys

@@ -1,5 +1,6 @@
 """The level and rate of change of a noisy vehicle acceleration, for the MPC's live
-prediction (mpc.py, ``input.noise`` > 0).
+prediction (mpc.py, ``input.noise`` > 0), and the noise's RMS estimated online
+(``input.noise_window``, on by default).
 
 Why: the live prediction carries the input's present rate of change on over the horizon
 (reference:=trend) and counts a level as held while the input stays near it
@@ -24,6 +25,16 @@ order filter of natural frequency √(σ_w/σ_v) with damping 1/√2 (the contin
 from __future__ import annotations
 
 import math
+
+import numpy as np
+
+# White noise v of RMS σ: its second difference v_k − 2·v_(k−1) + v_(k−2) has variance
+# (1 + 4 + 1)·σ², and for Gaussian noise the median of its magnitude is 0.6745 times its RMS
+# (the normal distribution's median absolute deviation, Φ⁻¹(0.75)).
+SECOND_DIFFERENCE_RMS = math.sqrt(6.0)
+MEDIAN_ABS_NORMAL = 0.6744897501960817
+ESTIMATE_EVERY = 10     # samples between estimates (a median over the window costs ~10 µs)
+FIRST_ESTIMATE = 100    # second differences before the first (0.5 s of x and y at 100 Hz)
 
 
 def gains(noise: float, variability: float, dt: float) -> tuple[float, float]:
@@ -85,3 +96,61 @@ class LevelTracker:
             self.level[i] = predicted + alpha * residual
             self.rate[i] += beta_dt * residual
         return self.level
+
+
+class NoiseEstimator:
+    """The RMS (m/s²) of white noise on ``n`` axes of the input, estimated online
+    (``input.noise_window`` > 0): from the median magnitude of the samples' second
+    differences over the last ``window`` seconds, all axes pooled.
+
+    Why second differences: a vehicle's acceleration is smooth at 100 Hz (a 0.5 Hz
+    manoeuvre of 3 m/s² changes its second difference by about 0.003 m/s²), so they are the
+    noise's, √6 times its RMS.  Why the median: a step's edge, or a ramp's knee, makes two
+    or three large differences in a window of hundreds, which would swell a mean square but
+    leave the median where the noise puts it.  Noise that is not white (a vibration
+    low-passed within a few Hz) has smaller second differences than its RMS says, so it is
+    estimated low: it is also the noise no filter of the input can take out without
+    lagging the manoeuvre (README, "A noisy input").
+
+    The window holds ``window`` seconds at the first sample period seen (its length in
+    samples is kept after that); ``step`` returns a new estimate every ESTIMATE_EVERY
+    samples once FIRST_ESTIMATE differences are in (or the window, if it is shorter), else
+    None.  The first comes early because a manoeuvre may begin a second into a stream: the
+    tracker off until then would let its onset through untracked (the standstill preset
+    fed the road, on the choice sets with 0.3 m/s² of noise, a 4 s window: the first
+    estimate at half of it met the criteria on 91 of the 104 axes, 77 with the lower RMS
+    error than the classical filter; at 0.5 s, 94 / 80)."""
+
+    def __init__(self, window: float, n: int = 2) -> None:
+        self.window, self.n = window, n
+        self.reset()
+
+    def reset(self) -> None:
+        self._last: list[float] | None = None      # the last sample
+        self._before: list[float] | None = None    # and the one before it
+        self._magnitudes: np.ndarray | None = None   # |second differences|, a ring
+        self._next = self._count = self._since = 0
+        self.estimate: float | None = None
+
+    def step(self, dt: float, u: list[float]) -> float | None:
+        """Take the next samples (the first n of u); dt (s) sizes the window once."""
+        now = [float(v) for v in u[:self.n]]
+        before, last = self._before, self._last
+        self._before, self._last = last, now
+        if before is None or last is None:
+            return None
+        if self._magnitudes is None:
+            size = max(2 * ESTIMATE_EVERY, int(round(self.window / max(dt, 1e-4)))) * self.n
+            self._magnitudes = np.zeros(size)
+        ring = self._magnitudes
+        for i in range(self.n):
+            ring[self._next] = abs(now[i] - 2.0 * last[i] + before[i])
+            self._next = (self._next + 1) % ring.size
+        self._count = min(self._count + self.n, ring.size)
+        self._since += 1
+        if self._since < ESTIMATE_EVERY or self._count < min(FIRST_ESTIMATE, ring.size):
+            return None
+        self._since = 0
+        held = ring if self._count == ring.size else ring[:self._count]
+        self.estimate = float(np.median(held)) / (MEDIAN_ABS_NORMAL * SECOND_DIFFERENCE_RMS)
+        return self.estimate

@@ -49,7 +49,7 @@ import numpy as np
 from motion_common.constants import G, TRANSLATIONAL_ACCELERATION_THRESHOLD
 
 from .heave_feedthrough import HeaveFeedthrough, actuator_lead
-from .input_tracker import LevelTracker
+from .input_tracker import LevelTracker, NoiseEstimator
 from .mpc_params import MpcParams
 from .mpc_qp import AX, AY, AZ, N_INPUTS, RX, RY, YAW, CueingQP, MpcState, Workspace
 from .neutral_return import NeutralReturn
@@ -62,6 +62,8 @@ HEAVE_ONLY = (0.0, 0.0, 1.0)     # the heave feedthrough's share of x, y, z
 HOLD_BAND = 0.05      # m/s²: the input stays within this (+ HOLD_SHARE of the level) of a
 HOLD_SHARE = 0.05     # level for it to count as held (prediction_persistence)
 HOLD_NOISE = 3.0      # with input.noise, the band widened by this × the noise left on the level
+NOISE_ON = 0.02       # m/s²: input.noise_window's estimate turns the tracker on above this
+NOISE_OFF = 0.01      # and off below this (between them it stays as it is: no chatter)
 FORECAST_MAX_AGE = 0.5   # s: a forecast that began longer ago is stale (its sender stopped)
 LOOKAHEAD_STEP = 0.1     # s between the points beyond the horizon tilt.lookahead reads
 BOTH = (True, True)   # a forecast that gives x and y (the rate term on both)
@@ -137,11 +139,10 @@ class MpcCueing:
         if old is None:
             self._heave = HeaveFeedthrough(params.feedthrough())
             self._tracker = LevelTracker(params.input_noise, params.input_variability)
+            self._estimator: NoiseEstimator | None = None
         else:
             self._heave.set_params(params.feedthrough())
-            self._tracker.set_noise(params.input_noise, params.input_variability)
-        if params.input_noise <= 0.0:       # off (or turned off live): the samples as they come
-            self._hold_band, self._tracking = HOLD_BAND, False
+        self._set_noise_source(params)
         self._plan: np.ndarray | None = None
         # the perception filters' state carries over while the same organs are modelled
         if old is None or old.perception is None or self._problem.perception is None \
@@ -150,6 +151,39 @@ class MpcCueing:
         if old is None or old.tilt_canals is None or self._problem.tilt_canals is None \
                 or params.vestibular_model != old.params.vestibular_model:
             self._tilt_felt = self._neutral_tilt_felt()
+
+    def _set_noise_source(self, params: MpcParams) -> None:
+        """The noise the tracker runs on (``_noise``, m/s²; 0: off): input.noise, or with
+        input.noise_window the estimate, once there is one (a live change keeps it)."""
+        window = params.input_noise_window
+        if window <= 0.0:
+            self._estimator, self._noise = None, params.input_noise
+        elif self._estimator is None or self._estimator.window != window:
+            self._estimator, self._noise = NoiseEstimator(window), params.input_noise
+        elif self._estimator.estimate is None:
+            self._noise = params.input_noise
+        self._tracker.set_noise(self._noise, params.input_variability)
+        if self._noise <= 0.0:       # off (or turned off live): the samples as they come
+            self._hold_band, self._tracking = HOLD_BAND, False
+
+    def _estimate_noise(self, dt: float, xy: np.ndarray) -> None:
+        """input.noise_window: the next samples of x and y into the estimate, and the
+        tracker onto a new one (off below NOISE_OFF, on again above NOISE_ON)."""
+        estimate = self._estimator.step(dt, xy.tolist())
+        if estimate is None:
+            return
+        if estimate >= (NOISE_OFF if self._noise > 0.0 else NOISE_ON):
+            self._noise = estimate
+            self._tracker.set_noise(estimate, self.params.input_variability)
+        elif self._noise > 0.0:
+            self._noise = 0.0
+            self._hold_band, self._tracking = HOLD_BAND, False
+
+    @property
+    def input_noise(self) -> tuple[float, float | None]:
+        """The noise (m/s²) the tracker runs on now (0: off), and input.noise_window's
+        latest estimate (None: no window, or none yet)."""
+        return self._noise, None if self._estimator is None else self._estimator.estimate
 
     def _new_solvers(self) -> None:
         """Cold solvers for the problem and those for a forecast reaching less far."""
@@ -195,6 +229,9 @@ class MpcCueing:
         self._slope_dt, self._slope_keep = 0.0, 1.0     # dt and e^(−dt/RATE_FILTER)
         self._hold_band = HOLD_BAND       # m/s², x and y's (input.noise widens it)
         self._tracking = False      # the tracker follows the input (input.noise > 0)
+        if self._estimator is not None:     # a new stream: its noise estimated anew
+            self._estimator.reset()
+            self._set_noise_source(self.params)
         self._last_rate = np.zeros(2)     # the tilt rate of the last output (rad/s)
         self._dt = 0.0                    # the last step's length (s)
         self._u = np.zeros(6)
@@ -290,7 +327,9 @@ class MpcCueing:
         u = np.asarray(u_in, dtype=float)
         self._desired = np.concatenate([tanh_scale(u[:3], p.a_max), u[3:]])
         low = self._heave.step(dt if self._started else 0.0, u[2])  # the heave's low band
-        tracked = p.input_noise > 0.0
+        if self._estimator is not None:
+            self._estimate_noise(dt, u[:2])
+        tracked = self._noise > 0.0
         if low == u[2] and not tracked:     # all of it (the split off): scaled as desired
             scaled = self._desired.copy()
         else:

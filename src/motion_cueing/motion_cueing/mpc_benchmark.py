@@ -97,8 +97,9 @@ def main() -> None:
             ('sustained preset', preset('mpc_sustained.yaml'), u),
             ('preview preset', preset('mpc_preview.yaml'), u),
             ('without the false-cue slacks', params.with_values({'weight.false_cue': 0.0}), u),
-            ('0.3 m/s² of noise on x, y, input.noise 0.3', params.with_values(
-                {'input.noise': 0.3}), noisy)):
+            ('0.3 m/s² of noise on x, y, input.noise 0.3 told', params.with_values(
+                {'input.noise': 0.3, 'input.noise_window': 0.0}), noisy),
+            ('the same noise estimated (input.noise_window 2, the default)', params, noisy)):
         ms = step_times('daqp', t, signal, hexapod, p)[0][1:] * 1e3
         print(f'  {label}: step p50 {np.percentile(ms, 50):.3f} ms, p99 '
               f'{np.percentile(ms, 99):.3f} ms, max {ms.max():.3f} ms')

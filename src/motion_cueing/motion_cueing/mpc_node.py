@@ -21,7 +21,8 @@ the live prediction (counted: forecast_declined).
 /diagnostics: solves, fallbacks (a failed or over-budget solve: the previous plan's next
 input is used instead), yaw_relaxed (plans made again with the yaw-rate band stretched to
 a still platform, when the vehicle's yaw was beyond the workspace), the solve time,
-forecasts used, refused, missed, short and declined.
+forecasts used, refused, missed, short and declined, and with ``input.noise_window`` the
+noise estimated on the input and the one the tracker runs on (m/s²).
 """
 from __future__ import annotations
 
@@ -203,6 +204,11 @@ class MpcNode(CueingNode):
                 st.level = DiagnosticStatus.WARN
                 st.message += (f'; {m.forecast_misses} plans without a forecast (the live '
                                'prediction used)')
+        if m.params.input_noise_window > 0.0:   # the noise estimated, and the tracker's
+            tracked, estimate = m.input_noise
+            st.values += [KeyValue(key='input_noise_estimate_m_s2',
+                                   value='none yet' if estimate is None else f'{estimate:.4f}'),
+                          KeyValue(key='input_noise_tracked_m_s2', value=f'{tracked:.4f}')]
         if m.params.heave_split > 0.0:     # heave jolts clipped at the feedthrough's limit
             st.values.append(KeyValue(key='heave_feedthrough_limited_steps',
                                       value=str(m.heave_limited)))

@@ -151,13 +151,23 @@ def _input_specs() -> list[ParamSpec]:
                       'a vibration the platform is not to follow): the live prediction then '
                       'plans on their level and rate of change tracked through it (an alpha-'
                       'beta filter), and counts a level as held within 3 times the noise '
-                      'left on it; 0: off, the samples as they come', tunable=False),
+                      'left on it; 0: off, the samples as they come.  With input.noise_window '
+                      '> 0 (the default) only until its first estimate', tunable=False),
             ParamSpec('input.variability', 'input_variability', None, 50.0, 0.1, 1e4,
                       'm/s^4', 'how fast the rate of change of the vehicle\'s acceleration '
                       'changes, for the tracker of input.noise (with the noise it sets how '
                       'quickly the tracked level follows: natural frequency '
                       'sqrt(variability/noise), 12.9 rad/s at 50 and 0.3; chosen on the '
                       'choice sets with 0.3 m/s² of noise over 10, 20, 50, 100)',
+                      tunable=False),
+            ParamSpec('input.noise_window', 'input_noise_window', None, 2.0, 0.0, 60.0, 's',
+                      'estimate the noise\'s RMS online over this window (the median '
+                      'magnitude of x and y\'s second differences, robust to a step\'s '
+                      'edge): the tracker then runs on the estimate, input.noise only until '
+                      'the first one (0.5 s in at 100 Hz), and is off while it is below '
+                      '0.01 m/s^2 (on again above 0.02: a clean input is planned on as it '
+                      'comes, to the bit); 0: input.noise as set, fixed (chosen on the '
+                      'choice sets with 0.1-0.3 m/s^2 of noise over 1, 2, 4, 8 s)',
                       tunable=False)]
 
 
@@ -306,6 +316,7 @@ class MpcParams:
     forecast_deviation: float
     input_noise: float
     input_variability: float
+    input_noise_window: float
     heave_split: float
     heave_limit: float
     actuator_omega: float

@@ -74,13 +74,17 @@ def _noisy_step(sigma: float) -> tuple[np.ndarray, np.ndarray]:
     return t, u
 
 
+FIXED = {'input.noise_window': 0.0}     # the noise as told, not estimated
+
+
 def test_without_noise_the_mpc_plans_as_before():
     """input.noise 0 (the default) leaves every output as it was, to the bit; the
     variability alone changes nothing."""
     hexapod = Hexapod(truck_cab_hexapod())
     t, u = _noisy_step(0.0)
-    a = run_mpc(MpcParams.defaults(), t, u, hexapod)
-    b = run_mpc(MpcParams.defaults().with_values({'input.variability': 300.0}), t, u, hexapod)
+    a = run_mpc(MpcParams.defaults().with_values(FIXED), t, u, hexapod)
+    b = run_mpc(MpcParams.defaults().with_values({**FIXED, 'input.variability': 300.0}),
+                t, u, hexapod)
     for f in a._fields:
         np.testing.assert_array_equal(getattr(a, f), getattr(b, f))
 
@@ -89,13 +93,14 @@ def test_told_the_noise_the_mpc_cues_the_step_and_not_the_noise():
     """White noise of 0.3 m/s² on a 1 m/s² step: planned on the samples, the platform's
     surge acceleration follows the noise (its RMS change a sample is several times the
     noise-free plan's); told of the noise, it stays within twice the noise-free plan's and
-    sustains more of the step."""
+    sustains more of the step (input.noise_window 0: the noise as told, or none)."""
     hexapod = Hexapod(truck_cab_hexapod())
-    told = MpcParams.defaults().with_values({'input.noise': 0.3})
+    samples = MpcParams.defaults().with_values(FIXED)
+    told = samples.with_values({'input.noise': 0.3})
     t, clean = _noisy_step(0.0)
     _, noisy = _noisy_step(0.3)
-    runs = {'clean': run_mpc(MpcParams.defaults(), t, clean, hexapod),
-            'samples': run_mpc(MpcParams.defaults(), t, noisy, hexapod),
+    runs = {'clean': run_mpc(samples, t, clean, hexapod),
+            'samples': run_mpc(samples, t, noisy, hexapod),
             'told': run_mpc(told, t, noisy, hexapod)}
 
     def cue(o):       # the surge specific force of the linear plan: a + g·θ_x
@@ -114,10 +119,11 @@ def test_turned_on_live_the_tracker_starts_from_the_input():
     so the plan's input does not jump (it would from a tracker left at zero)."""
     from motion_cueing.mpc import MpcCueing
     hexapod = Hexapod(truck_cab_hexapod())
-    mpc = MpcCueing(MpcParams.defaults(), hexapod)
+    mpc = MpcCueing(MpcParams.defaults().with_values(FIXED), hexapod)
     mpc.step(0.0, np.array([2.0, 0, 0, 0, 0, 0]))
     for _ in range(100):
         mpc.step(0.01, np.array([2.0, 0, 0, 0, 0, 0]))
-    mpc.set_params(MpcParams.defaults().with_values({'input.noise': 0.3}))
+    mpc.set_params(MpcParams.defaults().with_values({**FIXED, 'input.noise': 0.3}))
+    assert mpc.input_noise == (0.3, None)
     mpc.step(0.01, np.array([2.0, 0, 0, 0, 0, 0]))
     assert mpc._u[0] == pytest.approx(np.tanh(2.0 / 4.0) * 4.0, rel=1e-12)

@@ -142,6 +142,27 @@ def test_make_bags_refuses_an_out_that_is_a_file(tmp_path, capsys):
     assert a_file.read_text() == 'mine'
 
 
+def test_make_bags_with_input_noise(tmp_path, capsys):
+    """--input-noise 0.2: x and y carry white noise of that RMS (within 5 % over the 3 002
+    samples of lane_change's two axes, and uncorrelated between them), the other axes
+    none; a negative RMS is refused in one line and writes nothing."""
+    from washout_tuner import make_bags
+    assert make_bags.main(['--out', str(tmp_path), '--only', 'lane_change',
+                           '--input-noise', '0.2']) == 0
+    _, u, _ = read_scenario(tmp_path / 'lane_change')
+    _, clean = SCENARIOS['lane_change']()
+    noise = u - clean
+    assert np.sqrt(np.mean(noise[:, :2] ** 2)) == pytest.approx(0.2, rel=0.05)
+    assert abs(np.corrcoef(noise[:, 0], noise[:, 1])[0, 1]) < 0.1
+    np.testing.assert_allclose(noise[:, 2:], 0.0, atol=1e-12)
+    capsys.readouterr()
+    assert make_bags.main(['--out', str(tmp_path / 'neg'), '--only', 'step',
+                           '--input-noise', '-1']) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and '--input-noise -1.0' in err[0]
+    assert not (tmp_path / 'neg').exists()
+
+
 def test_evaluate_keeps_an_earlier_evaluation_unless_forced(tmp_path, capsys):
     """A second evaluation into the same folder is refused and the first kept to the byte;
     with --force it replaces the first whole: the plot of a bag it does not evaluate goes,
