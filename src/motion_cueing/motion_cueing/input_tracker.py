@@ -33,7 +33,7 @@ import numpy as np
 # (the normal distribution's median absolute deviation, Φ⁻¹(0.75)).
 SECOND_DIFFERENCE_RMS = math.sqrt(6.0)
 MEDIAN_ABS_NORMAL = 0.6744897501960817
-ESTIMATE_EVERY = 10     # samples between estimates (a median over the window costs ~10 µs)
+ESTIMATE_EVERY = 25     # samples between estimates (a median over a 2 s window costs ~15 µs)
 FIRST_ESTIMATE = 100    # second differences before the first (0.5 s of x and y at 100 Hz)
 
 
@@ -99,9 +99,9 @@ class LevelTracker:
 
 
 class NoiseEstimator:
-    """The RMS (m/s²) of white noise on ``n`` axes of the input, estimated online
+    """The RMS (m/s²) of white noise on the input's x and y, estimated online
     (``input.noise_window`` > 0): from the median magnitude of the samples' second
-    differences over the last ``window`` seconds, all axes pooled.
+    differences over the last ``window`` seconds, both axes pooled.
 
     Why second differences: a vehicle's acceleration is smooth at 100 Hz (a 0.5 Hz
     manoeuvre of 3 m/s² changes its second difference by about 0.003 m/s²), so they are the
@@ -121,36 +121,42 @@ class NoiseEstimator:
     estimate at half of it met the criteria on 91 of the 104 axes, 77 with the lower RMS
     error than the classical filter; at 0.5 s, 94 / 80)."""
 
-    def __init__(self, window: float, n: int = 2) -> None:
-        self.window, self.n = window, n
+    def __init__(self, window: float) -> None:
+        self.window = window
         self.reset()
 
     def reset(self) -> None:
-        self._last: list[float] | None = None      # the last sample
-        self._before: list[float] | None = None    # and the one before it
-        self._magnitudes: np.ndarray | None = None   # |second differences|, a ring
-        self._next = self._count = self._since = 0
+        self._last: tuple[float, float] | None = None      # the last x, y
+        self._before: tuple[float, float] | None = None    # and the ones before
+        self._ring: list[float] = []     # |second differences| (a list: a float's store
+        self._next = self._since = 0     # in it costs a fifth of an array's)
+        self._size = 0
         self.estimate: float | None = None
 
-    def step(self, dt: float, u: list[float]) -> float | None:
-        """Take the next samples (the first n of u); dt (s) sizes the window once."""
-        now = [float(v) for v in u[:self.n]]
+    def step(self, dt: float, x: float, y: float) -> float | None:
+        """Take the next x and y (m/s²); dt (s) sizes the window once."""
         before, last = self._before, self._last
-        self._before, self._last = last, now
+        self._before = last
+        self._last = (x, y)
         if before is None or last is None:
             return None
-        if self._magnitudes is None:
-            size = max(2 * ESTIMATE_EVERY, int(round(self.window / max(dt, 1e-4)))) * self.n
-            self._magnitudes = np.zeros(size)
-        ring = self._magnitudes
-        for i in range(self.n):
-            ring[self._next] = abs(now[i] - 2.0 * last[i] + before[i])
-            self._next = (self._next + 1) % ring.size
-        self._count = min(self._count + self.n, ring.size)
+        if not self._size:
+            self._size = 2 * max(ESTIMATE_EVERY, int(round(self.window / max(dt, 1e-4))))
+        ring = self._ring
+        dx = abs(x - 2.0 * last[0] + before[0])
+        dy = abs(y - 2.0 * last[1] + before[1])
+        if len(ring) < self._size:
+            ring += (dx, dy)
+        else:                       # an even size: x and y keep their places in the ring
+            k = self._next
+            ring[k], ring[k + 1] = dx, dy
+            self._next = (k + 2) % self._size
         self._since += 1
-        if self._since < ESTIMATE_EVERY or self._count < min(FIRST_ESTIMATE, ring.size):
+        if self._since < ESTIMATE_EVERY or len(ring) < min(FIRST_ESTIMATE, self._size):
             return None
         self._since = 0
-        held = ring if self._count == ring.size else ring[:self._count]
-        self.estimate = float(np.median(held)) / (MEDIAN_ABS_NORMAL * SECOND_DIFFERENCE_RMS)
+        held = np.array(ring)
+        middle = held.size // 2            # the median (the upper one of an even count)
+        self.estimate = float(np.partition(held, middle)[middle]) / \
+            (MEDIAN_ABS_NORMAL * SECOND_DIFFERENCE_RMS)
         return self.estimate

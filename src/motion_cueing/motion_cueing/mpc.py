@@ -166,10 +166,11 @@ class MpcCueing:
         if self._noise <= 0.0:       # off (or turned off live): the samples as they come
             self._hold_band, self._tracking = HOLD_BAND, False
 
-    def _estimate_noise(self, dt: float, xy: np.ndarray) -> None:
-        """input.noise_window: the next samples of x and y into the estimate, and the
-        tracker onto a new one (off below NOISE_OFF, on again above NOISE_ON)."""
-        estimate = self._estimator.step(dt, xy.tolist())
+    def _estimate_noise(self, dt: float, u: np.ndarray) -> None:
+        """input.noise_window: the next samples of x and y (u's first two) into the
+        estimate, and the tracker onto a new one (off below NOISE_OFF, on again above
+        NOISE_ON)."""
+        estimate = self._estimator.step(dt, float(u[0]), float(u[1]))
         if estimate is None:
             return
         if estimate >= (NOISE_OFF if self._noise > 0.0 else NOISE_ON):
@@ -328,7 +329,7 @@ class MpcCueing:
         self._desired = np.concatenate([tanh_scale(u[:3], p.a_max), u[3:]])
         low = self._heave.step(dt if self._started else 0.0, u[2])  # the heave's low band
         if self._estimator is not None:
-            self._estimate_noise(dt, u[:2])
+            self._estimate_noise(dt, u)
         tracked = self._noise > 0.0
         if low == u[2] and not tracked:     # all of it (the split off): scaled as desired
             scaled = self._desired.copy()

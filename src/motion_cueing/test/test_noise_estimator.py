@@ -23,7 +23,7 @@ def _manoeuvre(duration: float = 20.0) -> tuple[np.ndarray, np.ndarray]:
 
 def _estimates(xy: np.ndarray, window: float) -> list[float]:
     est = NoiseEstimator(window)
-    out = [est.step(0.0 if k == 0 else DT, row) for k, row in enumerate(xy)]
+    out = [est.step(0.0 if k == 0 else DT, *row) for k, row in enumerate(xy.tolist())]
     return [e for e in out if e is not None]
 
 
@@ -68,7 +68,7 @@ def test_a_change_of_noise_is_followed_within_a_window():
     est = NoiseEstimator(4.0)
     seen = {}
     for k in range(t.size):
-        e = est.step(0.0 if k == 0 else DT, xy[k])
+        e = est.step(0.0 if k == 0 else DT, float(xy[k, 0]), float(xy[k, 1]))
         if e is not None:
             seen[t[k]] = e
 

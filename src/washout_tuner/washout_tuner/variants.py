@@ -842,8 +842,8 @@ def _parser() -> argparse.ArgumentParser:
                     help='white noise of this RMS (m/s²) on every manoeuvre\'s x and y '
                     'acceleration as sent to the cueing (seeded by its name), the criteria '
                     'against the vehicle\'s own: a sensor\'s or a vibration\'s '
-                    '(input_noise.py; an MPC told of it plans through it with input.noise; '
-                    'default 0)')
+                    '(input_noise.py; the MPC estimates it, input.noise_window, or is '
+                    'told it, input.noise, and plans through it; default 0)')
     ap.add_argument('--rows', metavar='ROWS.csv',
                     help='also write a row per MPC, manoeuvre and counted axis there, for '
                     'variants_diff (variant_rows.py)')
