@@ -112,10 +112,10 @@ class NoiseEstimator:
     estimated low: it is also the noise no filter of the input can take out without
     lagging the manoeuvre (README, "A noisy input").
 
-    The window holds ``window`` seconds at the first sample period seen (its length in
-    samples is kept after that); ``step`` returns a new estimate every ESTIMATE_EVERY
-    samples once FIRST_ESTIMATE differences are in (or the window, if it is shorter), else
-    None.  The first comes early because a manoeuvre may begin a second into a stream: the
+    The window holds ``window`` seconds at the mean sample period of the first
+    FIRST_ESTIMATE differences (its length in samples is kept after that: one period
+    stretched by a stall, or squeezed by a burst, does not size it); ``step`` returns a
+    new estimate every ESTIMATE_EVERY samples once those are in, else None.  The first comes early because a manoeuvre may begin a second into a stream: the
     tracker off until then would let its onset through untracked (the standstill preset
     fed the road, on the choice sets with 0.3 m/s² of noise, a 4 s window: the first
     estimate at half of it met the criteria on 91 of the 104 axes, 77 with the lower RMS
@@ -130,29 +130,37 @@ class NoiseEstimator:
         self._before: tuple[float, float] | None = None    # and the ones before
         self._ring: list[float] = []     # |second differences| (a list: a float's store
         self._next = self._since = 0     # in it costs a fifth of an array's)
-        self._size = 0
+        self._size = 0                   # the ring's length, once sized
+        self._elapsed = 0.0              # s over the differences before it is sized
         self.estimate: float | None = None
 
     def step(self, dt: float, x: float, y: float) -> float | None:
-        """Take the next x and y (m/s²); dt (s) sizes the window once."""
+        """Take the next x and y (m/s²), dt (s) after the last."""
         before, last = self._before, self._last
         self._before = last
         self._last = (x, y)
         if before is None or last is None:
             return None
-        if not self._size:
-            self._size = 2 * max(ESTIMATE_EVERY, int(round(self.window / max(dt, 1e-4))))
         ring = self._ring
         dx = abs(x - 2.0 * last[0] + before[0])
         dy = abs(y - 2.0 * last[1] + before[1])
-        if len(ring) < self._size:
+        if not self._size:
+            ring += (dx, dy)
+            self._elapsed += dt
+            if len(ring) < FIRST_ESTIMATE:
+                return None
+            period = max(self._elapsed * 2.0 / len(ring), 1e-4)
+            self._size = 2 * max(ESTIMATE_EVERY, int(round(self.window / period)))
+            del ring[:max(0, len(ring) - self._size)]      # a window shorter than these
+            self._since = ESTIMATE_EVERY
+        elif len(ring) < self._size:
             ring += (dx, dy)
         else:                       # an even size: x and y keep their places in the ring
             k = self._next
             ring[k], ring[k + 1] = dx, dy
             self._next = (k + 2) % self._size
         self._since += 1
-        if self._since < ESTIMATE_EVERY or len(ring) < min(FIRST_ESTIMATE, self._size):
+        if self._since < ESTIMATE_EVERY:
             return None
         self._since = 0
         held = np.array(ring)

@@ -137,3 +137,22 @@ def test_estimated_the_mpc_cues_the_step_as_told():
         cue = o.accel[:, 0] - 9.80665 * o.tilt[:, 1]
         return float(np.sqrt(np.mean(np.diff(cue[t > 2.0]) ** 2)))
     assert jitter(runs['estimated']) == pytest.approx(jitter(runs['told']), rel=0.15)
+
+
+def test_a_burst_at_the_start_does_not_size_the_window():
+    """The first difference 1 ms after its sample (a burst), then 100 Hz: the 2 s window
+    is sized by the mean period of the first 50 samples, so 2.2 s after the noise goes from
+    0.1 to 0.3 m/s² the estimate is the new one's within 20 % (sized by the burst's period
+    alone, the window would hold 20 s, and be nine tenths the old noise's)."""
+    rng = np.random.default_rng(8)
+    t = np.arange(0.0, 16.0, DT)
+    sigma = np.where(t < 10.0, 0.1, 0.3)
+    xy = sigma[:, None] * rng.standard_normal((t.size, 2))
+    est = NoiseEstimator(2.0)
+    last = None
+    for k in range(t.size):
+        dt = 0.0 if k == 0 else (0.001 if k == 2 else DT)
+        e = est.step(dt, float(xy[k, 0]), float(xy[k, 1]))
+        if e is not None and t[k] <= 12.2:
+            last = e
+    assert last == pytest.approx(0.3, rel=0.2)
