@@ -113,9 +113,10 @@ class NoiseEstimator:
     lagging the manoeuvre (README, "A noisy input").
 
     The window holds ``window`` seconds at the mean sample period of the first
-    FIRST_ESTIMATE differences (its length in samples is kept after that: one period
-    stretched by a stall, or squeezed by a burst, does not size it); ``step`` returns a
-    new estimate every ESTIMATE_EVERY samples once those are in, else None.  The first comes early because a manoeuvre may begin a second into a stream: the
+    FIRST_ESTIMATE differences, x's and y's (its length in samples is kept after that: one
+    period stretched by a stall, or squeezed by a burst, does not size it); ``step``
+    returns a new estimate every ESTIMATE_EVERY samples once those are in, else None.  The
+    first comes early because a manoeuvre may begin a second into a stream: the
     tracker off until then would let its onset through untracked (the standstill preset
     fed the road, on the choice sets with 0.3 m/s² of noise, a 4 s window: the first
     estimate at half of it met the criteria on 91 of the 104 axes, 77 with the lower RMS
