@@ -41,7 +41,7 @@ def write_bags(out: Path, names: list[str], force: bool, noise: float = 0.0) -> 
             continue
         shutil.rmtree(staging, ignore_errors=True)
         staging.mkdir()
-        write_accel_bag(staging / name, t, with_noise(u, noise, name) if noise else u)
+        write_accel_bag(staging / name, t, with_noise(u, noise, name))
         if path.exists():
             shutil.rmtree(path)
         (staging / name).rename(path)
