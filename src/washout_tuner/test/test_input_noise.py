@@ -45,3 +45,13 @@ def test_the_criteria_compare_with_the_vehicle_s_acceleration_not_the_noisy_one(
     assert x['vehicle_peak'] == pytest.approx(np.abs(series[1][:, 0]).max())
     rms = float(np.sqrt(np.mean((s['a_out'][:, 0] - series[1][:, 0]) ** 2)))
     assert x['vehicle_rms_error'] == pytest.approx(rms, rel=1e-6)
+
+
+def test_the_road_ahead_is_the_clean_series_whatever_the_noise_sent():
+    """--forecast-from-road with noise: the road's curves the forecast is made of are the
+    scene's (the clean lateral), while the acceleration sent is noisy."""
+    series = sc.SCENARIOS['accelerate_and_corner']()
+    assert sc.follows_road(series)
+    scen = Feed(from_road=True, input_noise=0.3).scenario('accelerate_and_corner', series)
+    np.testing.assert_array_equal(scen.forecast.road_lateral, series[1][:, 1])
+    assert np.abs(scen.u[:, 1] - series[1][:, 1]).max() > 0.5

@@ -720,10 +720,14 @@ def known_ahead(series: tuple[np.ndarray, np.ndarray], from_road: bool,
     """What a vehicle model knows ahead of a manoeuvre: its stop from its speed, and with
     ``from_road`` its lateral from the road where the manoeuvre follows the road's curves
     (a lane change or a slalom is the driver's: nothing of it is in the road), the curves
-    shown ``road_lead`` s early (FromSpeed.road_lead)."""
+    shown ``road_lead`` s early (FromSpeed.road_lead).  The road is the clean series':
+    a simulator's scene knows its road whatever noise the acceleration sent carries."""
     road = from_road and sc.follows_road(series)
+    lane = sc.road_lateral(series)
+    if road and lane is None:   # all of the lateral is the road's: the scene's, clean even
+        lane = np.asarray(series[1], float)[:, 1]   # where the acceleration sent is noisy
     return FromSpeed(sc.initial_speed(series), road=road, road_lead=road_lead if road else 0.0,
-                     road_lateral=sc.road_lateral(series) if road else None)
+                     road_lateral=lane if road else None)
 
 
 # the sets the presets have been chosen on (README, "When a braking ends, from the speed")
