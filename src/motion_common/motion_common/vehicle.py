@@ -74,7 +74,7 @@ class Differentiator:
         self._last: tuple[float, np.ndarray] | None = None
 
     def __call__(self, t: float, x: np.ndarray) -> np.ndarray:
-        x = np.asarray(x, dtype=float)
+        x = np.array(x, dtype=float)    # a copy: a caller may fill the same array again
         out = np.zeros_like(x) if self._last is None or t <= self._last[0] else \
             (x - self._last[1]) / (t - self._last[0])
         self._last = (t, x)

@@ -17,12 +17,17 @@ Subscribes  ``road_topic`` (nav_msgs/Path, optional): the lane's centreline ahea
 Parameters  source, input_topic (empty = /imu or /odom), head_offset (sensor → driver's
             head in the vehicle frame, m), stop_forecast_reach (s, 0 = off), forecast_topic,
             road_topic (empty = off), road_forecast_reach (s; 0 = as far as the stop's:
-            farther for mpc_cueing's tilt.lookahead).
+            farther for mpc_cueing's tilt.lookahead); velocity_noise (m/s, told),
+            velocity_noise_window (s, the estimate's; 0 = the told noise, fixed) and
+            velocity_variability (m/s³): an odometry's velocity tracked through its noise
+            (odometry_rate.py; a clean one is differenced as before, to the bit).
 
 The conversion is motion_common.vehicle's, the one the offline bag readers use: gravity
 removed with the orientation (a level sensor when the Imu gives none), the transport term
 for odometry, the lever arm to the head through ω and α.  Rates are backward differences
-of the stamps (offline: central), so α and an odometry's dv/dt are half a sample late.
+of the stamps (offline: central), so α and an odometry's dv/dt are half a sample late;
+an odometry's v_x and v_y whose noise is estimated above odometry_rate.NOISE_ON are
+tracked instead, their rate the acceleration (odometry_rate.py).
 Samples with NaN or stamps that do not advance are refused (a new time base after 0.5 s
 of silence restarts the differences).
 """
@@ -51,6 +56,7 @@ from motion_common.timebase import Arrival, StreamClock
 from motion_common.vehicle import (Differentiator, accel_from_imu, accel_from_odometry,
                                    at_head, forward_speed_at)
 
+from .odometry_rate import NOISE_WINDOW, VARIABILITY, VelocityRate
 from .road_preview import WINDOW, Road, merged, road_forecast, road_offset
 from .standstill import MOVING, standstill_forecast
 
@@ -63,7 +69,10 @@ class VehicleInput:
     """The node's logic without ROS: one sensor sample → (u (6,) or None, refusal)."""
 
     def __init__(self, source: str, head_offset: np.ndarray, stop_reach: float = 0.0,
-                 road: bool = False, road_reach: float = 0.0) -> None:
+                 road: bool = False, road_reach: float = 0.0,
+                 velocity_rate: VelocityRate | None = None) -> None:
+        """``velocity_rate``: an odometry's dv/dt (None: its noise estimated over
+        NOISE_WINDOW s, odometry_rate.py)."""
         if stop_reach > 0.0 and source != 'odometry':
             raise ValueError('parameter stop_forecast_reach needs source:=odometry (an Imu '
                              'gives no speed)')
@@ -72,6 +81,9 @@ class VehicleInput:
                              'stop_forecast_reach > 0 (how far the forecast reaches)')
         if road_reach > 0.0 and not road:
             raise ValueError('parameter road_forecast_reach needs road_topic')
+        if velocity_rate is not None and velocity_rate.told > 0.0 and source != 'odometry':
+            raise ValueError('parameter velocity_noise needs source:=odometry (an Imu gives '
+                             'no velocity)')
         self.road: Road | None = None
         self.road_frame = ''
         self._past: deque[tuple[float, float, float, float, float, float, float]] = deque()
@@ -83,7 +95,7 @@ class VehicleInput:
         self.road_reach = road_reach if road_reach > 0.0 else stop_reach
         self.clock = StreamClock(SILENCE)
         self._rate_w = Differentiator()
-        self._rate_v = Differentiator()
+        self.velocity_rate = VelocityRate() if velocity_rate is None else velocity_rate
 
     def convert(self, stamp: int, wall: float, f_or_v: np.ndarray, w: np.ndarray,
                 q: np.ndarray | None) -> tuple[np.ndarray | None, Refusal | None]:
@@ -98,7 +110,7 @@ class VehicleInput:
         note = None
         if verdict.arrival is Arrival.NEW_TIME_BASE:
             self._rate_w.reset()
-            self._rate_v.reset()
+            self.velocity_rate.reset()
             self._past.clear()
             note = Refusal(RefusalKind.NEW_TIME_BASE, verdict.describe(stamp))
         t = self._t = stamp * 1e-9
@@ -106,7 +118,7 @@ class VehicleInput:
         if self.source == 'imu':
             a = accel_from_imu(f_or_v, q)
         else:
-            a = accel_from_odometry(f_or_v, w, self._rate_v(t, f_or_v))
+            a = accel_from_odometry(f_or_v, w, self.velocity_rate(t, f_or_v))
         return np.concatenate([at_head(a, w, alpha, self.offset), alpha]), note
 
 
@@ -202,10 +214,24 @@ class VehicleInputNode(Node):
                                    'mpc_standstill.yaml: 3.1, its horizon, look-ahead and 0.1 '
                                    'beyond); 0: as far as stop_forecast_reach', 0.0, 10.0, 's',
                                    read_only=True)
+        rate = VelocityRate(
+            declare_float(self, 'velocity_noise', 0.0, 'with source:=odometry, the RMS of '
+                          'the noise on the velocity\'s x and y, as told (used until the '
+                          'first estimate; odometry_rate.py)', 0.0, 1.0, 'm/s', read_only=True),
+            declare_float(self, 'velocity_noise_window', NOISE_WINDOW, 'with '
+                          'source:=odometry, how long the velocity\'s noise is estimated '
+                          'over (above 2e-4 m/s its x and y are tracked, their rate the '
+                          'acceleration); 0: velocity_noise, fixed', 0.0, 60.0, 's',
+                          read_only=True),
+            declare_float(self, 'velocity_variability', VARIABILITY, 'with a noisy '
+                          'velocity tracked: how much the jerk changes from sample to '
+                          'sample (higher: a quicker acceleration, noisier)', 0.1, 1000.0,
+                          'm/s^3', read_only=True))
+        self._velocity_noise = 0.0      # what the node last said it tracks through
         kind, default_topic = SOURCES[source]
         topic = self.get_parameter('input_topic').value or default_topic
         road_topic = self.get_parameter('road_topic').value
-        self.core = VehicleInput(source, offset, reach, bool(road_topic), road_reach)
+        self.core = VehicleInput(source, offset, reach, bool(road_topic), road_reach, rate)
         if road_topic:
             self.create_subscription(Path, road_topic, self._on_road, ROAD_QOS)
         self.pub_forecast = None
@@ -251,6 +277,7 @@ class VehicleInputNode(Node):
                                    throttle_duration_sec=1.0)
         if u is None or not self.context.ok():
             return
+        self._say_velocity_noise()
         if self.pub_forecast is not None:      # before its sample, as the tools send them
             frame = m.header.frame_id if position is not None else ''
             if self.core.road is not None and position is not None \
@@ -265,6 +292,17 @@ class VehicleInputNode(Node):
         out.header.frame_id = 'cab'
         set_accel(out, u)
         self.pub.publish(out)
+
+    def _say_velocity_noise(self) -> None:
+        """A line when the odometry's velocity starts or stops being tracked."""
+        noise = self.core.velocity_rate.noise
+        if self.core.source != 'odometry':
+            return
+        if (noise > 0.0) != (self._velocity_noise > 0.0):
+            self.get_logger().info(
+                f'velocity noise {noise:.2g} m/s: x and y tracked through it' if noise > 0.0
+                else 'velocity noise below 1e-4 m/s: differenced as it comes')
+        self._velocity_noise = noise
 
 
 def main(args: list[str] | None = None) -> None:

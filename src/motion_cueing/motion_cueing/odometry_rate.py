@@ -1,0 +1,104 @@
+"""An odometry's acceleration through the noise on its velocity: vehicle_input's dv/dt with
+``source:=odometry``.
+
+Why: a backward difference of a velocity sampled every T turns white noise of RMS σ on it
+into noise of RMS √2·σ/T on the acceleration, and blue noise at that (neighbouring samples
+correlate by −1/2): 1 cm/s at 100 Hz gives 1.41 m/s², more than most manoeuvres' own
+acceleration.  Left to mpc_cueing's tracker of its input (input_tracker.py), which takes
+the acceleration's noise as white and is estimated 1.3 times too high on this one, it is
+tracked slowly enough to make the cues late (README, "A noisy speed").  On the velocity
+itself the noise is white and the velocity's own second difference (a jerk times T²) is
+small, so the same two tools do better there:
+
+- the noise's RMS on v_x and v_y is estimated online (input_tracker.NoiseEstimator, over
+  ``window`` s), or told (``noise``, m/s, with ``window`` 0);
+- where it exceeds NOISE_ON, v_x and v_y are tracked by the α-β filter of a level with a
+  constant rate (input_tracker.LevelTracker): the level is the velocity, the rate the
+  acceleration.  ``variability`` (m/s³) is how much the acceleration's rate of change,
+  the jerk, changes from sample to sample;
+- below NOISE_OFF (a vehicle model's clean velocity), it is the backward difference as
+  before, to the bit.
+
+v_z is always differenced.  A cab's heave over road bumps is the jolt the heave channel
+is there to cue, which a tracker tuned for a truck's surge and sway would smooth away.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from motion_common.vehicle import Differentiator
+
+from .input_tracker import LevelTracker, NoiseEstimator
+
+NOISE_WINDOW = 2.0  # s: the estimate's window by default (mpc_cueing's input.noise_window)
+VARIABILITY = 20.0  # m/s³ held over a sample: the jerk's change (chosen on the choice sets)
+NOISE_ON = 2e-4     # m/s: the estimate turns the tracker on above this (√2/T of it: 0.028
+NOISE_OFF = 1e-4    # m/s² at 100 Hz); off below this (between them: as it is, no chatter)
+
+
+class VelocityRate:
+    """dv/dt (m/s², (3,)) of an odometry's body velocity v (m/s, (3,)), sample by sample.
+
+    ``noise`` (m/s): the RMS of v_x and v_y's noise as told (0: none; with ``window`` > 0,
+    used until the first estimate).  ``window`` (s): the estimate's (0: the told noise,
+    fixed).  A sample at a stamp that does not advance gives a zero rate, as
+    Differentiator does; ``reset`` starts again (a new time base)."""
+
+    def __init__(self, noise: float = 0.0, window: float = NOISE_WINDOW,
+                 variability: float = VARIABILITY) -> None:
+        if not (np.isfinite(noise) and noise >= 0.0):
+            raise ValueError(f'velocity noise {noise!r} m/s: an RMS of 0 or more')
+        if not (np.isfinite(window) and window >= 0.0):
+            raise ValueError(f'velocity noise window {window!r} s: 0 or more')
+        if not (np.isfinite(variability) and variability > 0.0):
+            raise ValueError(f'velocity variability {variability!r} m/s³: more than 0')
+        self.told, self.window, self.variability = noise, window, variability
+        self._differences = Differentiator()
+        self._tracker = LevelTracker(max(noise, NOISE_OFF), variability)
+        self.reset()
+
+    def reset(self) -> None:
+        self._differences.reset()
+        self._estimator = NoiseEstimator(self.window) if self.window > 0.0 else None
+        self.noise = self.told          # what the tracker runs on now (0: off)
+        self._tracking = False
+        self._t: float | None = None
+
+    @property
+    def estimate(self) -> float | None:
+        """The window's latest estimate (m/s; None: no window, or none yet)."""
+        return None if self._estimator is None else self._estimator.estimate
+
+    def __call__(self, t: float, v: np.ndarray) -> np.ndarray:
+        v = np.asarray(v, dtype=float)
+        rate = self._differences(t, v)     # (it keeps a copy of v)
+        dt = 0.0 if self._t is None else t - self._t
+        self._t = t if self._t is None or t > self._t else self._t
+        if dt <= 0.0:
+            return rate
+        if self._estimator is not None:
+            self._estimated(dt, float(v[0]), float(v[1]))
+        if self.noise <= 0.0:
+            self._tracking = False
+            return rate
+        tracker = self._tracker
+        if not self._tracking:          # on: from the velocity now and its last difference
+            tracker.set_noise(self.noise, self.variability)
+            tracker.reset([float(v[0]), float(v[1])])
+            tracker.rate = [float(rate[0]), float(rate[1])]
+            self._tracking = True
+            return rate
+        tracker.step(dt, [float(v[0]), float(v[1])])
+        rate[0], rate[1] = tracker.rate
+        return rate
+
+    def _estimated(self, dt: float, vx: float, vy: float) -> None:
+        """The next v_x and v_y into the estimate, and the tracker onto a new one."""
+        estimate = self._estimator.step(dt, vx, vy)
+        if estimate is None:
+            return
+        if estimate >= (NOISE_OFF if self.noise > 0.0 else NOISE_ON):
+            self.noise = estimate
+            self._tracker.set_noise(estimate, self.variability)
+        else:
+            self.noise = 0.0
