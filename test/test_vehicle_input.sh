@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # A live vehicle model's Imu feeding the graph through vehicle_input: gravity removed with
-# the orientation, the lever arm to the driver's head, and the washout cues it.
+# the orientation, the lever arm to the driver's head, and the washout cues it; then an
+# Odometry whose velocity carries 1 cm/s of noise: its acceleration estimated and tracked
+# through it as odometry_rate.py does offline, to 1e-9 m/s².
 source "$(dirname "$0")/lib.sh"
 start vehicle_input ros2 run motion_cueing vehicle_input --ros-args -p source:=imu \
   -p "head_offset:=[0.0, 0.5, 0.0]"
@@ -15,4 +17,13 @@ rc=0; timeout 60 ros2 run motion_cueing vehicle_input --ros-args -p source:=gps 
 [ "$rc" = 2 ] && grep -q "vehicle_input: error: parameter source" "$WORK/bad.log" \
   || { cat "$WORK/bad.log"; fail "a bad source is not one error line (exit $rc)"; }
 for pid in $v $w; do stop "$pid" || fail "a node did not stop cleanly"; done
+log "Odometry with 1 cm/s of noise on its velocity: estimated and tracked through"
+start odometry ros2 run motion_cueing vehicle_input --ros-args -p source:=odometry
+o=$LAST_PID
+wait_log odometry ready
+python3 "$HELPERS/odometry_noise.py" 1e-9 > "$WORK/noise.log" 2>&1 \
+  || { cat "$WORK/noise.log"; fail "a noisy odometry's acceleration is not tracked as offline"; }
+cat "$WORK/noise.log"
+wait_log odometry "x and y tracked through it"
+stop "$o" || fail "vehicle_input did not stop cleanly"
 log "PASS"
