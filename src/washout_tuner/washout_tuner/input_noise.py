@@ -6,6 +6,14 @@ White and Gaussian, on x and y only (the axes the MPC's live prediction reads th
 ``input.noise``; the heave's low band is a low pass already), seeded by the manoeuvre's
 name, so that every MPC and the classical filter meet the same noise and a run repeats to
 the bit.
+
+``variants --speed-noise``: the noise is on an odometry's velocity instead (m/s, white on
+its forward and lateral components), and the acceleration sent is what ``vehicle_input``
+makes of it with ``source:=odometry`` (motion_cueing.odometry_rate: the velocity's noise
+estimated and tracked through, or with ``--speed-differences`` the backward differences,
+which turn white noise of RMS σ into blue noise of RMS √2·σ/T on the acceleration: 1 cm/s
+at 100 Hz gives 1.41 m/s²).  The speed a braking's stop is forecast from carries the same
+noise.
 """
 from __future__ import annotations
 
@@ -13,11 +21,13 @@ import zlib
 
 import numpy as np
 
+from motion_cueing.odometry_rate import VelocityRate
 
-def check_sigma(sigma: float) -> float:
+
+def check_sigma(sigma: float, flag: str = '--input-noise', unit: str = 'm/s²') -> float:
     """``sigma`` if it is an RMS (finite, 0 or more), else the one-line refusal."""
     if not np.isfinite(sigma) or sigma < 0.0:
-        raise ValueError(f'--input-noise {sigma}: an RMS of 0 m/s² or more')
+        raise ValueError(f'{flag} {sigma}: an RMS of 0 {unit} or more')
     return sigma
 
 
@@ -29,3 +39,26 @@ def with_noise(u: np.ndarray, sigma: float, name: str) -> np.ndarray:
         rng = np.random.default_rng(zlib.crc32(name.encode('utf-8')))
         noisy[:, :2] += sigma * rng.standard_normal((noisy.shape[0], 2))
     return noisy
+
+
+def with_speed_noise(t: np.ndarray, u: np.ndarray, sigma: float, name: str,
+                     rate: VelocityRate) -> tuple[np.ndarray, np.ndarray]:
+    """(a copy of ``u`` (T, ≥2) whose x and y are what ``rate`` (vehicle_input's, a fresh
+    one) makes of the odometry's velocity: u's integral over the stamps ``t`` (T,, s, by
+    trapezoids) with white noise of RMS ``sigma`` (m/s) on it; that velocity noise,
+    (T, 2) m/s, which the speed told carries too).  Seeded apart from with_noise's noise,
+    so that both together are independent."""
+    check_sigma(sigma, '--speed-noise', 'm/s')
+    t = np.asarray(t, dtype=float)
+    sent = np.array(u, dtype=float)
+    noise = np.zeros((sent.shape[0], 2))
+    if sigma > 0.0:
+        rng = np.random.default_rng(zlib.crc32(f'{name} speed'.encode('utf-8')))
+        noise = sigma * rng.standard_normal(noise.shape)
+    step = 0.5 * (sent[1:, :2] + sent[:-1, :2]) * np.diff(t)[:, None]
+    velocity = np.vstack([np.zeros((1, 2)), np.cumsum(step, axis=0)]) + noise
+    v = np.zeros(3)
+    for k in range(t.size):
+        v[:2] = velocity[k]
+        sent[k, :2] = rate(float(t[k]), v)[:2]
+    return sent, noise

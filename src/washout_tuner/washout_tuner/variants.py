@@ -1,7 +1,8 @@
 """``ros2 run washout_tuner variants CLASSICAL.yaml [LABEL=MPC.yaml | default] ...
 [--set SET[,SET…]|choice] [--forecast-gain G]
 [--forecast-stretch S] [--forecast-reach R] [--forecast-axes A] [--forecast-from-speed]
-[--forecast-from-road [--road-lead D]] [--input-noise SIGMA] [--rows ROWS.csv] [--phases]
+[--forecast-from-road [--road-lead D]] [--input-noise SIGMA] [--speed-noise SIGMA
+[--speed-differences]] [--rows ROWS.csv] [--phases]
 [--jobs N]``:
 the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 
@@ -97,7 +98,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -106,6 +107,8 @@ from hexapod_kinematics.kinematics import Hexapod
 from motion_common.ros.cli import fail, offline_tool
 from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file
+from motion_cueing.odometry_rate import NOISE_WINDOW, VelocityRate
+from motion_cueing.standstill import speed_series
 
 from . import path_manoeuvres as pm
 from . import scenarios as sc
@@ -113,7 +116,7 @@ from .chain import Weights
 from .comparison import spurious
 from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
-from .input_noise import check_sigma, with_noise
+from .input_noise import check_sigma, with_noise, with_speed_noise
 from .phases import describe
 from .pools import WorkerPool
 from .problem import Scenario
@@ -610,21 +613,32 @@ class Feed:
     follows the road's curves (scenarios.follows_road), the road's lateral ahead
     (motion_cueing.road_preview), its curves shown ``road_lead`` s early; with
     ``input_noise`` the acceleration sent carries white noise of that RMS on x and y
-    (input_noise.py), the criteria still against the vehicle's own."""
+    (input_noise.py), with ``speed_noise`` the backward differences of an odometry's
+    velocity with white noise of that RMS (m/s) on x and y as vehicle_input makes them
+    (odometry_rate.py; ``speed_differences``: its backward differences), and the speed a
+    stop is forecast from that noise too; the criteria still against the vehicle's own."""
     forecast_error: ForecastError | None = None
     from_speed: bool = False
     from_road: bool = False
     road_lead: float = 0.0
     input_noise: float = 0.0
+    speed_noise: float = 0.0
+    speed_differences: bool = False
 
     def scenario(self, name: str, series: tuple[np.ndarray, np.ndarray]) -> Scenario:
         t, u = series
         sent = with_noise(u, self.input_noise, name) if self.input_noise > 0.0 else u
-        clean = u if self.input_noise > 0.0 else None
-        if self.from_speed or self.from_road:
-            return Scenario(name, t, sent, known_ahead(series, self.from_road,
-                                                       self.road_lead), clean)
-        return Scenario(name, t, sent, self.forecast_error, clean)
+        if self.speed_noise > 0.0:
+            rate = VelocityRate(window=0.0 if self.speed_differences else NOISE_WINDOW)
+            sent, velocity_noise = with_speed_noise(t, sent, self.speed_noise, name, rate)
+        clean = u if self.input_noise > 0.0 or self.speed_noise > 0.0 else None
+        if not (self.from_speed or self.from_road):
+            return Scenario(name, t, sent, self.forecast_error, clean)
+        known = known_ahead(series, self.from_road, self.road_lead)
+        if self.speed_noise > 0.0 and known.v0 is not None:    # the odometry's own speed
+            measured = speed_series(t, u[:, 0], known.v0) + velocity_noise[:, 0]
+            known = replace(known, v0=None, measured=measured)
+        return Scenario(name, t, sent, known, clean)
 
 
 @dataclass(frozen=True)
@@ -848,6 +862,15 @@ def _parser() -> argparse.ArgumentParser:
                     'against the vehicle\'s own: a sensor\'s or a vibration\'s '
                     '(input_noise.py; the MPC estimates it, input.noise_window, or is '
                     'told it, input.noise, and plans through it; default 0)')
+    ap.add_argument('--speed-noise', type=float, default=0.0, metavar='SIGMA',
+                    help='white noise of this RMS (m/s) on an odometry\'s forward and '
+                    'lateral velocity, the acceleration sent its backward differences as '
+                    'vehicle_input makes them, the speed a stop is forecast from as noisy '
+                    '(input_noise.py, motion_cueing.odometry_rate; default 0)')
+    ap.add_argument('--speed-differences', action='store_true',
+                    help='with --speed-noise: the acceleration the velocity\'s backward '
+                    'differences, as vehicle_input makes it with velocity_noise_window:=0 '
+                    '(1 cm/s of noise gives 1.41 m/s² at 100 Hz)')
     ap.add_argument('--rows', metavar='ROWS.csv',
                     help='also write a row per MPC, manoeuvre and counted axis there, for '
                     'variants_diff (variant_rows.py)')
@@ -879,6 +902,10 @@ def main(argv: list[str] | None = None) -> int:
                              '--forecast-from-road')
         FromSpeed(None, road=True, road_lead=args.road_lead)      # its range, before the run
         check_sigma(args.input_noise)                                # likewise
+        check_sigma(args.speed_noise, '--speed-noise', 'm/s')
+        if args.speed_differences and args.speed_noise <= 0.0:
+            raise ValueError('--speed-differences is how a noisy speed is differenced: it '
+                             'needs --speed-noise')
         if args.rows:
             check_rows_path(args.rows)
         if args.jobs < 1:
@@ -886,7 +913,7 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
     feed = Feed(error, args.forecast_from_speed, args.forecast_from_road, args.road_lead,
-                args.input_noise)
+                args.input_noise, args.speed_noise, args.speed_differences)
     rows = _report(classical, mpcs, args.which, feed, args.jobs, args.phases)
     if args.rows:
         try:
