@@ -10,8 +10,14 @@ tracked slowly enough to make the cues late (README, "A noisy speed").  On the v
 itself the noise is white and the velocity's own second difference (a jerk times T²) is
 small, so the same two tools do better there:
 
-- the noise's RMS on v_x and v_y is estimated online (input_tracker.NoiseEstimator, over
-  ``window`` s), or told (``noise``, m/s, with ``window`` 0);
+- the noise's RMS on v_x and v_y is estimated online, or told (``noise``, m/s, with
+  ``window`` 0).  The estimate is input_tracker.NoiseEstimator's over ``window`` s, fed
+  the velocity's first differences, so that it takes the median of its third: a
+  velocity's second difference is its jerk times T², which a random_linear drive's steady
+  jerk keeps near 3·10⁻⁴ m/s (its second differences estimated 2.0·10⁻⁴ m/s of noise on
+  a clean velocity, at NOISE_ON), where the third is the jerk's change times T³, zero
+  but at a knee.  White noise's third difference has √20 times its RMS, so the
+  differences go in scaled by √(6/20);
 - where it exceeds NOISE_ON, v_x and v_y are tracked by the α-β filter of a level with a
   constant rate (input_tracker.LevelTracker): the level is the velocity, the rate the
   acceleration.  ``variability`` (m/s³) is how much the acceleration's rate of change,
@@ -34,6 +40,9 @@ NOISE_WINDOW = 2.0  # s: the estimate's window by default (mpc_cueing's input.no
 VARIABILITY = 20.0  # m/s³ held over a sample: the jerk's change (chosen on the choice sets)
 NOISE_ON = 2e-4     # m/s: the estimate turns the tracker on above this (√2/T of it: 0.028
 NOISE_OFF = 1e-4    # m/s² at 100 Hz); off below this (between them: as it is, no chatter)
+# white noise n: its first differences' second difference, n_k − 3n_(k−1) + 3n_(k−2) −
+# n_(k−3), has variance (1 + 9 + 9 + 1)·σ², the estimator's divisor expects 6·σ²
+THIRD_TO_SECOND = (6.0 / 20.0) ** 0.5
 
 
 class VelocityRate:
@@ -59,6 +68,7 @@ class VelocityRate:
 
     def reset(self) -> None:
         self._differences.reset()
+        self._last_v: tuple[float, float] | None = None
         self._estimator = NoiseEstimator(self.window) if self.window > 0.0 else None
         self.noise = self.told          # what the tracker runs on now (0: off)
         self._tracking = False
@@ -76,8 +86,10 @@ class VelocityRate:
         self._t = t if self._t is None or t > self._t else self._t
         if dt <= 0.0:
             return rate
-        if self._estimator is not None:
-            self._estimated(dt, float(v[0]), float(v[1]))
+        last, self._last_v = self._last_v, (float(v[0]), float(v[1]))
+        if self._estimator is not None and last is not None:
+            self._estimated(dt, THIRD_TO_SECOND * (self._last_v[0] - last[0]),
+                            THIRD_TO_SECOND * (self._last_v[1] - last[1]))
         if self.noise <= 0.0:
             self._tracking = False
             return rate
@@ -92,9 +104,10 @@ class VelocityRate:
         rate[0], rate[1] = tracker.rate
         return rate
 
-    def _estimated(self, dt: float, vx: float, vy: float) -> None:
-        """The next v_x and v_y into the estimate, and the tracker onto a new one."""
-        estimate = self._estimator.step(dt, vx, vy)
+    def _estimated(self, dt: float, dvx: float, dvy: float) -> None:
+        """The next scaled differences of v_x and v_y into the estimate, and the tracker
+        onto a new one."""
+        estimate = self._estimator.step(dt, dvx, dvy)
         if estimate is None:
             return
         if estimate >= (NOISE_OFF if self.noise > 0.0 else NOISE_ON):

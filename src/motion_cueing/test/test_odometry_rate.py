@@ -39,6 +39,18 @@ def test_a_clean_velocity_is_differenced_as_it_comes():
     assert rate.noise == 0.0
 
 
+def test_a_steady_jerk_is_no_noise():
+    """A drive whose acceleration ramps at ±3 m/s³ (random_linear's kind): its velocity's
+    second differences are 3·10⁻⁴ m/s, which an estimate made of them would take for
+    1.8·10⁻⁴ m/s of noise; the third differences are the knees' only."""
+    t = np.arange(0.0, 20.0, DT)
+    a = 3.0 * np.abs(((t + 1.0) % 4.0) - 2.0) - 3.0        # a triangle of ±3 m/s³ ramps
+    v = np.column_stack([10.0 + np.cumsum(a) * DT, np.cumsum(0.5 * a) * DT, np.zeros(t.size)])
+    rate = VelocityRate()
+    _rates(rate, t, v)
+    assert rate.estimate < 1e-3 * NOISE_ON and rate.noise == 0.0
+
+
 @pytest.mark.parametrize('sigma', [0.002, 0.01])
 def test_noise_is_estimated_and_the_acceleration_tracked(sigma):
     """White noise of RMS σ on v_x and v_y: estimated within 10 %; the rate's noise, where
