@@ -7,7 +7,7 @@ Why: the live prediction carries the input's present rate of change on over the 
 (prediction_persistence).  Both read the input sample by sample, so noise on it (a sensor's,
 a vehicle model's vibration the platform is not meant to follow) goes straight into the plan:
 with white noise of 0.3 m/s² RMS at 100 Hz on x and y the standstill preset met the
-criteria on 63 of the 104 choice axes instead of 102, felt with nothing to feel up to 39 %
+criteria on 62 of the 104 choice axes instead of 102, felt with nothing to feel up to 39 %
 of the time (the double lane changes, the brakings in a curve); told the noise, on 92
 (README, "A noisy input").  The tuned classical filter, whose tilt is a low pass, hardly
 noticed.
