@@ -75,8 +75,9 @@ shipped bags' own series):
   own (2026-12-22) before any cueing ran on it, for the next choice.  Run once
   (2026-12-22) as the check of the spurious cue's share (README): a check set since.
 - ``holdout16``: holdout15's kinds with new numbers, defined in a commit of its own
-  (2026-12-23) before any cueing ran on it, for the next choice.  Never to be used for
-  a choice.
+  (2026-12-23) before any cueing ran on it, for the next choice.  Run once (2026-12-24)
+  as the check of vehicle_input's velocity tracker (README, "A noisy speed"): a check
+  set since.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -829,8 +830,8 @@ def _parser() -> argparse.ArgumentParser:
                     'again, run once as the check of the false cue\'s margin; holdout13: '
                     'lane changes within a curve, a new kind; holdout14: that kind with new '
                     'numbers; holdout15: holdout12\'s kinds again and more stop-and-go, run '
-                    'once as the check of the spurious cue\'s share; holdout16: again, for the '
-                    'next choice, never used for one; shipped: the '
+                    'once as the check of the spurious cue\'s share; holdout16: again, run '
+                    'once as the check of the velocity\'s tracker; shipped: the '
                     'shipped bags\' series '
                     '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
