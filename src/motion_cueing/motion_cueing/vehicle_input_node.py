@@ -295,9 +295,9 @@ class VehicleInputNode(Node):
 
     def _say_velocity_noise(self) -> None:
         """A line when the odometry's velocity starts or stops being tracked."""
-        noise = self.core.velocity_rate.noise
         if self.core.source != 'odometry':
             return
+        noise = self.core.velocity_rate.noise
         if (noise > 0.0) != (self._velocity_noise > 0.0):
             self.get_logger().info(
                 f'velocity noise {noise:.2g} m/s: x and y tracked through it' if noise > 0.0
