@@ -204,6 +204,15 @@ def test_the_sixteenth_holdout_set_is_new_in_every_series():
     assert _new_in_every_series(v.holdout16(), earlier) == 27
 
 
+def test_the_seventeenth_holdout_set_is_new_in_every_series():
+    from washout_tuner import variants as v
+    earlier = [v.shipped(), v.variants(), v.holdout(), v.holdout2(), v.holdout3(),
+               v.holdout4(), v.holdout5(), v.holdout6(), v.holdout7(), v.holdout8(),
+               v.holdout9(), v.holdout10(), v.holdout11(), v.holdout12(), v.holdout13(),
+               v.holdout14(), v.holdout15(), v.holdout16()]
+    assert _new_in_every_series(v.holdout17(), earlier) == 27
+
+
 @pytest.mark.parametrize('width', [3.5, -3.5])
 def test_a_lane_change_in_a_curve_ends_a_lane_over_with_the_road_s_lateral_apart(width):
     """The driver's sway integrates twice to the lane's width, its lateral velocity back

@@ -9,7 +9,7 @@ the MPC against a tuned classical filter on manoeuvres it was not chosen on.
 The shipped bags are also where the MPC's defaults and presets were chosen, so the
 comparison there cannot say how they do on something new.  These are the same kinds of
 manoeuvre with other numbers (other random seeds, other levels, speeds and sizes), built
-from the scenario generators, never written as bags.  Sixteen sets (and ``shipped``, the
+from the scenario generators, never written as bags.  Seventeen sets (and ``shipped``, the
 shipped bags' own series):
 
 - ``variants`` (the default): looked at over several sessions, and one number was chosen
@@ -78,6 +78,9 @@ shipped bags' own series):
   (2026-12-23) before any cueing ran on it, for the next choice.  Run once (2026-12-24)
   as the check of vehicle_input's velocity tracker (README, "A noisy speed"): a check
   set since.
+- ``holdout17``: holdout16's kinds with new numbers, defined in a commit of its own
+  (2026-12-24) before any cueing ran on it, for the next choice.  Never to be used for
+  a choice.
 
 Per axis whose vehicle acceleration exceeds 0.5 m/s², the project's criteria (correlation
 ≥ 0.8, |delay| ≤ 0.15 s, false cues ≤ 2 %: driver.meets) and whether the RMS error against
@@ -581,7 +584,8 @@ def holdout16() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     on it, once holdout15 had been run as the check of the spurious cue's share:
     holdout15's kinds with numbers no earlier set uses (among them a step beyond the
     pitch's reach and one within it, and brisk stop-and-go with short cruises, the kinds
-    of the misses that stay), for the next choice.  Never to be used for a choice."""
+    of the misses that stay), for the next choice.  Run once (2026-12-24) as the check of
+    vehicle_input's velocity tracker (README, "A noisy speed")."""
     out = _with_kinds(Kinds(
         seeds=(25, 26), limit=2.6, brakings=(2.15, 4.1), steps=(1.25, -0.85),
         lane_change=20.5, slalom=12.5, emergency=(17.0, 5.6), slowing=(21.0, 8.0, 2.0),
@@ -597,12 +601,33 @@ def holdout16() -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return out
 
 
+def holdout17() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Name → (t, u): a seventeenth held-out set, defined (2026-12-24) before any cueing ran
+    on it, once holdout16 had been run as the check of vehicle_input's velocity tracker:
+    holdout16's kinds with numbers no earlier set uses (a step beyond the pitch's reach
+    and one within it, brisk stop-and-go with short cruises, brakings and slowings, the
+    kinds the misses come from), for the next choice.  Never to be used for a choice."""
+    out = _with_kinds(Kinds(
+        seeds=(27, 28), limit=2.3, brakings=(2.35, 3.55), steps=(1.15, -1.45),
+        lane_change=24.5, slalom=14.5, emergency=(19.0, 4.9), slowing=(24.0, 12.5, 1.7),
+        stop_and_go=('a middling and a brisk cycle', ((1.05, 4.1, 1.8), (1.6, 2.8, 2.6)),
+                     2.7, 2.6),
+        corners=(0.95, 1.4), curves=((18.0, 16.0, 190.0, 2.8, 7.6),
+                                      (16.0, 12.0, -95.0, 2.6, 5.8)),
+        curve_brakings=((2.0, 210.0, 19.5), (2.7, 150.0, 17.0)), roundabout=(14.5, 22.0)))
+    out['stop_and_go, three brisk cycles, short cruises'] = pm.stop_and_go(
+        ((1.7, 2.8, 2.7), (1.5, 3.4, 2.3), (1.6, 3.0, 2.5)), cruise=1.7, stand=2.2)
+    out['lane change to the inside of a 190 m right curve at 16 m/s'] = \
+        pm.lane_change_in_curve(speed=16.0, radius=-190.0, width=-3.5, length=75.0)
+    return out
+
+
 SETS = {'variants': variants, 'holdout': holdout, 'holdout2': holdout2,
         'holdout3': holdout3, 'holdout4': holdout4, 'holdout5': holdout5,
         'holdout6': holdout6, 'holdout7': holdout7, 'holdout8': holdout8,
         'holdout9': holdout9, 'holdout10': holdout10, 'holdout11': holdout11,
         'holdout12': holdout12, 'holdout13': holdout13, 'holdout14': holdout14,
-        'holdout15': holdout15, 'holdout16': holdout16,
+        'holdout15': holdout15, 'holdout16': holdout16, 'holdout17': holdout17,
         'shipped': shipped}
 
 
@@ -831,7 +856,8 @@ def _parser() -> argparse.ArgumentParser:
                     'lane changes within a curve, a new kind; holdout14: that kind with new '
                     'numbers; holdout15: holdout12\'s kinds again and more stop-and-go, run '
                     'once as the check of the spurious cue\'s share; holdout16: again, run '
-                    'once as the check of the velocity\'s tracker; shipped: the '
+                    'once as the check of the velocity\'s tracker; holdout17: again, for the '
+                    'next choice, never used for one; shipped: the '
                     'shipped bags\' series '
                     '(default: variants)')
     ap.add_argument('--forecast-gain', type=float, default=1.0, metavar='G',
