@@ -22,6 +22,7 @@ import zlib
 import numpy as np
 
 from motion_cueing.odometry_rate import VelocityRate
+from motion_cueing.standstill import integrated_speed
 
 
 def check_sigma(sigma: float, flag: str = '--input-noise', unit: str = 'm/s²') -> float:
@@ -55,8 +56,7 @@ def with_speed_noise(t: np.ndarray, u: np.ndarray, sigma: float, name: str,
     if sigma > 0.0:
         rng = np.random.default_rng(zlib.crc32(f'{name} speed'.encode('utf-8')))
         noise = sigma * rng.standard_normal(noise.shape)
-    step = 0.5 * (sent[1:, :2] + sent[:-1, :2]) * np.diff(t)[:, None]
-    velocity = np.vstack([np.zeros((1, 2)), np.cumsum(step, axis=0)]) + noise
+    velocity = np.column_stack([integrated_speed(t, sent[:, i], 0.0) for i in (0, 1)]) + noise
     v = np.zeros(3)
     for k in range(t.size):
         v[:2] = velocity[k]

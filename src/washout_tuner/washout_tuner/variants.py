@@ -112,7 +112,6 @@ from motion_common.ros.cli import fail, offline_tool
 from motion_cueing.mpc_params import MpcParams, load_mpc_params_file
 from motion_cueing.params import WashoutParams, load_params_file
 from motion_cueing.odometry_rate import NOISE_WINDOW, VelocityRate
-from motion_cueing.standstill import speed_series
 
 from . import path_manoeuvres as pm
 from . import scenarios as sc
@@ -639,10 +638,10 @@ class Feed:
     follows the road's curves (scenarios.follows_road), the road's lateral ahead
     (motion_cueing.road_preview), its curves shown ``road_lead`` s early; with
     ``input_noise`` the acceleration sent carries white noise of that RMS on x and y
-    (input_noise.py), with ``speed_noise`` the backward differences of an odometry's
-    velocity with white noise of that RMS (m/s) on x and y as vehicle_input makes them
-    (odometry_rate.py; ``speed_differences``: its backward differences), and the speed a
-    stop is forecast from that noise too; the criteria still against the vehicle's own."""
+    (input_noise.py), with ``speed_noise`` what vehicle_input makes of an odometry's
+    velocity with white noise of that RMS (m/s) on x and y (odometry_rate.py;
+    ``speed_differences``: its backward differences), the speed a stop is forecast from
+    carrying that noise too; the criteria still against the vehicle's own."""
     forecast_error: ForecastError | None = None
     from_speed: bool = False
     from_road: bool = False
@@ -662,8 +661,8 @@ class Feed:
             return Scenario(name, t, sent, self.forecast_error, clean)
         known = known_ahead(series, self.from_road, self.road_lead)
         if self.speed_noise > 0.0 and known.v0 is not None:    # the odometry's own speed
-            measured = speed_series(t, u[:, 0], known.v0) + velocity_noise[:, 0]
-            known = replace(known, v0=None, measured=measured)
+            known = replace(known, v0=None,
+                            measured=known.speed(t, u) + velocity_noise[:, 0])
         return Scenario(name, t, sent, known, clean)
 
 
@@ -891,9 +890,9 @@ def _parser() -> argparse.ArgumentParser:
                     'told it, input.noise, and plans through it; default 0)')
     ap.add_argument('--speed-noise', type=float, default=0.0, metavar='SIGMA',
                     help='white noise of this RMS (m/s) on an odometry\'s forward and '
-                    'lateral velocity, the acceleration sent its backward differences as '
-                    'vehicle_input makes them, the speed a stop is forecast from as noisy '
-                    '(input_noise.py, motion_cueing.odometry_rate; default 0)')
+                    'lateral velocity, the acceleration sent what vehicle_input makes of it '
+                    '(the noise estimated and tracked through), the speed a stop is forecast '
+                    'from as noisy (input_noise.py, motion_cueing.odometry_rate; default 0)')
     ap.add_argument('--speed-differences', action='store_true',
                     help='with --speed-noise: the acceleration the velocity\'s backward '
                     'differences, as vehicle_input makes it with velocity_noise_window:=0 '
