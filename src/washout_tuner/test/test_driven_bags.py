@@ -25,8 +25,9 @@ def _braking_surge(t):
     return -A * np.clip((t - 1.0) / 0.3, 0, 1) * np.clip((STOP + 0.1 - t) / 0.2, 0, 1)
 
 
-def _odometry_braking(path, yaw_rate=0.0, jitter=False):
-    """An Odometry bag: 1 s cruising at V0, braking at A to rest, 3 s at rest."""
+def _odometry_braking(path, yaw_rate=0.0, jitter=False, noise=0.0):
+    """An Odometry bag: 1 s cruising at V0, braking at A to rest, 3 s at rest; with
+    ``noise`` (m/s) white noise of that RMS on v_x and v_y."""
     from motion_cueing.standstill import speed_series
     T = TYPESTORE.types
     time_t, header_t = T['builtin_interfaces/msg/Time'], T['std_msgs/msg/Header']
@@ -36,11 +37,15 @@ def _odometry_braking(path, yaw_rate=0.0, jitter=False):
         t[1:-1] += 0.002 * np.sin(np.arange(1, t.size - 1))
     grid = np.arange(0.0, 8.0 + DT / 2, DT)
     v = np.interp(t, grid, speed_series(grid, _braking_surge(grid), V0))
+    lateral = np.zeros(t.size)
+    if noise > 0.0:
+        v, lateral = (np.column_stack([v, lateral])
+                      + noise * np.random.default_rng(8).standard_normal((t.size, 2))).T
     msgs = []
-    for tk, vk in zip(t, v):
+    for tk, vk, vy in zip(t, v, lateral):
         ns = 10**18 + int(round(tk * 1e9))
         twist = T['geometry_msgs/msg/TwistWithCovariance'](
-            twist=T['geometry_msgs/msg/Twist'](linear=V(float(vk), 0.0, 0.0),
+            twist=T['geometry_msgs/msg/Twist'](linear=V(float(vk), float(vy), 0.0),
                                                angular=V(0.0, 0.0, yaw_rate)),
             covariance=np.zeros(36))
         pose = T['geometry_msgs/msg/PoseWithCovariance'](
@@ -62,10 +67,10 @@ def test_an_odometry_bag_gives_its_speed_at_the_head(tmp_path):
     """(v + ω × r)_x: yawing at 0.2 rad/s with the head 0.5 m to the left of the sensor,
     the head moves 0.1 m/s slower than the sensor (its side of the turn is the inner)."""
     t, v = _odometry_braking(tmp_path / 'odom', yaw_rate=0.2)
-    _, _, speed, _ = read_driven(tmp_path / 'odom', head_offset=np.array([0.0, 0.5, 1.0]))
+    speed = read_driven(tmp_path / 'odom', head_offset=np.array([0.0, 0.5, 1.0])).speed
     np.testing.assert_allclose(speed, v - 0.2 * 0.5, atol=1e-12)
     write_accel_bag(tmp_path / 'accel', t, np.zeros((t.size, 6)))
-    assert read_driven(tmp_path / 'accel')[2] is None
+    assert read_driven(tmp_path / 'accel').speed is None
 
 
 def test_the_measured_and_the_integrated_speed_forecast_the_same_stop(tmp_path):
@@ -74,7 +79,7 @@ def test_the_measured_and_the_integrated_speed_forecast_the_same_stop(tmp_path):
     acceleration differentiated from that speed), at every sample of the braking the
     release centre within two samples of the true stop."""
     _odometry_braking(tmp_path / 'odom')
-    t, u, speed, _ = read_driven(tmp_path / 'odom')
+    t, u, speed = read_driven(tmp_path / 'odom')[:3]
     for fs in (FromSpeed(measured=speed), FromSpeed(V0)):
         at = fs.forecasts(t, u, 2.0)
         for k in range(int((STOP - 1.9) / DT), int((STOP - 0.2) / DT)):   # within reach
@@ -218,3 +223,71 @@ def test_the_tuner_scores_with_each_bags_forecast():
         assert np.isclose(j[0], rep['J'], rtol=1e-9), (fc, j[0], rep['J'])
         js.append(float(j[0]))
     assert min(abs(js[0] - js[1]), abs(js[0] - js[2]), abs(js[1] - js[2])) > 1e-3 * js[0], js
+
+
+def test_a_noisy_odometry_bag_is_sent_as_vehicle_input_tracks_it(tmp_path):
+    """1 cm/s of white noise on the braking's velocity: the noise is estimated within
+    10 %; x and y are what vehicle_input's core (VelocityRate) makes of the samples, as the
+    graph is sent them; the vehicle's acceleration the criteria compare with is within
+    0.15 m/s² RMS of the true braking, under a third of what is sent.  A clean bag has no
+    such vehicle: its x is the speed's central differences, as before."""
+    from motion_cueing.odometry_rate import VelocityRate
+    _odometry_braking(tmp_path / 'noisy', noise=0.01)
+    noisy = read_driven(tmp_path / 'noisy')
+    assert noisy.velocity_noise == pytest.approx(0.01, rel=0.1)
+    rate = VelocityRate()
+    live = np.array([rate(tk, np.array([*v, 0.0]))[:2]
+                     for tk, v in zip(noisy.t, _velocities(tmp_path / 'noisy'))])
+    np.testing.assert_allclose(noisy.u[:, :2], live, atol=1e-12)
+    truth = _braking_surge(noisy.t)
+
+    def rms(x):
+        return float(np.sqrt(np.mean((x - truth) ** 2)))
+    assert rms(noisy.vehicle[:, 0]) < min(0.15, rms(noisy.u[:, 0]) / 3)
+    t, v = _odometry_braking(tmp_path / 'clean')
+    clean = read_driven(tmp_path / 'clean')
+    assert clean.vehicle is None and clean.velocity_noise is None
+    np.testing.assert_allclose(clean.u[:, 0], np.gradient(v, t), atol=1e-9)
+
+
+def _velocities(bag):
+    """(T, 2) m/s: v_x, v_y of an Odometry bag's messages, in the order written."""
+    from rosbags.highlevel import AnyReader
+    with AnyReader([bag], default_typestore=TYPESTORE) as reader:
+        twists = [reader.deserialize(raw, c.msgtype).twist.twist.linear
+                  for c, _, raw in reader.messages()]
+    return np.array([[v.x, v.y] for v in twists])
+
+
+def test_evaluate_judges_a_noisy_odometry_bag_as_against_the_true_braking(tmp_path, capsys):
+    """The braking with 1 cm/s of noise, the standstill preset fed its speed: the
+    criteria against the smoothed acceleration are those against the true braking
+    (correlation within 0.01, delay within 0.01 s; y, where the vehicle does nothing, not
+    an axis to judge), where against what is sent the tracker's lag would be excused and
+    y's noise would make an axis; evaluate says so and records the noise."""
+    from dataclasses import replace
+    from hexapod_kinematics.geometry import truck_cab_hexapod
+    from hexapod_kinematics.kinematics import Hexapod
+    from motion_cueing.mpc_params import load_mpc_params_file
+    from washout_tuner.chain import Weights
+    from washout_tuner.reporting import scenario_report
+    _odometry_braking(tmp_path / 'odom', noise=0.01)
+    m = _metrics(tmp_path, 'out', '--bag', str(tmp_path / 'odom'), '--forecast-from-speed')
+    assert 'odom: velocity noise 0.01 m/s RMS' in capsys.readouterr().out
+    report = m['bags']['odom']
+    assert report['velocity_noise'] == pytest.approx(0.01, rel=0.1)
+    args = type('Args', (), {'topic': None, 'forecast_from_speed': True,
+                             'initial_speed': []})()
+    from washout_tuner.driven_bags import load_scenarios
+    [[sc]] = load_scenarios(args, [str(tmp_path / 'odom')])
+    truth = np.zeros_like(sc.u)
+    truth[:, 0] = _braking_surge(sc.t)
+    params, hx = load_mpc_params_file(str(PRESET)), Hexapod(truck_cab_hexapod())
+    against = {name: scenario_report(params, replace(sc, clean=clean), hx, 'linear',
+                                     Weights())[0]['axes']
+               for name, clean in (('truth', truth), ('sent', None))}
+    x, true_x = report['axes']['x'], against['truth']['x']
+    assert abs(x['vehicle_correlation'] - true_x['vehicle_correlation']) <= 0.01
+    assert abs(x['vehicle_delay'] - true_x['vehicle_delay']) <= 0.01
+    assert abs(against['sent']['x']['vehicle_delay'] - true_x['vehicle_delay']) > 0.02
+    assert report['axes']['y']['vehicle_peak'] < 0.5 < against['sent']['y']['vehicle_peak']

@@ -85,6 +85,26 @@ def test_tune_can_minimise_the_driver_fitness():
     assert 0.0 < scores['driver'] < 2.0 ** 2 / 2      # below the RMS² of cueing nothing
 
 
+def test_the_driver_fitness_of_a_noisy_input_compares_with_the_vehicle():
+    """A scenario whose input carries noise (Scenario.clean the vehicle's): J_driver is
+    the cue's against the clean sway, as the criteria judge it, not against the noise;
+    the cue itself, made from the noisy input, is the same either way."""
+    t = np.arange(801) * 0.01
+    u = np.zeros((t.size, 6))
+    u[:, 1] = 2.0 * np.sin(2 * np.pi * 0.3 * t)
+    noisy = u.copy()
+    noisy[:, 0] = 0.8 * np.random.default_rng(5).standard_normal(t.size)  # x: only noise
+    genes = mpc_genes()
+    pop = encode(genes, MpcParams.defaults())[None]
+
+    def score(clean):
+        problem = Problem([Scenario('sway', t, noisy, clean=clean)], truck_cab_hexapod(),
+                          'linear', Weights(fitness='driver'), MpcParams.defaults())
+        return problem.score(genes, pop)[1][0]
+    # against the noise, x is an axis to meet (its peak above 0.5 m/s²) and fails; against
+    # the vehicle, which does nothing on x, it is not judged
+    assert score(u) < score(None)
+
 def test_a_rotation_is_felt_as_long_as_the_canal_model_says():
     """A yaw rate stepping to 6 °/s from rest is felt above 3 °/s for as long as the
     canal's closed-form step response W(e^(−t/τL)/τL − e^(−t/τa)/τa)/(1/τL − 1/τa)

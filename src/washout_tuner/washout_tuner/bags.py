@@ -10,10 +10,17 @@ Accepted input topics (one is picked by ``--topic`` or found by type):
 Derivatives are central differences on the stamps.  Stamps are header stamps.  With a
 head offset, Imu and Odometry input is moved to the driver's head (a + α × r + ω × (ω × r)).
 The conversions are motion_common.vehicle's, which the live vehicle_input node uses too.
+
+An Odometry whose velocity carries noise (its RMS on v_x, v_y estimated as vehicle_input
+estimates it live, over its 2 s window, above odometry_rate.NOISE_ON anywhere in the bag):
+x and y are what vehicle_input sends, the velocity tracked causally (odometry_rate), and
+the vehicle's acceleration the criteria compare with is the velocity's smoothed rate
+(odometry_smoothing: no lag, little noise), rather than central differences of the noise.
 """
 from __future__ import annotations
 
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from rosbags.highlevel import AnyReader
@@ -25,13 +32,30 @@ from motion_common.ros.messages import NS_PER_S, accel_of, quaternion_of, stamp_
 from motion_common.vehicle import (accel_from_imu, accel_from_odometry, at_head,
                                    forward_speed_at, series_rate)
 
+from motion_cueing.odometry_rate import NOISE_OFF, VARIABILITY, VelocityRate
+
 from .errors import BagError  # readers raise it; re-exported
+from .odometry_smoothing import smoothed_rate, velocity_noise
 
 ACCEL = 'geometry_msgs/msg/AccelStamped'
 IMU = 'sensor_msgs/msg/Imu'
 ODOM = 'nav_msgs/msg/Odometry'
 SUPPORTED = (ACCEL, IMU, ODOM)
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+
+
+class Driven(NamedTuple):
+    """One bag's series: ``t`` (T,) s from the first stamp; ``u`` (T, 6) the input as the
+    graph is sent it; ``speed`` (T,) m/s the forward speed at the head where the bag records
+    it (Odometry), else None; ``vehicle`` (T, 6) the vehicle's acceleration where it
+    differs from ``u`` (a noisy Odometry: the smoothed one), else None; ``velocity_noise``
+    m/s the RMS estimated on a noisy Odometry's velocity, else None; ``what`` the source."""
+    t: np.ndarray
+    u: np.ndarray
+    speed: np.ndarray | None
+    vehicle: np.ndarray | None
+    velocity_noise: float | None
+    what: str
 
 
 def write_accel_bag(path: str | Path, t: np.ndarray, u: np.ndarray,
@@ -65,15 +89,15 @@ def read_scenario(path: str | Path, topic: str | None = None,
 
     head_offset (3,) m: from an Imu's or an Odometry's frame to the driver's head (body
     frame); an AccelStamped is at the head already (the topic contract)."""
-    t, u, _, what = read_driven(path, topic, head_offset)
-    return t, u, what
+    driven = read_driven(path, topic, head_offset)
+    return driven.t, driven.u, driven.what
 
 
 def read_driven(path: str | Path, topic: str | None = None,
-                head_offset: np.ndarray = np.zeros(3)
-                ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, str]:
-    """As read_scenario, with the forward speed at the head (T,) m/s where the bag
-    records it (an Odometry's v + ω × r, as vehicle_input computes it live), else None."""
+                head_offset: np.ndarray = np.zeros(3)) -> Driven:
+    """As read_scenario, with the forward speed at the head where the bag records it (an
+    Odometry's v + ω × r, as vehicle_input computes it live) and, for a noisy Odometry,
+    the vehicle's acceleration apart from what is sent (Driven)."""
     path = Path(path)
     if not path.exists():
         raise BagError(f'{path}: no such bag')
@@ -115,13 +139,23 @@ def read_driven(path: str | Path, topic: str | None = None,
     rows = [r for r, k in zip(rows, keep) if k]
     t = (stamps_a - stamps_a[0]) * 1e-9
     offset = np.asarray(head_offset, dtype=float)
-    u = _to_accel(conn.msgtype, rows, t, offset)
-    speed = _forward_speed(rows, offset) if conn.msgtype == ODOM else None
-    finite = np.all(np.isfinite(u), axis=1) & (True if speed is None else np.isfinite(speed))
-    if not finite.all():
-        bad = int(np.sum(~finite))
-        raise BagError(f'{path}: {conn.topic} has {bad} samples with NaN or infinity')
-    return t, u, speed, f'{path.name}:{conn.topic} [{conn.msgtype}]'
+    if conn.msgtype == ODOM:
+        _finite(path, conn.topic, np.array([[*xyz(m.twist.twist.linear),
+                                             *xyz(m.twist.twist.angular)] for m in rows]))
+        u, vehicle, noise = _odometry(rows, t, offset)
+        speed = _forward_speed(rows, offset)
+    else:
+        u, vehicle, noise, speed = _to_accel(conn.msgtype, rows, t, offset), None, None, None
+    _finite(path, conn.topic, u)
+    what = f'{path.name}:{conn.topic} [{conn.msgtype}]'
+    return Driven(t, u, speed, vehicle, noise, what)
+
+
+def _finite(path: Path, topic: str, x: np.ndarray) -> None:
+    """The one-line refusal of samples (rows of ``x``) with NaN or infinity."""
+    bad = int(np.sum(~np.all(np.isfinite(x), axis=1)))
+    if bad:
+        raise BagError(f'{path}: {topic} has {bad} samples with NaN or infinity')
 
 
 def _forward_speed(rows: list, head_offset: np.ndarray) -> np.ndarray:
@@ -130,23 +164,44 @@ def _forward_speed(rows: list, head_offset: np.ndarray) -> np.ndarray:
                             np.array([xyz(m.twist.twist.angular) for m in rows]), head_offset)
 
 
+def _odometry(rows: list, t: np.ndarray, head_offset: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray | None, float | None]:
+    """(u (T, 6) as sent, the vehicle's (T, 6) or None, the velocity noise m/s or None)
+    of Odometry messages: a clean velocity by central differences; a noisy one
+    (vehicle_input's live estimate above NOISE_ON at some sample) with x and y as
+    vehicle_input tracks them, and the vehicle's acceleration from the smoothed rate."""
+    v = np.array([xyz(m.twist.twist.linear) for m in rows])
+    w = np.array([xyz(m.twist.twist.angular) for m in rows])
+    alpha = series_rate(t, w)
+
+    def head(rate: np.ndarray) -> np.ndarray:
+        a = accel_from_odometry(v, w, rate)
+        return np.concatenate([at_head(a, w, alpha, head_offset), alpha], axis=1)
+    rate = series_rate(t, v)
+    sent, live, tracked = rate.copy(), VelocityRate(), False
+    for k in range(t.size):
+        sent[k, :2] = live(float(t[k]), v[k])[:2]
+        tracked = tracked or live.noise > 0.0
+    if not tracked:
+        return head(rate), None, None
+    noise = max(velocity_noise(v[:, :2]), NOISE_OFF)
+    rate[:, :2] = smoothed_rate(t, v[:, :2], noise, VARIABILITY)
+    return head(sent), head(rate), noise
+
+
 def _to_accel(msgtype: str, rows: list, t: np.ndarray, head_offset: np.ndarray
               ) -> np.ndarray:
-    """(T, 6) input at the driver's head from the messages (motion_common.vehicle)."""
+    """(T, 6) input at the driver's head from AccelStamped or Imu messages
+    (motion_common.vehicle)."""
     if msgtype == ACCEL:
         return np.array([accel_of(m) for m in rows])
-    if msgtype == IMU:
-        f = np.array([xyz(m.linear_acceleration) for m in rows])
-        w = np.array([xyz(m.angular_velocity) for m in rows])
-        known = np.array([m.orientation_covariance[0] != -1.0 for m in rows])
-        a = accel_from_imu(f, None)              # where no orientation is given: level
-        if known.any():
-            q = np.array([quaternion_of(m.orientation) for m in rows])
-            a[known] = accel_from_imu(f[known], q[known])
-    else:
-        v = np.array([xyz(m.twist.twist.linear) for m in rows])
-        w = np.array([xyz(m.twist.twist.angular) for m in rows])
-        a = accel_from_odometry(v, w, series_rate(t, v))
+    f = np.array([xyz(m.linear_acceleration) for m in rows])
+    w = np.array([xyz(m.angular_velocity) for m in rows])
+    known = np.array([m.orientation_covariance[0] != -1.0 for m in rows])
+    a = accel_from_imu(f, None)                  # where no orientation is given: level
+    if known.any():
+        q = np.array([quaternion_of(m.orientation) for m in rows])
+        a[known] = accel_from_imu(f[known], q[known])
     alpha = series_rate(t, w)
     return np.concatenate([at_head(a, w, alpha, head_offset), alpha], axis=1)
 

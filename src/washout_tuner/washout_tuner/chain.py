@@ -162,11 +162,12 @@ def evaluate_batch(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: He
                    actuator: LinearActuator = LinearActuator(),
                    reference: WashoutParams | MpcParams | None = None,
                    future: bool = False,
-                   forecast_error: ForecastError | FromSpeed | None = None
-                   ) -> BatchResult:
+                   forecast_error: ForecastError | FromSpeed | None = None,
+                   vehicle: np.ndarray | None = None) -> BatchResult:
     """Run N candidates (a washout batch (N,) or N MPC sets) over one uniformly sampled
     scenario; the desired acceleration is scaled with ``reference``'s a_max (else each
-    candidate's)."""
+    candidate's); ``vehicle`` (T, 6): the vehicle's acceleration where ``u`` carries noise
+    (Scenario.clean), what J_driver compares the cue with (None: ``u``)."""
     if tier not in TIERS:
         raise ValueError(f'unknown platform tier {tier!r}: one of {", ".join(TIERS)}')
     dt = float(t[1] - t[0])
@@ -198,7 +199,8 @@ def evaluate_batch(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: He
                   'pose': pose, 'h': h, 'scale': scale, 'omega_head': w_b,
                   'tilt': out.tilt, 'platform_accel': out.accel}
     nan = np.full(sc.j.shape, np.nan)
-    j_driver = driver_fitness(u, a_out, dt) if weights.fitness == 'driver' else None
+    j_driver = None if weights.fitness != 'driver' else \
+        driver_fitness(u if vehicle is None else vehicle, a_out, dt)
     return BatchResult(sc.j, sc.j_a, sc.j_jerk, sc.j_ear, violation,
                        nan if h is None else h.max(axis=(-2, -1)),
                        nan if h is None else h.min(axis=(-2, -1)), series, j_driver)

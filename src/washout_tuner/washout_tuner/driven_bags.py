@@ -104,8 +104,9 @@ def load_scenarios(args: argparse.Namespace, *bag_lists: list[str]
 
 def _scenario(bag: str, topic: str | None, from_speed: bool,
               speeds: dict[str, float | None], used: set[str]) -> Scenario:
-    """One bag on a uniform grid; with ``from_speed`` its forecast from the speed."""
-    t, u, speed, _ = read_driven(bag, topic)
+    """One bag on a uniform grid; with ``from_speed`` its forecast from the speed; a noisy
+    Odometry's vehicle acceleration apart (bags.read_driven), said in one line."""
+    t, u, speed, vehicle, noise, _ = read_driven(bag, topic)
     name = Path(bag).name
     given = [k for k in (bag, name) if k in speeds]
     used.update(given)
@@ -114,12 +115,16 @@ def _scenario(bag: str, topic: str | None, from_speed: bool,
     if from_speed and speed is None and not given:
         raise UsageError(f'{bag} records no speed: give --initial-speed {name}=V (m/s at '
                          f'its first sample) or {name}={NONE}')
+    columns = [u] + [x for x in (vehicle, speed) if x is not None]
+    t, tu = uniform(t, np.column_stack(columns))          # all on the same grid
+    u = tu[:, :6]
+    if vehicle is not None:
+        vehicle = tu[:, 6:12]
+        print(f'{name}: velocity noise {noise:.2g} m/s RMS: x and y as vehicle_input tracks '
+              'them; the cues judged against the velocity\'s smoothed rate')
     if speed is not None:
-        t, tu = uniform(t, np.column_stack([u, speed]))   # the speed on the same grid
-        u, speed = tu[:, :6], tu[:, 6]
-    else:
-        t, u = uniform(t, u)
+        speed = tu[:, -1]
     forecast = None
     if from_speed:
         forecast = FromSpeed(measured=speed) if speed is not None else FromSpeed(speeds[given[0]])
-    return Scenario(name, t, u, forecast)
+    return Scenario(name, t, u, forecast, vehicle, noise)

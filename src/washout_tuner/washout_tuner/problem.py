@@ -40,7 +40,10 @@ class Scenario:
     bag's own next P s, exact; FromSpeed: what its speed tells of a braking's stop)."""
     clean: np.ndarray | None = None
     """The vehicle's acceleration without the noise ``u`` carries (variants --input-noise):
-    what the driver's criteria compare the cue with; None: ``u`` itself."""
+    what the driver's criteria compare the cue with (a noisy Odometry bag: its velocity's
+    smoothed rate, bags.read_driven); None: ``u`` itself."""
+    velocity_noise: float | None = None
+    """m/s: the RMS estimated on a noisy Odometry bag's velocity, else None."""
 
 
 @dataclass
@@ -84,7 +87,8 @@ class Problem:
             sub = params if cor is None else candidates(candidate(params, int(idx[0])))
             for s, sc in enumerate(self.scenarios):
                 r = evaluate_batch(sub, sc.t, sc.u, hx, self.tier, self.weights,
-                                   reference=self.base, forecast_error=sc.forecast)
+                                   reference=self.base, forecast_error=sc.forecast,
+                                   vehicle=sc.clean)
                 per[idx, s] = r.fitness(self.weights)
                 violation[idx] = np.maximum(violation[idx], r.violation)
         return violation, per.sum(axis=1), per

@@ -128,6 +128,8 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
                                     for i, name in enumerate(POSE_AXES)},
               'rotation_felt': rotation_felt(sc.t, s['a_in'][:, 3:6], s['omega_head']),
               'axes': axes, 'duration': float(sc.t[-1]), 'dt': dt}
+    if sc.velocity_noise is not None:
+        report['velocity_noise'] = sc.velocity_noise
     return report, s
 
 
