@@ -3,7 +3,10 @@ RMS on x and y, to vehicle_input (source:=odometry, the defaults), and check /ve
 against odometry_rate.VelocityRate run offline over the same samples, and against the
 braking itself:
 
-  odometry_noise.py TOLERANCE
+  odometry_noise.py TOLERANCE [SUBSCRIBERS]
+
+(SUBSCRIBERS: how many subscribers /odom and /vehicle/accel must have before it sends, 1
+by default; 2 with a recorder of both.)
 
 The accelerations must match the offline rates within TOLERANCE m/s² (the same core, fed
 the same float64 velocities and stamps), the surge held at rest must carry less than a
@@ -38,11 +41,16 @@ def velocities() -> np.ndarray:
 
 def main() -> int:
     tol = float(sys.argv[1])
+    wanted = int(sys.argv[2]) if len(sys.argv) > 2 else 1
     rclpy.init()
     node = rclpy.create_node('odometry_noise')
     pub = node.create_publisher(Odometry, '/odom', QOS)
     accel, _ = listen_accel_and_poses(node, QOS)
-    spin_until(node, lambda: pub.get_subscription_count() > 0, 30.0, 'vehicle_input')
+    spin_until(node, lambda: pub.get_subscription_count() >= wanted
+               and node.count_subscribers('/vehicle/accel') >= wanted, 30.0,
+               'vehicle_input (and the recorder)')
+    if wanted > 1:      # seen here is not yet matched by vehicle_input's own publisher
+        spin_for(node, 2.0)
     t0 = time.time_ns()
     v = velocities()
     stamps = []

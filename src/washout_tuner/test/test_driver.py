@@ -186,6 +186,27 @@ def test_a_cue_felt_while_the_vehicle_has_none_counts_as_spurious_not_false():
     assert v['false_cues'] == 0.0
 
 
+def test_a_cue_against_an_estimate_of_nothing_is_false_only_where_its_sign_is_known():
+    """The same braking, its vehicle acceleration an estimate with ±0.05 m/s² of
+    alternating noise and a std of 0.1 m/s² (a noisy odometry's, smoothed): the 0.75 s
+    felt before and after it meet a vehicle of either sign by chance, half of them
+    opposite (0.375 s of 10 false without the std); with the std the sign is known only
+    within the braking, where the cue agrees, so none are false.  A cue of the wrong sign
+    during the braking (0.2 s of +0.5 m/s²) is false either way."""
+    dt = 0.01
+    t = np.arange(1000) * dt
+    exact = np.where((t >= 4.0) & (t < 5.0), -2.0, 0.0)
+    estimate = exact + 0.05 * np.where(np.arange(t.size) % 2 == 0, 1.0, -1.0)
+    cue = exact.copy()
+    cue[(t >= 5.0) & (t < 5.5)] = -0.3
+    cue[(t >= 3.75) & (t < 4.0)] = 0.2
+    std = np.full(t.size, 0.1)
+    without = driver_view(estimate, cue, dt)
+    assert without['false_cues'] == pytest.approx(0.0375, abs=0.0015)
+    assert driver_view(estimate, cue, dt, std)['false_cues'] == 0.0
+    cue[(t >= 4.4) & (t < 4.6)] = 0.5
+    assert driver_view(estimate, cue, dt, std)['false_cues'] == pytest.approx(0.02, abs=1e-9)
+
 def test_the_variants_are_the_shipped_manoeuvres_with_other_numbers(capsys):
     """Peaks as named (2 and 4 m/s² braking, a 2 m/s² step, 0.7 of the slalom's 2.5 m/s²),
     other random seeds than the shipped random_linear's; a missing file is one line."""

@@ -40,7 +40,7 @@ def test_a_steady_acceleration_without_noise_is_its_rate():
     """v = 10 + 2 t (m/s) exactly: every smoothed rate is 2 m/s², the first sample's too
     (the prior's 0 is outweighed by the samples)."""
     v = (10.0 + 2.0 * T)[:, None]
-    np.testing.assert_allclose(smoothed_rate(T, v, 0.01, VARIABILITY), 2.0, atol=1e-6)
+    np.testing.assert_allclose(smoothed_rate(T, v, 0.01, VARIABILITY).rate, 2.0, atol=1e-6)
 
 
 def test_the_smoothed_rate_has_no_lag_and_a_tenth_of_the_noise():
@@ -49,7 +49,7 @@ def test_the_smoothed_rate_has_no_lag_and_a_tenth_of_the_noise():
     tracker's (which vehicle_input sends, late by its lag) and a seventh of the central
     differences' (0.71 m/s² of noise)."""
     v, truth = _swing(0.01), _true_rate()
-    smooth = smoothed_rate(T, v, velocity_noise(v), VARIABILITY)
+    smooth = smoothed_rate(T, v, velocity_noise(v), VARIABILITY).rate
     rate = VelocityRate()
     tracked = np.array([rate(tk, np.array([*vk, 0.0]))[:2] for tk, vk in zip(T, v)])
     central = np.gradient(v, T, axis=0)
@@ -73,7 +73,7 @@ def test_uneven_stamps_are_followed():
     t = T + 0.003 * np.sin(np.arange(T.size))
     t[0] = 0.0
     v = (5.0 - 1.5 * t)[:, None]
-    np.testing.assert_allclose(smoothed_rate(t, v, 0.005, VARIABILITY), -1.5, atol=1e-6)
+    np.testing.assert_allclose(smoothed_rate(t, v, 0.005, VARIABILITY).rate, -1.5, atol=1e-6)
 
 
 @pytest.mark.parametrize('noise, variability', [(0.0, 20.0), (0.01, 0.0), (np.nan, 20.0)])

@@ -48,12 +48,15 @@ class Driven(NamedTuple):
     """One bag's series: ``t`` (T,) s from the first stamp; ``u`` (T, 6) the input as the
     graph is sent it; ``speed`` (T,) m/s the forward speed at the head where the bag records
     it (Odometry), else None; ``vehicle`` (T, 6) the vehicle's acceleration where it
-    differs from ``u`` (a noisy Odometry: the smoothed one), else None; ``velocity_noise``
-    m/s the RMS estimated on a noisy Odometry's velocity, else None; ``what`` the source."""
+    differs from ``u`` (a noisy Odometry: the smoothed one), else None, and
+    ``vehicle_std`` (T, 6) m/s² its standard deviation (the smoother's; 0 on the axes
+    taken as they are); ``velocity_noise`` m/s the RMS estimated on a noisy Odometry's
+    velocity, else None; ``what`` the source."""
     t: np.ndarray
     u: np.ndarray
     speed: np.ndarray | None
     vehicle: np.ndarray | None
+    vehicle_std: np.ndarray | None
     velocity_noise: float | None
     what: str
 
@@ -142,13 +145,14 @@ def read_driven(path: str | Path, topic: str | None = None,
     if conn.msgtype == ODOM:
         _finite(path, conn.topic, np.array([[*xyz(m.twist.twist.linear),
                                              *xyz(m.twist.twist.angular)] for m in rows]))
-        u, vehicle, noise = _odometry(rows, t, offset)
+        u, vehicle, std, noise = _odometry(rows, t, offset)
         speed = _forward_speed(rows, offset)
     else:
-        u, vehicle, noise, speed = _to_accel(conn.msgtype, rows, t, offset), None, None, None
+        u, speed = _to_accel(conn.msgtype, rows, t, offset), None
+        vehicle = std = noise = None
     _finite(path, conn.topic, u)
     what = f'{path.name}:{conn.topic} [{conn.msgtype}]'
-    return Driven(t, u, speed, vehicle, noise, what)
+    return Driven(t, u, speed, vehicle, std, noise, what)
 
 
 def _finite(path: Path, topic: str, x: np.ndarray) -> None:
@@ -165,9 +169,9 @@ def _forward_speed(rows: list, head_offset: np.ndarray) -> np.ndarray:
 
 
 def _odometry(rows: list, t: np.ndarray, head_offset: np.ndarray
-              ) -> tuple[np.ndarray, np.ndarray | None, float | None]:
-    """(u (T, 6) as sent, the vehicle's (T, 6) or None, the velocity noise m/s or None)
-    of Odometry messages: a clean velocity by central differences; a noisy one
+              ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None, float | None]:
+    """(u (T, 6) as sent, the vehicle's (T, 6) and its std or None, the velocity noise
+    m/s or None) of Odometry messages: a clean velocity by central differences; a noisy one
     (vehicle_input's live estimate above NOISE_ON at some sample) with x and y as
     vehicle_input tracks them, and the vehicle's acceleration from the smoothed rate."""
     v = np.array([xyz(m.twist.twist.linear) for m in rows])
@@ -183,10 +187,13 @@ def _odometry(rows: list, t: np.ndarray, head_offset: np.ndarray
         sent[k, :2] = live(float(t[k]), v[k])[:2]
         tracked = tracked or live.noise > 0.0
     if not tracked:
-        return head(rate), None, None
+        return head(rate), None, None, None
     noise = max(velocity_noise(v[:, :2]), NOISE_OFF)
-    rate[:, :2] = smoothed_rate(t, v[:, :2], noise, VARIABILITY)
-    return head(sent), head(rate), noise
+    smoothed = smoothed_rate(t, v[:, :2], noise, VARIABILITY)
+    rate[:, :2] = smoothed.rate
+    std = np.zeros((t.size, 6))
+    std[:, :2] = smoothed.std[:, None]
+    return head(sent), head(rate), std, noise
 
 
 def _to_accel(msgtype: str, rows: list, t: np.ndarray, head_offset: np.ndarray

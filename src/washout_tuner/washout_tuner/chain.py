@@ -163,11 +163,13 @@ def evaluate_batch(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: He
                    reference: WashoutParams | MpcParams | None = None,
                    future: bool = False,
                    forecast_error: ForecastError | FromSpeed | None = None,
-                   vehicle: np.ndarray | None = None) -> BatchResult:
+                   vehicle: np.ndarray | None = None,
+                   vehicle_std: np.ndarray | None = None) -> BatchResult:
     """Run N candidates (a washout batch (N,) or N MPC sets) over one uniformly sampled
     scenario; the desired acceleration is scaled with ``reference``'s a_max (else each
     candidate's); ``vehicle`` (T, 6): the vehicle's acceleration where ``u`` carries noise
-    (Scenario.clean), what J_driver compares the cue with (None: ``u``)."""
+    (Scenario.clean), what J_driver compares the cue with (None: ``u``), ``vehicle_std``
+    its standard deviation where it is an estimate (Scenario.clean_std)."""
     if tier not in TIERS:
         raise ValueError(f'unknown platform tier {tier!r}: one of {", ".join(TIERS)}')
     dt = float(t[1] - t[0])
@@ -200,7 +202,7 @@ def evaluate_batch(params: Candidates, t: np.ndarray, u: np.ndarray, hexapod: He
                   'tilt': out.tilt, 'platform_accel': out.accel}
     nan = np.full(sc.j.shape, np.nan)
     j_driver = None if weights.fitness != 'driver' else \
-        driver_fitness(u if vehicle is None else vehicle, a_out, dt)
+        driver_fitness(u if vehicle is None else vehicle, a_out, dt, vehicle_std)
     return BatchResult(sc.j, sc.j_a, sc.j_jerk, sc.j_ear, violation,
                        nan if h is None else h.max(axis=(-2, -1)),
                        nan if h is None else h.min(axis=(-2, -1)), series, j_driver)

@@ -159,7 +159,8 @@ def _evaluate_live(args, params: WashoutParams, reference: WashoutParams | None,
             reports = {}
             for sc in scenarios:
                 run_ = evaluate_live(graph, params, sc.t, sc.u, hx, weights, reference,
-                                     forecast=sc.forecast, vehicle=sc.clean)
+                                     forecast=sc.forecast, vehicle=sc.clean,
+                                     vehicle_std=sc.clean_std)
                 offline, _ = reporting.scenario_report(params, sc, hx, args.platform,
                                                        weights, reference)
                 reports[sc.name] = reporting.live_bag_report(run_, offline)

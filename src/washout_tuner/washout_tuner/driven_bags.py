@@ -106,7 +106,7 @@ def _scenario(bag: str, topic: str | None, from_speed: bool,
               speeds: dict[str, float | None], used: set[str]) -> Scenario:
     """One bag on a uniform grid; with ``from_speed`` its forecast from the speed; a noisy
     Odometry's vehicle acceleration apart (bags.read_driven), said in one line."""
-    t, u, speed, vehicle, noise, _ = read_driven(bag, topic)
+    t, u, speed, vehicle, std, noise, _ = read_driven(bag, topic)
     name = Path(bag).name
     given = [k for k in (bag, name) if k in speeds]
     used.update(given)
@@ -115,11 +115,11 @@ def _scenario(bag: str, topic: str | None, from_speed: bool,
     if from_speed and speed is None and not given:
         raise UsageError(f'{bag} records no speed: give --initial-speed {name}=V (m/s at '
                          f'its first sample) or {name}={NONE}')
-    columns = [u] + [x for x in (vehicle, speed) if x is not None]
+    columns = [u] + [x for x in (vehicle, std, speed) if x is not None]
     t, tu = uniform(t, np.column_stack(columns))          # all on the same grid
     u = tu[:, :6]
     if vehicle is not None:
-        vehicle = tu[:, 6:12]
+        vehicle, std = tu[:, 6:12], tu[:, 12:18]
         print(f'{name}: velocity noise {noise:.2g} m/s RMS: x and y as vehicle_input tracks '
               'them; the cues judged against the velocity\'s smoothed rate')
     if speed is not None:
@@ -127,4 +127,4 @@ def _scenario(bag: str, topic: str | None, from_speed: bool,
     forecast = None
     if from_speed:
         forecast = FromSpeed(measured=speed) if speed is not None else FromSpeed(speeds[given[0]])
-    return Scenario(name, t, u, forecast, vehicle, noise)
+    return Scenario(name, t, u, forecast, vehicle, noise, std)

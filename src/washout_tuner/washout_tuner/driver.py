@@ -29,21 +29,31 @@ from vestibular_monitor.perception import perceive_series
 from vestibular_monitor.thresholds import false_cues
 
 PEAK = 0.5              # m/s²: an axis counts where the vehicle exceeds this
+SIGN_KNOWN = 2.0        # a vehicle's acceleration known only to ± its std (a noisy
+                        # odometry's, smoothed): its sign is known beyond this many stds
 MAX_DELAY = 2.0         # s, the delay search range of the fidelity metrics
 GOOD = {'vehicle_correlation': 0.8, 'vehicle_delay': 0.15, 'false_cues': 0.02}
 TOLERANCE = {'vehicle_correlation': 0.1, 'vehicle_delay': 0.05, 'false_cues': 0.01}
 
 
-def driver_view(vehicle: np.ndarray, cue: np.ndarray, dt: float) -> dict[str, float]:
+def driver_view(vehicle: np.ndarray, cue: np.ndarray, dt: float,
+                vehicle_std: np.ndarray | None = None) -> dict[str, float]:
     """What the driver feels of one axis against the vehicle's own acceleration (unscaled):
     RMS error, correlation, delay (s, positive = the cue late), the share of the time the
     cue is felt opposite to the vehicle (|cue| above the 0.1 m/s² threshold of Table 1,
     with the other sign), the share it is felt while the vehicle's is below the threshold
     (spurious: a tilt still coming back, a platform making room; reported, not a
-    criterion), and the vehicle's peak (an axis counts where it exceeds PEAK)."""
+    criterion), and the vehicle's peak (an axis counts where it exceeds PEAK).
+
+    ``vehicle_std`` (T,) m/s²: where the vehicle's acceleration is an estimate (a noisy
+    odometry's, bags.read_driven), its standard deviation; a cue is then opposite only
+    where the vehicle's sign is known (|vehicle| > SIGN_KNOWN·std), since an estimate of
+    nothing has a sign by chance.  None: known exactly (an exact 0 has no sign)."""
     f = fidelity(vehicle, cue, dt, max_delay=MAX_DELAY)
     felt = np.abs(cue) > TRANSLATIONAL_ACCELERATION_THRESHOLD
     opposite = felt & (cue * vehicle < 0.0)
+    if vehicle_std is not None:
+        opposite &= np.abs(vehicle) > SIGN_KNOWN * np.asarray(vehicle_std, dtype=float)
     spurious = felt & (np.abs(vehicle) < TRANSLATIONAL_ACCELERATION_THRESHOLD)
     return {'vehicle_rms_error': f.rms_error, 'vehicle_correlation': f.correlation,
             'vehicle_delay': f.delay, 'false_cues': float(np.mean(opposite)),
@@ -103,15 +113,18 @@ def axis_fitness(axis: dict) -> float:
                                                 for k, v in excess(axis).items())
 
 
-def driver_fitness(vehicle: np.ndarray, a_out: np.ndarray, dt: float) -> np.ndarray:
+def driver_fitness(vehicle: np.ndarray, a_out: np.ndarray, dt: float,
+                   vehicle_std: np.ndarray | None = None) -> np.ndarray:
     """J_driver of each candidate: vehicle (T, ≥3) the unscaled input, a_out (..., T, 3)
-    the felt specific force; returns (...)."""
+    the felt specific force (``vehicle_std`` (T, ≥3): as driver_view's, per axis);
+    returns (...)."""
     a_out = np.asarray(a_out, float)
     lead = a_out.shape[:-2]
     out = np.zeros(lead)
     for idx in np.ndindex(lead):
         for i in range(3):
             if np.abs(vehicle[:, i]).max() > PEAK:
-                out[idx] += axis_fitness(driver_view(vehicle[:, i], a_out[idx + (slice(None), i)],
-                                                     dt))
+                out[idx] += axis_fitness(driver_view(
+                    vehicle[:, i], a_out[idx + (slice(None), i)], dt,
+                    None if vehicle_std is None else vehicle_std[:, i]))
     return out

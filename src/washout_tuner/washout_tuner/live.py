@@ -247,13 +247,15 @@ def evaluate_live(graph: LiveGraph, params: WashoutParams | MpcParams, t: np.nda
                   reference: WashoutParams | MpcParams | None = None,
                   count_fallbacks: bool = True,
                   forecast: ForecastError | FromSpeed | None = None,
-                  vehicle: np.ndarray | None = None) -> LiveRun:
+                  vehicle: np.ndarray | None = None,
+                  vehicle_std: np.ndarray | None = None) -> LiveRun:
     """One candidate through the graph, scored by the offline chain's own formula;
     ``count_fallbacks`` (mpc_cueing): wait for the node's next report of its fallbacks
     after the run (it reports once a second; at most 3 s), which ``tune --live`` does not
     (up to a second per candidate); ``forecast``: what is sent ahead with a preview
     (None: the series' own next P s), offline the same; ``vehicle``: what J_driver
-    compares with where ``u`` carries noise (Scenario.clean; None: ``u``)."""
+    compares with where ``u`` carries noise (Scenario.clean; None: ``u``) and
+    ``vehicle_std`` its standard deviation (Scenario.clean_std)."""
     graph.set_parameters(params)
     graph.wait_at_rest()
     before = graph.fallback_report[1] if graph.fallback_report and count_fallbacks else None
@@ -271,7 +273,7 @@ def evaluate_live(graph: LiveGraph, params: WashoutParams | MpcParams, t: np.nda
     s = off.series
     scores = score_series(a, a_out, s['tilt'][0], s['platform_accel'][0], dt, weights)
     j_driver = math.nan if weights.fitness != 'driver' else \
-        float(driver_fitness(u if vehicle is None else vehicle, a_out, dt))
+        float(driver_fitness(u if vehicle is None else vehicle, a_out, dt, vehicle_std))
     return LiveRun(scores, float(off.violation[0]),
                    float(np.abs(cmd - s['pose_cmd'][0]).max()), int(t.size), wall, a, a_out,
                    j_driver, fallbacks)
@@ -303,7 +305,7 @@ class LiveScorer:
                 run = evaluate_live(self.graph, cand, sc.t, sc.u, self.hexapod,
                                     self.problem.weights, self.problem.base,
                                     count_fallbacks=False, forecast=sc.forecast,
-                                    vehicle=sc.clean)
+                                    vehicle=sc.clean, vehicle_std=sc.clean_std)
                 violation[i] = max(violation[i], run.violation)
                 per[i, k] = run.fitness(self.problem.weights)
         return violation, per.sum(axis=1), per

@@ -19,6 +19,7 @@ differences), and the variability σ_w (odometry_rate.VARIABILITY by default).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -40,11 +41,19 @@ def velocity_noise(v: np.ndarray) -> float:
     return float(np.median(np.abs(third))) / (MEDIAN_ABS_NORMAL * THIRD_DIFFERENCE_RMS)
 
 
+class SmoothedRate(NamedTuple):
+    """``rate`` (T, n) m/s², the smoothed rate of each column; ``std`` (T,) m/s², its
+    standard deviation under the model (the smoother's covariance, the same for every
+    column): where |rate| is within a few of it, the rate's sign is not known."""
+    rate: np.ndarray
+    std: np.ndarray
+
+
 def smoothed_rate(t: np.ndarray, v: np.ndarray, noise: float, variability: float
-                  ) -> np.ndarray:
-    """The rate (m/s², (T, n)) of the velocity ``v`` (m/s, (T, n)) at the stamps ``t`` (s,
-    (T,), increasing): the RTS smoother of the level-and-rate model with white noise of
-    RMS ``noise`` (m/s, > 0) on the samples and ``variability`` (m/s³, > 0) the rate's
+                  ) -> SmoothedRate:
+    """The rate of the velocity ``v`` (m/s, (T, n)) at the stamps ``t`` (s, (T,),
+    increasing): the RTS smoother of the level-and-rate model with white noise of RMS
+    ``noise`` (m/s, > 0) on the samples and ``variability`` (m/s³, > 0) the rate's
     change, white and held over each step.  The columns share one covariance (it does not
     depend on the data), so they are smoothed together."""
     t = np.asarray(t, dtype=float)
@@ -69,12 +78,13 @@ def smoothed_rate(t: np.ndarray, v: np.ndarray, noise: float, variability: float
         gain = p_p[k][:, 0] / (p_p[k][0, 0] + r)
         x_f[k] = x_p[k] + np.outer(gain, z[k] - x_p[k][0])
         p_f[k] = p_p[k] - np.outer(gain, p_p[k][0])
-    x_s = x_f[-1].copy()
-    out = np.empty((count, z.shape[1]))
-    out[-1] = x_s[1]
+    x_s, p_s = x_f[-1].copy(), p_f[-1].copy()
+    rate, var = np.empty((count, z.shape[1])), np.empty(count)
+    rate[-1], var[-1] = x_s[1], p_s[1, 1]
     for k in range(count - 2, -1, -1):
         f = np.array([[1.0, steps[k]], [0.0, 1.0]])
         back = p_f[k] @ f.T @ np.linalg.inv(p_p[k + 1])
         x_s = x_f[k] + back @ (x_s - x_p[k + 1])
-        out[k] = x_s[1]
-    return out
+        p_s = p_f[k] + back @ (p_s - p_p[k + 1]) @ back.T
+        rate[k], var[k] = x_s[1], p_s[1, 1]
+    return SmoothedRate(rate, np.sqrt(np.maximum(var, 0.0)))

@@ -44,6 +44,9 @@ class Scenario:
     smoothed rate, bags.read_driven); None: ``u`` itself."""
     velocity_noise: float | None = None
     """m/s: the RMS estimated on a noisy Odometry bag's velocity, else None."""
+    clean_std: np.ndarray | None = None
+    """(T, 6) m/s²: where ``clean`` is an estimate (a noisy Odometry's), its standard
+    deviation (driver.driver_view: the sign known beyond it); None: exact."""
 
 
 @dataclass
@@ -88,7 +91,7 @@ class Problem:
             for s, sc in enumerate(self.scenarios):
                 r = evaluate_batch(sub, sc.t, sc.u, hx, self.tier, self.weights,
                                    reference=self.base, forecast_error=sc.forecast,
-                                   vehicle=sc.clean)
+                                   vehicle=sc.clean, vehicle_std=sc.clean_std)
                 per[idx, s] = r.fitness(self.weights)
                 violation[idx] = np.maximum(violation[idx], r.violation)
         return violation, per.sum(axis=1), per

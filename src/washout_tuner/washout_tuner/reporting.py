@@ -115,7 +115,8 @@ def scenario_report(params: WashoutParams | MpcParams, sc: Scenario, hx: Hexapod
         axes[ax] = {'rms_error': raw.rms_error, 'correlation': raw.correlation,
                     'delay': raw.delay, 'perceived_rms_error': per.rms_error,
                     'perceived_correlation': per.correlation, 'perceived_delay': per.delay,
-                    **driver_view(vehicle[:, i], s['a_out'][:, i], dt)}
+                    **driver_view(vehicle[:, i], s['a_out'][:, i], dt,
+                                  None if sc.clean_std is None else sc.clean_std[:, i])}
     pose = s['pose']
     report = {'J': float(r.j[0]), 'J_a': float(r.j_a[0]), 'J_jerk': float(r.j_jerk[0]),
               'J_driver': sum(axis_fitness(a) for a in counted(axes).values()),
