@@ -9,7 +9,7 @@ import pytest
 from hexapod_kinematics.geometry import truck_cab_hexapod
 from motion_cueing.mpc_params import MpcParams
 from washout_tuner.chain import Weights
-from washout_tuner.driver import driver_fitness, driver_view, meets
+from washout_tuner.driver import PEAK, driver_fitness, driver_view, known_peak, meets
 from washout_tuner.genes import encode, mpc_genes
 from washout_tuner.problem import Problem, Scenario
 
@@ -206,6 +206,11 @@ def test_a_cue_against_an_estimate_of_nothing_is_false_only_where_its_sign_is_kn
     assert driver_view(estimate, cue, dt, std)['false_cues'] == 0.0
     cue[(t >= 4.4) & (t < 4.6)] = 0.5
     assert driver_view(estimate, cue, dt, std)['false_cues'] == pytest.approx(0.02, abs=1e-9)
+    # the peak it is known to reach: the braking's 2.05 less 2 stds; an estimate of nothing
+    # whose noise swings to 0.6 m/s² is no axis to judge (PEAK 0.5), known exactly it is
+    assert driver_view(estimate, cue, dt, std)['vehicle_peak'] == pytest.approx(1.85)
+    nothing = np.where(np.arange(t.size) % 50 == 0, 0.6, 0.0)
+    assert known_peak(nothing, std) < PEAK < known_peak(nothing)
 
 def test_the_variants_are_the_shipped_manoeuvres_with_other_numbers(capsys):
     """Peaks as named (2 and 4 m/s² braking, a 2 m/s² step, 0.7 of the slalom's 2.5 m/s²),

@@ -48,7 +48,8 @@ def driver_view(vehicle: np.ndarray, cue: np.ndarray, dt: float,
     ``vehicle_std`` (T,) m/s²: where the vehicle's acceleration is an estimate (a noisy
     odometry's, bags.read_driven), its standard deviation; a cue is then opposite only
     where the vehicle's sign is known (|vehicle| > SIGN_KNOWN·std), since an estimate of
-    nothing has a sign by chance.  None: known exactly (an exact 0 has no sign)."""
+    nothing has a sign by chance, and the peak is the one it is known to reach
+    (known_peak).  None: known exactly (an exact 0 has no sign)."""
     f = fidelity(vehicle, cue, dt, max_delay=MAX_DELAY)
     felt = np.abs(cue) > TRANSLATIONAL_ACCELERATION_THRESHOLD
     opposite = felt & (cue * vehicle < 0.0)
@@ -58,7 +59,16 @@ def driver_view(vehicle: np.ndarray, cue: np.ndarray, dt: float,
     return {'vehicle_rms_error': f.rms_error, 'vehicle_correlation': f.correlation,
             'vehicle_delay': f.delay, 'false_cues': float(np.mean(opposite)),
             'spurious_cues': float(np.mean(spurious)),
-            'vehicle_peak': float(np.abs(vehicle).max())}
+            'vehicle_peak': known_peak(vehicle, vehicle_std)}
+
+
+def known_peak(vehicle: np.ndarray, vehicle_std: np.ndarray | None = None) -> float:
+    """The largest |vehicle| (m/s²), less SIGN_KNOWN of its std where it is an estimate:
+    the noise left on an estimate of nothing must not make an axis to judge."""
+    size = np.abs(np.asarray(vehicle, dtype=float))
+    if vehicle_std is not None:
+        size = size - SIGN_KNOWN * np.asarray(vehicle_std, dtype=float)
+    return float(max(size.max(), 0.0))
 
 
 def rotation_felt(t: np.ndarray, vehicle_alpha: np.ndarray, platform_omega: np.ndarray
@@ -123,8 +133,8 @@ def driver_fitness(vehicle: np.ndarray, a_out: np.ndarray, dt: float,
     out = np.zeros(lead)
     for idx in np.ndindex(lead):
         for i in range(3):
-            if np.abs(vehicle[:, i]).max() > PEAK:
+            std = None if vehicle_std is None else vehicle_std[:, i]
+            if known_peak(vehicle[:, i], std) > PEAK:
                 out[idx] += axis_fitness(driver_view(
-                    vehicle[:, i], a_out[idx + (slice(None), i)], dt,
-                    None if vehicle_std is None else vehicle_std[:, i]))
+                    vehicle[:, i], a_out[idx + (slice(None), i)], dt, std))
     return out

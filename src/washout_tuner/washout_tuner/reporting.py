@@ -172,8 +172,11 @@ def plot_series(path: Path, name: str, s: dict, title_extra: str = '') -> None:
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     fig, axs = plt.subplots(4, 1, figsize=(10, 10), sharex=True)
+    apart = s.get('vehicle') is not None and s['vehicle'] is not s['a_in']
     for i, ax in enumerate(AXES):
         axs[i].plot(s['t'], s['a_in'][:, i], 'k:', lw=1, label='a_in')
+        if apart:       # the input carries noise: what the criteria judge the cue against
+            axs[i].plot(s['t'], s['vehicle'][:, i], 'C3', lw=1, label='vehicle')
         axs[i].plot(s['t'], s['a'][:, i], 'k--', lw=1, label='a (scaled)')
         axs[i].plot(s['t'], s['a_out'][:, i], 'C0', lw=1.5, label='a_out')
         axs[i].set_ylabel(f'{ax} (m/s²)')
