@@ -156,6 +156,8 @@ bad=(
   "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --params-file $MC_ROOT/src/motion_cueing/config/mpc_standstill.yaml --forecast-from-speed --initial-speed step=fast"
   "evaluate|washout_tuner evaluate --bag $bag --out ev --algorithm mpc --forecast-from-speed --initial-speed step=none"
   "tune|washout_tuner tune --bag $bag --out tu --initial-speed step=3"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --head-offset 900,0,0"
+  "evaluate|washout_tuner evaluate --bag $bag --out ev --head-offset 0,0.5,1"
 )
 printf '%-18s %-4s %s\n' "executable" "exit" "what it said" > table.txt
 for row in "${bad[@]}"; do

@@ -214,3 +214,53 @@ def test_a_forecast_message_gives_back_its_times_and_accelerations():
     msg.points[2].accelerations = []
     with pytest.raises(ValueError, match='point 2'):
         forecast_of(msg)
+
+
+def _yawing_imu(path, yaw_rate=0.2, samples=300):
+    """An Imu at rest on a level cab yawing steadily: it reads g on z and nothing else."""
+    T = TYPESTORE.types
+    V = T['geometry_msgs/msg/Vector3']
+    cov = np.zeros(9)
+    cov_unknown = np.r_[-1.0, np.zeros(8)]       # no orientation: a level cab
+    level = T['geometry_msgs/msg/Quaternion'](0, 0, 0, 1)
+    msgs = []
+    for k in range(samples):
+        ns = 10**18 + k * 10**7
+        msgs.append((ns, T[IMU](
+            header=_header(ns), orientation=level, orientation_covariance=cov_unknown,
+            angular_velocity=V(0.0, 0.0, yaw_rate), angular_velocity_covariance=cov,
+            linear_acceleration=V(0.0, 0.0, G), linear_acceleration_covariance=cov)))
+    _write(path, '/imu', IMU, msgs)
+
+
+def test_evaluate_moves_an_imu_to_the_head_as_vehicle_input_does(tmp_path, capsys):
+    """Yawing at 0.2 rad/s with the head 0.5 m left of the Imu and 1 m above it: the head
+    goes round on a 0.5 m radius, so it accelerates towards the sensor's side by ω²·r =
+    0.02 m/s² (y −0.02), and nothing else (the hand-worked lever arm, as
+    test_vehicle_input.sh checks live); a bad offset and one asked of an AccelStamped
+    are refused in one line."""
+    import argparse
+    from washout_tuner.driven_bags import head_offset, load_scenarios
+    from washout_tuner.errors import UsageError
+    _yawing_imu(tmp_path / 'imu')
+    args = argparse.Namespace(topic=None, forecast_from_speed=False, initial_speed=[],
+                              head_offset='0,0.5,1')
+    [[sc]] = load_scenarios(args, [str(tmp_path / 'imu')])
+    np.testing.assert_allclose(sc.u[:, :3], [[0.0, -0.02, 0.0]] * sc.t.size, atol=1e-12)
+    out = tmp_path / 'out'
+    assert evaluate_main(['--bag', str(tmp_path / 'imu'), '--head-offset', '0,0.5,1',
+                          '--out', str(out)]) == 0
+    capsys.readouterr()
+    for bad, match in (('0,0.5', 'three numbers'), ('a,b,c', 'three numbers'),
+                       ('nan,0,0', 'three numbers'), ('900,0,0', 'in m, not mm')):
+        with pytest.raises(UsageError, match=match):
+            head_offset(bad)
+        assert evaluate_main(['--bag', str(tmp_path / 'imu'), f'--head-offset={bad}',
+                              '--out', str(tmp_path / 'bad')]) == 2
+        assert len(capsys.readouterr().err.strip().splitlines()) == 1
+    t, u = unit_step(3.0)
+    write_accel_bag(tmp_path / 'step', t, u)
+    assert evaluate_main(['--bag', str(tmp_path / 'step'), '--head-offset', '0,0.5,1',
+                          '--out', str(tmp_path / 'step_out')]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and 'at the driver\'s head already' in err[0]

@@ -142,6 +142,10 @@ def read_driven(path: str | Path, topic: str | None = None,
     rows = [r for r, k in zip(rows, keep) if k]
     t = (stamps_a - stamps_a[0]) * 1e-9
     offset = np.asarray(head_offset, dtype=float)
+    if conn.msgtype == ACCEL and np.any(offset):
+        raise BagError(f'{path}: {conn.topic} is an AccelStamped, at the driver\'s head '
+                       'already (the topic contract): a head offset is for an Imu or an '
+                       'Odometry')
     if conn.msgtype == ODOM:
         _finite(path, conn.topic, np.array([[*xyz(m.twist.twist.linear),
                                              *xyz(m.twist.twist.angular)] for m in rows]))

@@ -21,7 +21,8 @@ from motion_cueing.params import WashoutParams, load_params_file
 
 from . import reporting
 from .chain import FITNESSES, RETURN_CUES, TIERS, Weights, candidate
-from .driven_bags import add_speed_arguments, check_speed_use, load_scenarios
+from .driven_bags import (add_head_offset_argument, add_speed_arguments, check_speed_use,
+                          load_scenarios)
 from .errors import ToolError, UsageError
 from .ga import GaSettings, run
 from .genes import decode, encode, mpc_genes, washout_genes
@@ -42,6 +43,7 @@ def _wrote(paths: list[Path], folder: str) -> int:
 def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument('--bag', action='append', required=True, help='scenario bag (repeatable)')
     ap.add_argument('--topic', help='input topic (default: found by type)')
+    add_head_offset_argument(ap)
     ap.add_argument('--platform', choices=TIERS, default='linear', help='platform tier')
     ap.add_argument('--geometry', help='hexapod geometry YAML (default: the truck-cab one)')
     ap.add_argument('--out', required=True, help='output folder')

@@ -29,6 +29,7 @@ from .forecast_error import MAX_SPEED, FromSpeed
 from .problem import Scenario
 
 NONE = 'none'
+MAX_HEAD_OFFSET = 30.0   # m: a sensor within a vehicle (more is a slip of unit, mm for m)
 
 
 def add_speed_arguments(ap: argparse.ArgumentParser) -> None:
@@ -39,6 +40,31 @@ def add_speed_arguments(ap: argparse.ArgumentParser) -> None:
                     help='with --forecast-from-speed: the forward speed (m/s) at the first '
                     'sample of a bag that records no speed (AccelStamped, Imu); NAME=none '
                     'for one without a vehicle (repeatable)')
+
+
+def add_head_offset_argument(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument('--head-offset', metavar='X,Y,Z', help='from an Imu\'s or an '
+                    'Odometry\'s sensor to the driver\'s head (m, vehicle frame: x forward, '
+                    'y left, z up), as vehicle_input -p head_offset:=[X,Y,Z] moves it live; '
+                    'default 0,0,0 (an AccelStamped is at the head already); a negative X '
+                    'as --head-offset=-0.3,0,1')
+
+
+def head_offset(text: str | None) -> np.ndarray:
+    """``X,Y,Z`` (m) → (3,); None → zeros; anything else is a one-line UsageError."""
+    if text is None:
+        return np.zeros(3)
+    parts = text.split(',')
+    try:
+        offset = np.array([float(p) for p in parts])
+    except ValueError:
+        offset = np.array([])
+    if offset.shape != (3,) or not np.all(np.isfinite(offset)):
+        raise UsageError(f'--head-offset {text!r}: three numbers X,Y,Z in m')
+    if np.abs(offset).max() > MAX_HEAD_OFFSET:
+        raise UsageError(f'--head-offset {text!r}: each within ±{MAX_HEAD_OFFSET:g} m (a '
+                         'sensor within the vehicle; in m, not mm)')
+    return offset
 
 
 def initial_speeds(items: list[str]) -> dict[str, float | None]:
@@ -93,9 +119,10 @@ def load_scenarios(args: argparse.Namespace, *bag_lists: list[str]
                          + ', '.join(twice) + ' (each bag is reported under its folder\'s '
                          'name, and one tuned on is not validated on)')
     speeds = initial_speeds(args.initial_speed)
+    offset = head_offset(getattr(args, 'head_offset', None))
     used: set[str] = set()
-    out = [[_scenario(b, args.topic, args.forecast_from_speed, speeds, used) for b in bags]
-           for bags in bag_lists]
+    out = [[_scenario(b, args.topic, args.forecast_from_speed, speeds, used, offset)
+            for b in bags] for bags in bag_lists]
     left = sorted(set(speeds) - used)
     if left:
         raise UsageError('--initial-speed for no bag given: ' + ', '.join(left))
@@ -103,10 +130,11 @@ def load_scenarios(args: argparse.Namespace, *bag_lists: list[str]
 
 
 def _scenario(bag: str, topic: str | None, from_speed: bool,
-              speeds: dict[str, float | None], used: set[str]) -> Scenario:
+              speeds: dict[str, float | None], used: set[str],
+              offset: np.ndarray = np.zeros(3)) -> Scenario:
     """One bag on a uniform grid; with ``from_speed`` its forecast from the speed; a noisy
     Odometry's vehicle acceleration apart (bags.read_driven), said in one line."""
-    t, u, speed, vehicle, std, noise, _ = read_driven(bag, topic)
+    t, u, speed, vehicle, std, noise, _ = read_driven(bag, topic, offset)
     name = Path(bag).name
     given = [k for k in (bag, name) if k in speeds]
     used.update(given)
