@@ -135,6 +135,7 @@ bad=(
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --input-noise -0.1"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --speed-noise nan"
   "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --speed-differences"
+  "variants|washout_tuner variants $MC_ROOT/src/motion_cueing/config/washout.yaml --judge-smoothed"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p input.noise:=3.0"
   "mpc_cueing|motion_cueing mpc_cueing --ros-args -p input.noise_window:=-1.0"
   "make_bags|washout_tuner make_bags --out noisy_bags --only step --input-noise nan"

@@ -32,10 +32,10 @@ from motion_common.ros.messages import NS_PER_S, accel_of, quaternion_of, stamp_
 from motion_common.vehicle import (accel_from_imu, accel_from_odometry, at_head,
                                    forward_speed_at, series_rate)
 
-from motion_cueing.odometry_rate import NOISE_OFF, VARIABILITY, VelocityRate
+from motion_cueing.odometry_rate import VelocityRate
 
 from .errors import BagError  # readers raise it; re-exported
-from .odometry_smoothing import smoothed_rate, velocity_noise
+from .odometry_smoothing import vehicle_rate
 
 ACCEL = 'geometry_msgs/msg/AccelStamped'
 IMU = 'sensor_msgs/msg/Imu'
@@ -192,8 +192,7 @@ def _odometry(rows: list, t: np.ndarray, head_offset: np.ndarray
         tracked = tracked or live.noise > 0.0
     if not tracked:
         return head(rate), None, None, None
-    noise = max(velocity_noise(v[:, :2]), NOISE_OFF)
-    smoothed = smoothed_rate(t, v[:, :2], noise, VARIABILITY)
+    smoothed, noise = vehicle_rate(t, v[:, :2])
     rate[:, :2] = smoothed.rate
     std = np.zeros((t.size, 6))
     std[:, :2] = smoothed.std[:, None]

@@ -18,6 +18,7 @@ noise.
 from __future__ import annotations
 
 import zlib
+from typing import NamedTuple
 
 import numpy as np
 
@@ -42,13 +43,21 @@ def with_noise(u: np.ndarray, sigma: float, name: str) -> np.ndarray:
     return noisy
 
 
+class NoisySpeed(NamedTuple):
+    """``sent``: a copy of u (T, ≥2) whose x and y are what vehicle_input makes of the
+    noisy velocity; ``noise`` (T, 2) m/s, the velocity's noise, which the speed told
+    carries too; ``velocity`` (T, 2) m/s, the noisy velocity itself (from 0)."""
+    sent: np.ndarray
+    noise: np.ndarray
+    velocity: np.ndarray
+
+
 def with_speed_noise(t: np.ndarray, u: np.ndarray, sigma: float, name: str,
-                     rate: VelocityRate) -> tuple[np.ndarray, np.ndarray]:
-    """(a copy of ``u`` (T, ≥2) whose x and y are what ``rate`` (vehicle_input's, a fresh
-    one) makes of the odometry's velocity: u's integral over the stamps ``t`` (T,, s, by
-    trapezoids) with white noise of RMS ``sigma`` (m/s) on it; that velocity noise,
-    (T, 2) m/s, which the speed told carries too).  Seeded apart from with_noise's noise,
-    so that both together are independent."""
+                     rate: VelocityRate) -> NoisySpeed:
+    """What ``rate`` (vehicle_input's, a fresh one) makes of the odometry's velocity: u's
+    integral over the stamps ``t`` (T,, s, by trapezoids) with white noise of RMS
+    ``sigma`` (m/s) on it (NoisySpeed).  Seeded apart from with_noise's noise, so that
+    both together are independent."""
     check_sigma(sigma, '--speed-noise', 'm/s')
     t = np.asarray(t, dtype=float)
     sent = np.array(u, dtype=float)
@@ -61,4 +70,4 @@ def with_speed_noise(t: np.ndarray, u: np.ndarray, sigma: float, name: str,
     for k in range(t.size):
         v[:2] = velocity[k]
         sent[k, :2] = rate(float(t[k]), v)[:2]
-    return sent, noise
+    return NoisySpeed(sent, noise, velocity)

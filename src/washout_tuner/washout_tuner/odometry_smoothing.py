@@ -24,6 +24,7 @@ from typing import NamedTuple
 import numpy as np
 
 from motion_cueing.input_tracker import MEDIAN_ABS_NORMAL
+from motion_cueing.odometry_rate import NOISE_OFF, VARIABILITY
 
 # white noise n: its third difference n_k − 3n_(k−1) + 3n_(k−2) − n_(k−3) has variance
 # (1 + 9 + 9 + 1)·σ² (odometry_rate.THIRD_TO_SECOND scales it to the second's 6·σ²)
@@ -88,3 +89,13 @@ def smoothed_rate(t: np.ndarray, v: np.ndarray, noise: float, variability: float
         p_s = p_f[k] + back @ (p_s - p_p[k + 1]) @ back.T
         rate[k], var[k] = x_s[1], p_s[1, 1]
     return SmoothedRate(rate, np.sqrt(np.maximum(var, 0.0)))
+
+
+def vehicle_rate(t: np.ndarray, v: np.ndarray) -> tuple[SmoothedRate, float]:
+    """(the smoothed rate of a noisy odometry's velocity ``v`` (T, n) m/s, the noise's RMS
+    estimated on it, m/s): the model with the live tracker's variability, its noise the
+    whole series' estimate (at least odometry_rate.NOISE_OFF).  What evaluate judges a
+    noisy Odometry bag's cues against (bags.read_driven), and ``variants --speed-noise
+    --judge-smoothed`` the manoeuvres'."""
+    noise = max(velocity_noise(v), NOISE_OFF)
+    return smoothed_rate(t, v, noise, VARIABILITY), noise

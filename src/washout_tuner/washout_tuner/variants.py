@@ -120,6 +120,7 @@ from .comparison import spurious
 from .driver import counted, meets
 from .forecast_error import ForecastError, FromSpeed
 from .input_noise import check_sigma, with_noise, with_speed_noise
+from .odometry_smoothing import vehicle_rate
 from .phases import describe
 from .pools import WorkerPool
 from .problem import Scenario
@@ -641,7 +642,9 @@ class Feed:
     (input_noise.py), with ``speed_noise`` what vehicle_input makes of an odometry's
     velocity with white noise of that RMS (m/s) on x and y (odometry_rate.py;
     ``speed_differences``: its backward differences), the speed a stop is forecast from
-    carrying that noise too; the criteria still against the vehicle's own."""
+    carrying that noise too; the criteria still against the vehicle's own, or with
+    ``judge_smoothed`` against the noisy velocity's smoothed rate, as evaluate judges a
+    noisy Odometry bag (odometry_smoothing.vehicle_rate)."""
     forecast_error: ForecastError | None = None
     from_speed: bool = False
     from_road: bool = False
@@ -649,21 +652,36 @@ class Feed:
     input_noise: float = 0.0
     speed_noise: float = 0.0
     speed_differences: bool = False
+    judge_smoothed: bool = False
 
     def scenario(self, name: str, series: tuple[np.ndarray, np.ndarray]) -> Scenario:
         t, u = series
         sent = with_noise(u, self.input_noise, name) if self.input_noise > 0.0 else u
         if self.speed_noise > 0.0:
             rate = VelocityRate(window=0.0 if self.speed_differences else NOISE_WINDOW)
-            sent, velocity_noise = with_speed_noise(t, sent, self.speed_noise, name, rate)
+            sent, velocity_noise, velocity = with_speed_noise(t, sent, self.speed_noise,
+                                                              name, rate)
         clean = u if self.input_noise > 0.0 or self.speed_noise > 0.0 else None
+        std = None
+        if self.speed_noise > 0.0 and self.judge_smoothed:
+            clean, std = _smoothed(t, u, velocity)
         if not (self.from_speed or self.from_road):
-            return Scenario(name, t, sent, self.forecast_error, clean)
+            return Scenario(name, t, sent, self.forecast_error, clean, clean_std=std)
         known = known_ahead(series, self.from_road, self.road_lead)
         if self.speed_noise > 0.0 and known.v0 is not None:    # the odometry's own speed
             known = replace(known, v0=None,
                             measured=known.speed(t, u) + velocity_noise[:, 0])
-        return Scenario(name, t, sent, known, clean)
+        return Scenario(name, t, sent, known, clean, clean_std=std)
+
+
+def _smoothed(t: np.ndarray, u: np.ndarray, velocity: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """(u (T, 6) with x and y the smoothed rate of the noisy ``velocity`` (T, 2), its std
+    (T, 6), 0 on the other axes): the vehicle acceleration evaluate would judge against."""
+    smoothed, _ = vehicle_rate(t, velocity)
+    clean, std = np.array(u, dtype=float), np.zeros(np.shape(u))
+    clean[:, :2], std[:, :2] = smoothed.rate, smoothed.std[:, None]
+    return clean, std
 
 
 @dataclass(frozen=True)
@@ -882,6 +900,23 @@ def _parser() -> argparse.ArgumentParser:
                     help='with --forecast-from-road: the road\'s curves shown D s before the '
                     'truck meets them (a driver off the road\'s timing: > 0 one who turns '
                     'in late, < 0 one who cuts in early; within ±2; default 0)')
+    _add_noise_arguments(ap)
+    ap.add_argument('--rows', metavar='ROWS.csv',
+                    help='also write a row per MPC, manoeuvre and counted axis there, for '
+                    'variants_diff (variant_rows.py)')
+    ap.add_argument('--phases', action='store_true',
+                    help='under each manoeuvre, every MPC axis that misses the criteria '
+                    'phase by phase: each run of the vehicle\'s acceleration beyond 0.3 '
+                    'm/s² of one sign (a pull-away, a braking, a swing), its peak and the '
+                    'cue\'s, the lag that best correlates them there (phases.py)')
+    ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1, metavar='N',
+                    help='processes the manoeuvres are shared among (the same lines and '
+                    'rows as one; default: the cores, %(default)s here)')
+    return ap
+
+
+def _add_noise_arguments(ap: argparse.ArgumentParser) -> None:
+    """The noise on what the cueing is sent: the acceleration's or the odometry's speed."""
     ap.add_argument('--input-noise', type=float, default=0.0, metavar='SIGMA',
                     help='white noise of this RMS (m/s²) on every manoeuvre\'s x and y '
                     'acceleration as sent to the cueing (seeded by its name), the criteria '
@@ -897,18 +932,11 @@ def _parser() -> argparse.ArgumentParser:
                     help='with --speed-noise: the acceleration the velocity\'s backward '
                     'differences, as vehicle_input makes it with velocity_noise_window:=0 '
                     '(1 cm/s of noise gives 1.41 m/s² at 100 Hz)')
-    ap.add_argument('--rows', metavar='ROWS.csv',
-                    help='also write a row per MPC, manoeuvre and counted axis there, for '
-                    'variants_diff (variant_rows.py)')
-    ap.add_argument('--phases', action='store_true',
-                    help='under each manoeuvre, every MPC axis that misses the criteria '
-                    'phase by phase: each run of the vehicle\'s acceleration beyond 0.3 '
-                    'm/s² of one sign (a pull-away, a braking, a swing), its peak and the '
-                    'cue\'s, the lag that best correlates them there (phases.py)')
-    ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1, metavar='N',
-                    help='processes the manoeuvres are shared among (the same lines and '
-                    'rows as one; default: the cores, %(default)s here)')
-    return ap
+    ap.add_argument('--judge-smoothed', action='store_true',
+                    help='with --speed-noise: the criteria against the noisy velocity\'s '
+                    'smoothed rate, as evaluate judges a noisy Odometry bag, rather than '
+                    'against the manoeuvre\'s own acceleration (how far the two verdicts '
+                    'part: README, "A noisy Odometry bag offline")')
 
 
 @offline_tool('variants')
@@ -932,6 +960,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.speed_differences and args.speed_noise <= 0.0:
             raise ValueError('--speed-differences is how a noisy speed is differenced: it '
                              'needs --speed-noise')
+        if args.judge_smoothed and args.speed_noise <= 0.0:
+            raise ValueError('--judge-smoothed judges against a noisy speed\'s smoothed '
+                             'rate: it needs --speed-noise')
         if args.rows:
             check_rows_path(args.rows)
         if args.jobs < 1:
@@ -939,7 +970,8 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, ValueError, KeyError) as exc:
         return fail('variants', exc)
     feed = Feed(error, args.forecast_from_speed, args.forecast_from_road, args.road_lead,
-                args.input_noise, args.speed_noise, args.speed_differences)
+                args.input_noise, args.speed_noise, args.speed_differences,
+                args.judge_smoothed)
     rows = _report(classical, mpcs, args.which, feed, args.jobs, args.phases)
     if args.rows:
         try:
