@@ -131,10 +131,10 @@ def driver_fitness(vehicle: np.ndarray, a_out: np.ndarray, dt: float,
     a_out = np.asarray(a_out, float)
     lead = a_out.shape[:-2]
     out = np.zeros(lead)
+    stds = [None if vehicle_std is None else vehicle_std[:, i] for i in range(3)]
+    judged = [i for i in range(3) if known_peak(vehicle[:, i], stds[i]) > PEAK]  # once
     for idx in np.ndindex(lead):
-        for i in range(3):
-            std = None if vehicle_std is None else vehicle_std[:, i]
-            if known_peak(vehicle[:, i], std) > PEAK:
-                out[idx] += axis_fitness(driver_view(
-                    vehicle[:, i], a_out[idx + (slice(None), i)], dt, std))
+        for i in judged:
+            out[idx] += axis_fitness(driver_view(
+                vehicle[:, i], a_out[idx + (slice(None), i)], dt, stds[i]))
     return out
