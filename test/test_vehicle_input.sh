@@ -3,7 +3,7 @@
 # the orientation, the lever arm to the driver's head, and the washout cues it; then an
 # Odometry whose velocity carries 1 cm/s of noise: its acceleration estimated and tracked
 # through it as odometry_rate.py does offline, to 1e-9 m/s²; recorded by `record`, the bag
-# read as evaluate reads it sends the cueing what the graph sent, to 5e-4 m/s²
+# read as evaluate reads it sends the cueing what the graph sent, to 1e-9 m/s²
 # (check_odometry_bag.py),
 # and `evaluate --topic /odom` says it found the noise.
 source "$(dirname "$0")/lib.sh"
@@ -36,7 +36,7 @@ wait_log odometry "x and y tracked through it"
 sleep 1
 stop "$r" || fail "record did not stop cleanly"
 stop "$o" || fail "vehicle_input did not stop cleanly"
-python3 "$HELPERS/check_odometry_bag.py" "$WORK/odom_bag" 5e-4 > "$WORK/bag.log" 2>&1 \
+python3 "$HELPERS/check_odometry_bag.py" "$WORK/odom_bag" 1e-9 > "$WORK/bag.log" 2>&1 \
   || { cat "$WORK/bag.log"; fail "the recorded odometry is not read as the graph sent it"; }
 cat "$WORK/bag.log"
 ros2 run washout_tuner evaluate --bag "$WORK/odom_bag" --topic /odom --algorithm mpc \

@@ -5,11 +5,9 @@ tune use) must send the cueing what the graph sent, sample by sample:
   check_odometry_bag.py BAG TOLERANCE
 
 x and y of read_driven's input against the recorded /vehicle/accel at the same stamps,
-within TOLERANCE m/s²: the same core, fed stamps counted from the bag's first rather than
-from the clock's epoch, whose float seconds (ulp 2.4·10⁻⁷ s at 1.8·10⁹ s) round each 10 ms
-step by up to 2.4·10⁻⁵ of it, so that a differenced rate of a few m/s² (the first 0.5 s,
-before the noise's first estimate) differs by up to about 10⁻⁴ m/s², a tracked one by
-10⁻⁵.  And the reader must have found the noise (a velocity noise near 1 cm/s).
+within TOLERANCE m/s²: the same core, fed the same stamps counted from the first (the node
+from its time base's, the reader from the bag's), so that they agree to rounding.  And
+the reader must have found the noise (a velocity noise near 1 cm/s).
 """
 import sys
 from pathlib import Path

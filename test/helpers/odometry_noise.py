@@ -9,9 +9,9 @@ braking itself:
 by default; 2 with a recorder of both.)
 
 The accelerations must match the offline rates within TOLERANCE m/s² (the same core, fed
-the same float64 velocities and stamps), the surge held at rest must carry less than a
-quarter of the backward differences' 1.41 m/s² of noise, and the braking's 2 m/s² must be
-met on average while it is held.
+the same float64 velocities and stamps, counted from the first), the surge held at rest
+must carry less than a quarter of the backward differences' 1.41 m/s² of noise, and the
+braking's 2 m/s² must be met on average while it is held.
 """
 import sys
 import time
@@ -77,9 +77,9 @@ def check(stamps: list[int], v: np.ndarray, accel: dict, tol: float) -> int:
         return 1
     live = np.array([accel[s][:2] for s in stamps])
     rate = VelocityRate()
-    offline = np.array([rate(s * 1e-9, np.array([vx, vy, 0.0]))[:2]
-                        for s, (vx, vy) in zip(stamps, v.tolist())])
-    t = (np.array(stamps) - stamps[0]) * 1e-9
+    t = (np.array(stamps) - stamps[0]) * 1e-9     # as the node counts: from the first stamp
+    offline = np.array([rate(tk, np.array([vx, vy, 0.0]))[:2]
+                        for tk, (vx, vy) in zip(t.tolist(), v.tolist())])
     at_rest = t > 7.5          # the speed left held for 2.5 s
     held = (t > 3.5) & (t < 6.0)
     diff = float(np.abs(live - offline).max())

@@ -88,7 +88,8 @@ class VehicleInput:
         self.road_frame = ''
         self._past: deque[tuple[float, float, float, float, float, float, float]] = deque()
         self.road_offset = 0.0      # s the driver runs ahead of the road (road_offset)
-        self._t = 0.0
+        self._t = 0.0               # s since the time base's first stamp
+        self._origin_ns = 0
         self.source = source
         self.offset = np.asarray(head_offset, dtype=float)
         self.stop_reach = stop_reach
@@ -113,7 +114,12 @@ class VehicleInput:
             self.velocity_rate.reset()
             self._past.clear()
             note = Refusal(RefusalKind.NEW_TIME_BASE, verdict.describe(stamp))
-        t = self._t = stamp * 1e-9
+        if verdict.arrival is not Arrival.ADVANCE:
+            self._origin_ns = stamp
+        # from the time base's first stamp, in integer ns, as the bag readers count: float
+        # epoch seconds (ulp 2.4e-7 s at 1.8e9 s) would round each 10 ms step by 2.4e-5 of
+        # it, and a differenced rate with it
+        t = self._t = (stamp - self._origin_ns) * 1e-9
         alpha = self._rate_w(t, w)
         if self.source == 'imu':
             a = accel_from_imu(f_or_v, q)

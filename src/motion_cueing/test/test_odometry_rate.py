@@ -126,3 +126,27 @@ def test_vehicle_input_tracks_an_odometry_and_refuses_a_noise_on_an_imu():
     assert np.isfinite(u).all()
     with pytest.raises(ValueError, match='source:=odometry'):
         VehicleInput('imu', np.zeros(3), velocity_rate=VelocityRate(noise=0.01))
+
+
+def test_vehicle_input_does_not_depend_on_the_clocks_epoch():
+    """Physics is invariant under a shift of time: the same noisy drive stamped from 0 and
+    from a wall clock's epoch (1.77·10⁹ s, where a float second's ulp is 2.4·10⁻⁷ s) gives
+    the same acceleration to the bit, and so does a new time base after a silence against
+    a core that starts there."""
+    t, v = _velocity(6.0)
+    noisy = v + 0.01 * np.random.default_rng(5).standard_normal(v.shape) * [1, 1, 0]
+    stamps = np.round(t * 1e9).astype(np.int64)
+
+    def sent(core: VehicleInput, offset_ns: int, part: slice = slice(None),
+             wall: float = 0.0) -> np.ndarray:
+        return np.array([core.convert(int(s) + offset_ns, wall + s * 1e-9, vk, np.zeros(3),
+                                      None)[0]
+                         for s, vk in zip(stamps[part], noisy[part])])
+
+    from_zero = sent(VehicleInput('odometry', np.zeros(3)), 0)
+    epoch = 1_770_000_000 * 10**9
+    assert np.array_equal(from_zero, sent(VehicleInput('odometry', np.zeros(3)), epoch))
+    core = VehicleInput('odometry', np.zeros(3))
+    sent(core, epoch + 10**12)                       # a drive 1000 s later, then silence
+    again = sent(core, epoch, slice(0, 300), wall=60.0)   # earlier, after 54 s: a new base
+    assert np.array_equal(again, from_zero[:300])
