@@ -81,6 +81,38 @@ def test_ga_is_reproducible_and_resumes_where_it_was_killed(tmp_path):
                resume=True, progress=False)
 
 
+def test_genes_scored_once_keep_their_own_score_across_a_resume(tmp_path):
+    """Equal parents crossed, or a mutation that moved nothing, leave genes the run has
+    scored: they are not sent to the score again, and each candidate carries the score of
+    its own genes (checked by recomputing J, not by the cache)."""
+    s = ga.GaSettings(population=12, generations=8, seed=2)
+    seen: list[tuple] = []
+    calls = {'n': 0, 'kill_at': 4}
+
+    def counting(pop):
+        calls['n'] += 1
+        if calls['n'] == calls['kill_at']:             # killed mid-run, before scoring
+            raise KeyboardInterrupt
+        seen.extend(tuple(g) for g in pop)
+        return sphere(pop)
+    with pytest.raises(KeyboardInterrupt):
+        ga.run(counting, 4, s, tmp_path / 'k.pkl', progress=False)
+    calls['kill_at'] = 0
+    hof, logs = ga.run(counting, 4, s, tmp_path / 'k.pkl', resume=True, progress=False)
+    assert len(seen) == len(set(seen))                 # no genes scored twice
+    assert sum(log.evaluations for log in logs) == len(seen)
+    assert logs[0].evaluations + logs[0].repeats == s.population
+    assert sum(log.repeats for log in logs) > 0        # the path under test was taken
+    for ind in hof:
+        v, j, _ = sphere(np.array([ind]))
+        assert ind.fitness.values == (float(v[0]), float(j[0]))
+    hof_ref, logs_ref = ga.run(sphere, 4, s, tmp_path / 'r.pkl', progress=False)
+    assert [list(i) for i in hof] == [list(i) for i in hof_ref]
+    assert [l.best_j for l in logs] == [l.best_j for l in logs_ref]
+    # the memo rides in the checkpoint: the resumed run scores what the whole one does
+    assert [l.evaluations for l in logs] == [l.evaluations for l in logs_ref]
+
+
 def test_tune_and_evaluate_end_to_end(tmp_path):
     for name in ('braking', 'lane_change'):
         t, u = SCENARIOS[name]()

@@ -263,6 +263,7 @@ def _tune(argv) -> int:
                                    validation, args.platform, weights)
     report.update({'generations': settings.generations, 'population': settings.population,
                    'evaluations': int(sum(log.evaluations for log in logs)),
+                   'repeats': int(sum(log.repeats for log in logs)),
                    'seconds': wall, 'workers': evaluator.workers,
                    'forecast_from_speed': args.forecast_from_speed,
                    'best_violation': float(hof[0].fitness.values[0]),
@@ -270,8 +271,9 @@ def _tune(argv) -> int:
     written = reporting.write_tuned(args.out, tuned, report, logs, settings, config, cor)
     key = 'J_driver' if weights.fitness == 'driver' else 'J'
     print(f'best {key} {report["tuned_" + key]:.5g} (starting parameters '
-          f'{report["default_" + key]:.5g}) after {report["evaluations"]} evaluations in '
-          f'{wall:.1f} s with {evaluator.workers} worker(s)')
+          f'{report["default_" + key]:.5g}) after {report["evaluations"]} evaluations '
+          f'({report["repeats"]} repeated genes kept their score) in {wall:.1f} s with '
+          f'{evaluator.workers} worker(s)')
     for name, r in report['bags'].items():
         print(f'  {name:28s} default {key} {r["default"][key]:10.4g}  tuned {key} '
               f'{r["tuned"][key]:10.4g}  feasible {r["tuned"]["feasible"]}'

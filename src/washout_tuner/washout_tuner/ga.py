@@ -6,8 +6,15 @@ example).  Fitness is the pair (violation, J) minimised lexicographically, which
 constraint rule: any feasible candidate beats any infeasible one, infeasible ones are
 ranked by how far outside the workspace they go, feasible ones by J.  The best
 ``elite`` candidates pass unchanged to the next generation.  The whole state (population,
-hall of fame, log, random generator) is written to ``checkpoint.pkl`` after every
-generation, atomically, so a killed run resumes losing at most the generation under way.
+hall of fame, log, random generator, the scores given so far) is written to
+``checkpoint.pkl`` after every generation, atomically, so a killed run resumes losing at
+most the generation under way.
+
+A candidate whose genes the run has scored already is not scored again: crossover of two
+equal parents and a mutation that moved no gene both clear DEAP's fitness while leaving
+the genes as they were (a fifth of the demo's MPC candidates, 17 of 80, measured
+2026-12-24), and the chain is deterministic, each candidate's score its own whatever
+else is in its batch, so the score it had stands.
 """
 from __future__ import annotations
 
@@ -66,8 +73,9 @@ class GenerationLog:
     mean_j: float
     best_violation: float
     feasible: int
-    evaluations: int
+    evaluations: int          # candidates scored (repeats of earlier genes not counted)
     seconds: float
+    repeats: int = 0          # candidates whose genes had a score already: it stands
 
 
 def _progress(log: GenerationLog, total: int, stream=sys.stderr) -> None:
@@ -98,23 +106,32 @@ def run(score: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
     tb.register('select', tools.selTournament, tournsize=settings.tournament)
     t_start = time.monotonic()
 
-    def evaluate(individuals: list) -> int:
+    scored: dict[tuple[float, ...], tuple[float, float]] = {}   # genes → (violation, J)
+
+    def evaluate(individuals: list) -> tuple[int, int]:
+        """Scores the individuals without a fitness; (scored, repeats of known genes)."""
         todo = [ind for ind in individuals if not ind.fitness.valid]
-        if todo:
+        new = list({tuple(ind): None for ind in todo if tuple(ind) not in scored})
+        if new:
             # DEAP's operators draw from the global random module; keep whatever the
             # evaluator does (a Dask client does draw from it) out of the GA's stream, so
             # that a seed gives one result whatever evaluates the candidates.
             state = random.getstate()
-            violation, j, _ = score(np.array(todo, dtype=float))
+            violation, j, _ = score(np.array(new, dtype=float))
             random.setstate(state)
-            for ind, v, jj in zip(todo, violation, j):
-                ind.fitness.values = (float(v), float(jj))
-        return len(todo)
+            scored.update((g, (float(v), float(jj))) for g, v, jj in zip(new, violation, j))
+        for ind in todo:
+            ind.fitness.values = scored[tuple(ind)]
+        return len(new), len(todo) - len(new)
 
     if resume:
         state = _load(checkpoint, config)
         pop, hof, logs = state['population'], state['hof'], state['logs']
         random.setstate(state['random'])
+        # older checkpoints did not keep the memo: their population and hall of fame are
+        # scored genes too
+        scored.update(state.get('scored', {}))
+        scored.update((tuple(ind), ind.fitness.values) for ind in list(pop) + list(hof))
         start = state['generation'] + 1
         t_start -= logs[-1].seconds if logs else 0.0
     else:
@@ -127,8 +144,8 @@ def run(score: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
         hof = tools.HallOfFame(max(1, settings.elite))
         n_eval = evaluate(pop)
         hof.update(pop)
-        logs = [_log(0, pop, n_eval, time.monotonic() - t_start)]
-        _save(checkpoint, 0, pop, hof, logs, config)
+        logs = [_log(0, pop, *n_eval, time.monotonic() - t_start)]
+        _save(checkpoint, 0, pop, hof, logs, config, scored)
         start = 1
         if progress:
             _progress(logs[-1], settings.generations)
@@ -146,8 +163,8 @@ def run(score: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
         n_eval = evaluate(offspring)
         pop = elite + offspring
         hof.update(pop)
-        logs.append(_log(gen, pop, n_eval, time.monotonic() - t_start))
-        _save(checkpoint, gen, pop, hof, logs, config)
+        logs.append(_log(gen, pop, *n_eval, time.monotonic() - t_start))
+        _save(checkpoint, gen, pop, hof, logs, config, scored)
         if progress:
             _progress(logs[-1], settings.generations)
     return list(hof), logs
@@ -165,6 +182,8 @@ def _load(checkpoint: Path, config: dict) -> dict:
         keys = ('config', 'population', 'hof', 'logs', 'random', 'generation')
         if not isinstance(state, dict) or not all(k in state for k in keys):
             raise ValueError('not the state of a tuning')
+        if not isinstance(state.get('scored', {}), dict):
+            raise ValueError('its scores are not a table of genes')
     except (pickle.UnpicklingError, EOFError, ValueError, TypeError, AttributeError,
             ImportError, IndexError, KeyError) as exc:
         raise ValueError(f'{checkpoint}: not a checkpoint of tune ({str(exc) or type(exc).__name__}'
@@ -175,20 +194,21 @@ def _load(checkpoint: Path, config: dict) -> dict:
     return state
 
 
-def _log(gen: int, pop: list, n_eval: int, seconds: float) -> GenerationLog:
+def _log(gen: int, pop: list, n_eval: int, repeats: int, seconds: float) -> GenerationLog:
     vals = np.array([ind.fitness.values for ind in pop])
     feasible = vals[:, 0] == 0.0
     best = tools.selBest(pop, 1)[0].fitness.values
     mean_j = float(vals[feasible, 1].mean()) if feasible.any() else float('nan')
     return GenerationLog(gen, float(best[1]), mean_j, float(best[0]), int(feasible.sum()),
-                         n_eval, seconds)
+                         n_eval, seconds, repeats)
 
 
-def _save(path: Path, gen: int, pop: list, hof, logs: list, config: dict) -> None:
+def _save(path: Path, gen: int, pop: list, hof, logs: list, config: dict,
+          scored: dict) -> None:
     tmp = path.with_name(path.name + '.tmp')
     with open(tmp, 'wb') as f:
         pickle.dump({'generation': gen, 'population': pop, 'hof': hof, 'logs': logs,
-                     'random': random.getstate(), 'config': config}, f)
+                     'random': random.getstate(), 'config': config, 'scored': scored}, f)
         f.flush()
         os.fsync(f.fileno())
     os.replace(tmp, path)

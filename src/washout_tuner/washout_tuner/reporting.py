@@ -217,7 +217,8 @@ def tune_report(default: WashoutParams, tuned: WashoutParams, geometry, tuned_ge
 def write_report_md(path: Path, report: dict) -> None:
     what = 'MPC' if report.get('algorithm') == 'mpc' else 'washout'
     lines = [f'# Tuned against the starting {what} parameters', '',
-             f'Platform tier: {report["platform"]}; {report["evaluations"]} evaluations in '
+             f'Platform tier: {report["platform"]}; {report["evaluations"]} evaluations '
+             f'({report.get("repeats", 0)} repeated genes kept their score) in '
              f'{report["seconds"]:.1f} s.', '',
              f'Fitness minimised: {report.get("fitness", "paper")} (J: eqs. 8-10; J_driver: '
              'driver.py).', '',
