@@ -25,16 +25,31 @@ small, so the same two tools do better there:
 - below NOISE_OFF (a vehicle model's clean velocity), it is the backward difference as
   before, to the bit.
 
+The start of a stream: the window's first estimate needs 0.5 s of samples, and until
+then the rate was the backward differences; the tracker then started from the last
+velocity and its difference, up to 4 m/s² off at 1 cm/s.  So an early look, from the
+12th sample, takes the median of the third differences of the samples so far: where it
+reads EARLY_ON or more, ten times NOISE_ON, the tracker starts on it, and the window's
+estimate takes over when it comes.  A clean velocity's third differences are zero but
+at a knee (a jerk's change), three per knee, so a dozen samples' median stays far below.
+And a tracker that starts does so from the least-squares line through the last
+START_SAMPLES velocities (its level there, its slope the rate).  At standstill with 1 cm/s
+(test/helpers/noisy_start.py, three seeds, 2026-12-25): sent in 0.5-1 s at most 0.46-0.62
+m/s² against 2.09-2.91, felt in the first second 0.20-0.27 m/s² against 0.26-0.36 (the
+MPC's defaults) and 0.09-0.10 against 0.27-0.60 (the standstill preset).
+
 v_z is always differenced.  A cab's heave over road bumps is the jolt the heave channel
 is there to cue, which a tracker tuned for a truck's surge and sway would smooth away.
 """
 from __future__ import annotations
 
+from collections import deque
+
 import numpy as np
 
 from motion_common.vehicle import Differentiator
 
-from .input_tracker import LevelTracker, NoiseEstimator
+from .input_tracker import MEDIAN_ABS_NORMAL, LevelTracker, NoiseEstimator
 
 NOISE_WINDOW = 2.0  # s: the estimate's window by default (mpc_cueing's input.noise_window)
 VARIABILITY = 20.0  # m/s³ held over a sample: the jerk's change (chosen on the choice sets)
@@ -43,6 +58,12 @@ NOISE_OFF = 1e-4    # m/s² at 100 Hz); off below this (between them: as it is, 
 # white noise n: its first differences' second difference, n_k − 3n_(k−1) + 3n_(k−2) −
 # n_(k−3), has variance (1 + 9 + 9 + 1)·σ², the estimator's divisor expects 6·σ²
 THIRD_TO_SECOND = (6.0 / 20.0) ** 0.5
+THIRD_DIFFERENCE_RMS = 20.0 ** 0.5  # white noise's third difference over its RMS
+EARLY_SAMPLES = 12  # samples before the early look for noise (18 third differences)
+EARLY_ON = 10.0 * NOISE_ON  # m/s: what the early look takes for noise
+START_SAMPLES = 20  # velocities a tracker starts from: its rate's error at the start
+# σ/T·√(12/(n³ − n)), 0.04 m/s² at 1 cm/s, against √2·σ/T of one difference, 1.41 m/s²;
+# its lag half the span (0.1 s at 100 Hz), while the acceleration changes
 
 
 class VelocityRate:
@@ -69,6 +90,7 @@ class VelocityRate:
     def reset(self) -> None:
         self._differences.reset()
         self._last_v: tuple[float, float] | None = None
+        self._recent: deque[tuple[float, float, float]] = deque(maxlen=START_SAMPLES)
         self._estimator = NoiseEstimator(self.window) if self.window > 0.0 else None
         self.noise = self.told          # what the tracker runs on now (0: off)
         self._tracking = False
@@ -83,26 +105,58 @@ class VelocityRate:
         v = np.asarray(v, dtype=float)
         rate = self._differences(t, v)     # (it keeps a copy of v)
         dt = 0.0 if self._t is None else t - self._t
+        if self._t is None:                # the stream's first velocity: in the line too
+            self._recent.append((t, float(v[0]), float(v[1])))
         self._t = t if self._t is None or t > self._t else self._t
         if dt <= 0.0:
             return rate
         last, self._last_v = self._last_v, (float(v[0]), float(v[1]))
+        self._recent.append((t, *self._last_v))
         if self._estimator is not None and last is not None:
             self._estimated(dt, THIRD_TO_SECOND * (self._last_v[0] - last[0]),
                             THIRD_TO_SECOND * (self._last_v[1] - last[1]))
+            if self.noise <= 0.0 and self._estimator.estimate is None:
+                self._look_early()
         if self.noise <= 0.0:
             self._tracking = False
             return rate
         tracker = self._tracker
-        if not self._tracking:          # on: from the velocity now and its last difference
+        if not self._tracking:          # on: from the line through the last velocities
             tracker.set_noise(self.noise, self.variability)
-            tracker.reset([float(v[0]), float(v[1])])
-            tracker.rate = [float(rate[0]), float(rate[1])]
+            level, slope = self._line(rate)
+            tracker.reset(level)
+            tracker.rate = slope
             self._tracking = True
+            rate[0], rate[1] = slope
             return rate
         tracker.step(dt, [float(v[0]), float(v[1])])
         rate[0], rate[1] = tracker.rate
         return rate
+
+    def _look_early(self) -> None:
+        """Before the window's first estimate: the noise the samples so far show, taken
+        where it reads EARLY_ON or more (the module's docstring says why)."""
+        if len(self._recent) < EARLY_SAMPLES:
+            return
+        v = np.array(self._recent)[:, 1:]
+        third = np.abs(np.diff(v, n=3, axis=0)).ravel()
+        middle = third.size // 2
+        early = float(np.partition(third, middle)[middle]) / \
+            (MEDIAN_ABS_NORMAL * THIRD_DIFFERENCE_RMS)
+        if early >= EARLY_ON:
+            self.noise = early
+            self._tracker.set_noise(early, self.variability)
+
+    def _line(self, difference: np.ndarray) -> tuple[list[float], list[float]]:
+        """([v_x, v_y] m/s, [a_x, a_y] m/s²) of the least-squares line through the last
+        START_SAMPLES velocities, at the last one's stamp; with fewer than three, the
+        last velocity and its backward ``difference``."""
+        if len(self._recent) < 3:
+            return list(self._last_v), [float(difference[0]), float(difference[1])]
+        data = np.array(self._recent)
+        tau = data[:, 0] - data[-1, 0]
+        slope, level = np.polyfit(tau, data[:, 1:], 1)
+        return [float(level[0]), float(level[1])], [float(slope[0]), float(slope[1])]
 
     def _estimated(self, dt: float, dvx: float, dvy: float) -> None:
         """The next scaled differences of v_x and v_y into the estimate, and the tracker

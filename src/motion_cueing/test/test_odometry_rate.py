@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from motion_cueing.input_tracker import gains
-from motion_cueing.odometry_rate import NOISE_ON, VARIABILITY, VelocityRate
+from motion_cueing.odometry_rate import (EARLY_SAMPLES, NOISE_ON, START_SAMPLES, VARIABILITY,
+                                         VelocityRate)
 from motion_cueing.vehicle_input_node import VehicleInput
 
 DT = 0.01
@@ -85,6 +86,30 @@ def test_the_braking_is_followed_within_a_tenth_of_a_second():
     assert 2.4 <= reached <= 2.55
     held = (t > 3.5) & (t < 5.5)
     assert np.mean(out[held, 0]) == pytest.approx(-2.0, abs=0.05)
+
+
+def test_a_noisy_stream_is_tracked_from_its_first_tenth_of_a_second():
+    """1 cm/s of noise from the first sample, the vehicle braking steadily at 2 m/s²: the
+    early look finds the noise at the 12th sample, before the window's first estimate
+    (0.5 s), and the tracker starts from the line through the samples so far, whose slope
+    errs by σ/T·√(12/(n³ − n)) (least squares, n samples; 0.08 m/s² at n = 12), where one
+    backward difference errs by √2·σ/T (1.41 m/s²)."""
+    t = np.arange(0.0, 1.0, DT)
+    sigma, n = 0.01, EARLY_SAMPLES
+    slope_std = sigma / DT * math.sqrt(12.0 / (n ** 3 - n))
+    worst = []
+    for seed in range(20):
+        v = np.column_stack([20.0 - 2.0 * t, np.zeros(t.size), np.zeros(t.size)])
+        v[:, :2] += sigma * np.random.default_rng(seed).standard_normal((t.size, 2))
+        rate = VelocityRate()
+        out = _rates(rate, t[:n], v[:n])
+        assert rate.noise > 10 * NOISE_ON and rate.estimate is None     # on, early
+        assert abs(out[-1, 0] + 2.0) < 4.0 * slope_std                   # the line's slope
+        assert abs(out[-1, 1]) < 4.0 * slope_std
+        rest = _rates(rate, t[n:], v[n:])
+        worst.append(np.abs(rest[:, 0] + 2.0).max())
+    # from there on the tracker's own noise (0.6 m/s² peaks at 1 cm/s), never a difference's
+    assert max(worst) < 1.2 and START_SAMPLES >= EARLY_SAMPLES
 
 
 def test_a_told_noise_is_tracked_from_the_start():

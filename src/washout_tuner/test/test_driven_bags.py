@@ -229,7 +229,8 @@ def test_a_noisy_odometry_bag_is_sent_as_vehicle_input_tracks_it(tmp_path):
     """1 cm/s of white noise on the braking's velocity: the noise is estimated within
     10 %; x and y are what vehicle_input's core (VelocityRate) makes of the samples, as the
     graph is sent them; the vehicle's acceleration the criteria compare with is within
-    0.15 m/s² RMS of the true braking, under a third of what is sent.  A clean bag has no
+    0.15 m/s² RMS of the true braking, under half of what is sent (under a third until
+    vehicle_input's core sent its first half second as backward differences).  A clean bag has no
     such vehicle: its x is the speed's central differences, as before."""
     from motion_cueing.odometry_rate import VelocityRate
     _odometry_braking(tmp_path / 'noisy', noise=0.01)
@@ -243,7 +244,7 @@ def test_a_noisy_odometry_bag_is_sent_as_vehicle_input_tracks_it(tmp_path):
 
     def rms(x):
         return float(np.sqrt(np.mean((x - truth) ** 2)))
-    assert rms(noisy.vehicle[:, 0]) < min(0.15, rms(noisy.u[:, 0]) / 3)
+    assert rms(noisy.vehicle[:, 0]) < min(0.15, rms(noisy.u[:, 0]) / 2)
     t, v = _odometry_braking(tmp_path / 'clean')
     clean = read_driven(tmp_path / 'clean')
     assert clean.vehicle is None and clean.velocity_noise is None
