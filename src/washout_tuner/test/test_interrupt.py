@@ -30,7 +30,9 @@ def _tuning_under_way(tmp_path: Path) -> tuple[subprocess.Popen, Path, Path]:
     """(the process, its --out, its bag) once the first generation is saved."""
     t, u = SCENARIOS['braking']()
     bag = tmp_path / 'braking'
-    write_accel_bag(bag, t[:801], u[:801])           # 8 s: a generation takes a second
+    # 16 s: a generation takes about a second even where repeated genes keep their score
+    # (at 8 s, three generations could end within the 0.3 s the tests wait)
+    write_accel_bag(bag, t[:1601], u[:1601])
     out = tmp_path / 'tuned'
     proc = _tune(out, bag)
     deadline = time.monotonic() + 120.0
@@ -77,6 +79,33 @@ def test_ctrl_c_stops_a_tuning_and_its_workers_at_once_and_resume_finishes_it(tm
     _, err = whole.communicate(timeout=300)
     assert whole.returncode == 0, err
     assert (out / 'tuned.yaml').read_text() == (tmp_path / 'whole' / 'tuned.yaml').read_text()
+
+
+def test_ctrl_c_after_the_last_generation_says_resume_writes_the_result(tmp_path,
+                                                                       monkeypatch, capsys):
+    """Stopped while the report is made (every generation saved): the line says so, and
+    --resume writes what a run left alone writes."""
+    from washout_tuner import cli, reporting
+    t, u = SCENARIOS['braking']()
+    bag = tmp_path / 'braking'
+    write_accel_bag(bag, t[:401], u[:401])
+    args = ['--bag', str(bag), '--population', '4', '--generations', '2', '--workers', '1']
+    real = reporting.tune_report
+
+    def stopped(*a, **k):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(reporting, 'tune_report', stopped)
+    assert cli.tune_main([*args, '--out', str(tmp_path / 'stopped')]) == 130
+    checkpoint = tmp_path / 'stopped' / 'checkpoint.pkl'
+    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+        f'tune: interrupted: {checkpoint} holds every generation; --resume writes the '
+        'tuned parameters from it')
+    assert not (tmp_path / 'stopped' / 'tuned.yaml').exists()
+    monkeypatch.setattr(reporting, 'tune_report', real)
+    assert cli.tune_main([*args, '--out', str(tmp_path / 'stopped'), '--resume']) == 0
+    assert cli.tune_main([*args, '--out', str(tmp_path / 'whole')]) == 0
+    assert (tmp_path / 'stopped' / 'tuned.yaml').read_text() == \
+        (tmp_path / 'whole' / 'tuned.yaml').read_text()
 
 
 def test_make_bags_stopped_while_writing_leaves_no_short_bag(tmp_path, monkeypatch):

@@ -255,6 +255,19 @@ def _tune(argv) -> int:
     finally:
         evaluator.close()
     wall = time.monotonic() - t0
+    try:
+        return _report_tuning(args, genes, hof, logs, settings, config, base_params,
+                              (scenarios, validation, geometry, weights), wall,
+                              evaluator.workers)
+    except KeyboardInterrupt as stop:   # after the last generation: the report unwritten
+        raise type(stop)(f'{checkpoint} holds every generation; --resume writes the '
+                         'tuned parameters from it') from None
+
+
+def _report_tuning(args, genes, hof, logs, settings, config, base_params, loaded,
+                   wall: float, workers: int) -> int:
+    """The tuned parameters, the report and the lines saying them, once the GA is done."""
+    scenarios, validation, geometry, weights = loaded
     tuned, cor = decode(genes, np.array(hof[0], dtype=float)[None], base_params)
     tuned = candidate(tuned, 0)
     tuned_geometry = geometry if cor is None else geometry.with_centre_of_rotation(
@@ -264,7 +277,7 @@ def _tune(argv) -> int:
     report.update({'generations': settings.generations, 'population': settings.population,
                    'evaluations': int(sum(log.evaluations for log in logs)),
                    'repeats': int(sum(log.repeats for log in logs)),
-                   'seconds': wall, 'workers': evaluator.workers,
+                   'seconds': wall, 'workers': workers,
                    'forecast_from_speed': args.forecast_from_speed,
                    'best_violation': float(hof[0].fitness.values[0]),
                    'centre_of_rotation': tuned_geometry.centre_of_rotation.tolist()})
@@ -273,7 +286,7 @@ def _tune(argv) -> int:
     print(f'best {key} {report["tuned_" + key]:.5g} (starting parameters '
           f'{report["default_" + key]:.5g}) after {report["evaluations"]} evaluations '
           f'({report["repeats"]} repeated genes kept their score) in {wall:.1f} s with '
-          f'{evaluator.workers} worker(s)')
+          f'{workers} worker(s)')
     for name, r in report['bags'].items():
         print(f'  {name:28s} default {key} {r["default"][key]:10.4g}  tuned {key} '
               f'{r["tuned"][key]:10.4g}  feasible {r["tuned"]["feasible"]}'
