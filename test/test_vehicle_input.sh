@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A live vehicle model's Imu feeding the graph through vehicle_input: gravity removed with
-# the orientation, the lever arm to the driver's head, and the washout cues it; then an
+# the orientation, the lever arm to the driver's head, and the washout cues it (samples no
+# sensor sends refused, said in the log, and the stream after them as before); then an
 # Odometry whose velocity carries 1 cm/s of noise and its ω a gyro's 0.1 °/s: its
 # acceleration and α estimated and tracked through them as odometry_rate.py and
 # angular_rate.py do offline, to 1e-9; recorded by `record`, the bag
@@ -16,6 +17,9 @@ for n in vehicle_input washout; do wait_log "$n" ready; done
 python3 "$HELPERS/imu_source.py" > "$WORK/imu.json" 2> "$WORK/imu.err" \
   || { cat "$WORK/imu.json" "$WORK/imu.err"; fail "Imu → /vehicle/accel → washout"; }
 cat "$WORK/imu.json"
+grep -q "input sample refused: not a unit quaternion" "$WORK/vehicle_input.log" \
+  && grep -q "input sample refused: absurdly large: specific force" "$WORK/vehicle_input.log" \
+  || { cat "$WORK/vehicle_input.log"; fail "vehicle_input did not say why it refused"; }
 rc=0; timeout 60 ros2 run motion_cueing vehicle_input --ros-args -p source:=gps \
   > "$WORK/bad.log" 2>&1 || rc=$?
 [ "$rc" = 2 ] && grep -q "vehicle_input: error: parameter source" "$WORK/bad.log" \

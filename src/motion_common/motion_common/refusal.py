@@ -21,6 +21,7 @@ class RefusalKind(enum.Enum):
     INPUT_GAP = 'gap between stamps: cueing goes on from the current pose'
     NEW_TIME_BASE = 'new time base'     # not refused: an earlier stamp after silence
     ZERO_QUATERNION = 'zero quaternion'
+    NOT_UNIT_QUATERNION = 'not a unit quaternion'
     OUTSIDE_WORKSPACE = 'outside the workspace'
     WRONG_JOINTS = 'wrong joint names'
     OUTSIDE_STROKE = 'outside the stroke'

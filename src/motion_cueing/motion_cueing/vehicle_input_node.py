@@ -33,7 +33,11 @@ an odometry's v_x and v_y whose noise is estimated above odometry_rate.NOISE_ON 
 tracked instead, their rate the acceleration (odometry_rate.py), and so is an ω whose
 noise is (α its rate, angular_rate.py).
 Samples with NaN or stamps that do not advance are refused (a new time base after 0.5 s
-of silence restarts the differences).
+of silence restarts the differences), and so are samples no sensor sends (an orientation
+that is not a unit quaternion, a speed, ω or specific force beyond any vehicle's sensor)
+before they reach any state; a sample whose acceleration the cueing would refuse (a jump
+in the vehicle's state) is not sent, and the rates start again from it
+(sensor_checks.py).  Refusals are warned about once a second per kind.
 """
 from __future__ import annotations
 
@@ -56,12 +60,14 @@ from motion_common.ros.messages import (forecast_message, quaternion_of, set_acc
 from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import CHAIN_QOS
 from motion_common.ros.runner import run_nodes
+from motion_common.throttle import OncePer
 from motion_common.timebase import Arrival, StreamClock
 from motion_common.vehicle import accel_from_imu, accel_from_odometry, at_head, forward_speed_at
 
 from .angular_rate import ANGULAR_VARIABILITY, AngularRate
 from .odometry_rate import NOISE_WINDOW, VARIABILITY, TrackedRate, VelocityRate
 from .road_preview import WINDOW, Road, merged, road_forecast, road_offset
+from .sensor_checks import check_converted, check_sample, is_unit_quaternion
 from .standstill import MOVING, standstill_forecast
 
 SOURCES = {'imu': (Imu, '/imu'), 'odometry': (Odometry, '/odom')}
@@ -106,19 +112,20 @@ class VehicleInput:
 
     def convert(self, stamp: int, wall: float, f_or_v: np.ndarray, w: np.ndarray,
                 q: np.ndarray | None) -> tuple[np.ndarray | None, Refusal | None]:
-        """f (Imu: specific force) or v (Odometry: body velocity), ω, orientation."""
-        if not (np.all(np.isfinite(f_or_v)) and np.all(np.isfinite(w))
-                and (q is None or np.all(np.isfinite(q)))):
-            return None, Refusal(RefusalKind.NOT_FINITE)
+        """f (Imu: specific force) or v (Odometry: body velocity), ω, orientation.  A
+        sample no sensor reads is refused before it reaches any state, and one whose rate
+        the cueing would refuse is not sent, the rates starting again from it
+        (sensor_checks.py says why)."""
+        bad = check_sample(self.source, f_or_v, w, q)
+        if bad is not None:
+            return None, bad
         verdict = self.clock.judge(stamp, wall)
         if verdict.arrival is Arrival.REFUSED:
             return None, Refusal(RefusalKind.STAMP_NOT_ADVANCING)
         self.clock.accept(stamp, wall)
         note = None
         if verdict.arrival is Arrival.NEW_TIME_BASE:
-            self.angular_rate.reset()
-            self.velocity_rate.reset()
-            self._past.clear()
+            self._restart()
             note = Refusal(RefusalKind.NEW_TIME_BASE, verdict.describe(stamp))
         if verdict.arrival is not Arrival.ADVANCE:
             self._origin_ns = stamp
@@ -131,8 +138,22 @@ class VehicleInput:
             a = accel_from_imu(f_or_v, q)
         else:
             a = accel_from_odometry(f_or_v, w, self.velocity_rate(t, f_or_v))
-        return np.concatenate([at_head(a, w, alpha, self.offset), alpha]), note
+        u = np.concatenate([at_head(a, w, alpha, self.offset), alpha])
+        jump = check_converted(u)
+        if jump is not None:        # the rates start again from this sample
+            self._restart()
+            self.angular_rate(t, w)
+            if self.source == 'odometry':
+                self.velocity_rate(t, f_or_v)
+            return None, jump
+        return u, note
 
+    def _restart(self) -> None:
+        """Forget the stream so far: a new time base, or a jump in the vehicle's state
+        (the road's samples of the driver's timing too: the truck may be elsewhere)."""
+        self.angular_rate.reset()
+        self.velocity_rate.reset()
+        self._past.clear()
 
     def stop_forecast(self, u: np.ndarray, velocity: np.ndarray, w: np.ndarray
                       ) -> tuple[np.ndarray, np.ndarray]:
@@ -166,7 +187,8 @@ class VehicleInput:
         the same sample."""
         forward = float(forward_speed_at(velocity, w, self.offset))
         stop = standstill_forecast(float(u[0]), forward, self.stop_reach)
-        if self.road is None or position is None or q is None or frame != self.road_frame:
+        if self.road is None or position is None or q is None or frame != self.road_frame \
+                or not (is_unit_quaternion(q) and np.all(np.isfinite(position))):
             return stop
         heading = float(rpy_from_quaternion(q)[2])
         along = self.road.locate(position[:2], heading)
@@ -265,7 +287,7 @@ class VehicleInputNode(Node):
         if reach > 0.0:
             self.pub_forecast = self.create_publisher(
                 MultiDOFJointTrajectory, self.get_parameter('forecast_topic').value, CHAIN_QOS)
-        self._road_refusals: dict[str, float] = {}   # reason → when last said (s)
+        self._warnings = OncePer(1.0)    # per kind of refusal, and per road refused
         self.pub = self.create_publisher(AccelStamped, '/vehicle/accel', CHAIN_QOS)
         self.create_subscription(kind, topic, self._on_imu if source == 'imu'
                                  else self._on_odometry, CHAIN_QOS)
@@ -277,11 +299,7 @@ class VehicleInputNode(Node):
     def _on_road(self, m: Path) -> None:
         xy = np.array([[p.pose.position.x, p.pose.position.y] for p in m.poses], float)
         error = self.core.set_road(xy.reshape(-1, 2), m.header.frame_id)
-        # at most once a second per reason (rclpy throttles per call site: a road refused
-        # for another reason within the second went unsaid)
-        now = time.monotonic()
-        if error is not None and now - self._road_refusals.get(error, -1e9) >= 1.0:
-            self._road_refusals[error] = now
+        if error is not None and self._warnings.due(error, time.monotonic()):
             self.get_logger().warn(f'road refused ({error}): nothing known of it until the '
                                    'next')
 
@@ -299,9 +317,8 @@ class VehicleInputNode(Node):
         u, reason = self.core.convert(stamp_ns(m), time.monotonic(), f_or_v, w, q)
         if reason is not None and reason.kind is RefusalKind.NEW_TIME_BASE:
             self.get_logger().info(f'input: {reason}')
-        elif reason is not None:
-            self.get_logger().warn(f'input sample refused: {reason}',
-                                   throttle_duration_sec=1.0)
+        elif reason is not None and self._warnings.due(reason.kind, time.monotonic()):
+            self.get_logger().warn(f'input sample refused: {reason}')
         if u is None or not self.context.ok():
             return
         self._say_noise()

@@ -29,6 +29,7 @@ from motion_common.ros.messages import accel_of, set_accel, set_pose, set_stamp,
 from motion_common.ros.params import described, float_range
 from motion_common.ros.qos import CHAIN_QOS
 from motion_common.ros.runner import run_nodes
+from motion_common.throttle import OncePer
 
 from .neutral_return import ReturnLimits
 from .params import SETTING_BY_NAME, SETTINGS, SPECS, TEXT_SETTINGS, validate
@@ -90,7 +91,7 @@ class CueingNode(Node):
         self._timer = self.create_timer(self._tick_period, self._on_tick)
         self._timer_period = self._tick_period
         self._last_mode = self.sup.mode
-        self._warned: dict[object, float] = {}
+        self._warnings = OncePer(1.0)     # refused samples, per kind of reason
         self.get_logger().info(f'{name} ready: /vehicle/accel → /platform/pose_cmd')
 
     # -- the algorithm ----------------------------------------------------------------------
@@ -150,9 +151,7 @@ class CueingNode(Node):
     def _warn(self, reason: Refusal) -> None:
         """A refused sample, warned about at most once a second *per kind of reason*, so
         that one frequent fault does not hide another."""
-        now = time.monotonic()
-        if now - self._warned.get(reason.kind, -1e9) >= 1.0:
-            self._warned[reason.kind] = now
+        if self._warnings.due(reason.kind, time.monotonic()):
             self.get_logger().warn(f'/vehicle/accel sample refused: {reason} '
                                    f'({self.sup.refused} refused so far)')
 
