@@ -13,7 +13,7 @@ The bounds lie beyond what any vehicle's sensor reads, so no real sample is refu
 Why the acceleration too.  Within those bounds, a jump in the vehicle's state can still
 give a rate no vehicle has. Examples: a scenario restarted, or the truck placed elsewhere,
 without a new time base; or two samples 1 ns apart. The cueing refuses such a rate anyway
-(SupervisorSettings.max_input_accel, 50 m/s² by default). So the sample is not sent, and
+(its max_input_accel, 50 m/s² by default). So the sample is not sent, and
 the rates start again from it, as at a new time base; a tracked rate would otherwise carry
 the jump for its settling time.  SI units; the vehicle frame of REP 103.
 """
@@ -21,10 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from motion_common.constants import G
+from motion_common.constants import ABSURD_ACCELERATION, ABSURD_ANGULAR_ACCELERATION, G
 from motion_common.refusal import Refusal, RefusalKind
-
-from .supervisor import SupervisorSettings
 
 MAX_SPEED = 150.0               # m/s (540 km/h): beyond any road vehicle's
 # the largest full-scale ranges of MEMS inertial sensors (e.g. the MPU-6050's ±2000 °/s
@@ -32,9 +30,8 @@ MAX_SPEED = 150.0               # m/s (540 km/h): beyond any road vehicle's
 MAX_ANGULAR_VELOCITY = 35.0     # rad/s (2005 °/s)
 MAX_SPECIFIC_FORCE = 16.0 * G   # m/s²
 UNIT_TOLERANCE = 0.1            # an orientation's quaternion: its norm within 1 ± this
-_CUEING = SupervisorSettings()  # what washout and mpc_cueing refuse by default
-MAX_ACCEL = _CUEING.max_input_accel                  # m/s²
-MAX_ANGULAR_ACCEL = _CUEING.max_input_angular_accel  # rad/s²
+MAX_ACCEL = ABSURD_ACCELERATION                # m/s², what the cueing refuses by default
+MAX_ANGULAR_ACCEL = ABSURD_ANGULAR_ACCELERATION  # rad/s²
 
 
 def is_unit_quaternion(q: np.ndarray) -> bool:
@@ -77,11 +74,13 @@ def check_sample(source: str, f_or_v: np.ndarray, w: np.ndarray,
     return None
 
 
-def check_converted(u: np.ndarray) -> Refusal | None:
+def check_converted(u: np.ndarray, most: float = MAX_ACCEL,
+                    most_angular: float = MAX_ANGULAR_ACCEL) -> Refusal | None:
     """None if the acceleration ``u`` (6,) a sample gives (m/s² at the head, α rad/s²) is
-    one the cueing takes, else why it is not sent: a jump in the vehicle's state."""
-    for part, bound, what, unit in ((u[:3], MAX_ACCEL, 'acceleration', 'm/s^2'),
-                                    (u[3:], MAX_ANGULAR_ACCEL, 'angular acceleration',
+    within what the cueing takes (``most`` m/s², ``most_angular`` rad/s²), else why it
+    is not sent: a jump in the vehicle's state."""
+    for part, bound, what, unit in ((u[:3], most, 'acceleration', 'm/s^2'),
+                                    (u[3:], most_angular, 'angular acceleration',
                                      'rad/s^2')):
         largest = float(np.max(np.abs(part)))
         if not largest <= bound:          # (NaN too)

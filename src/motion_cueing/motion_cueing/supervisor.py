@@ -21,6 +21,7 @@ from typing import Protocol
 
 import numpy as np
 
+from motion_common.constants import ABSURD_ACCELERATION, ABSURD_ANGULAR_ACCELERATION
 from motion_common.refusal import Refusal, RefusalKind
 from motion_common.timebase import Arrival, StreamClock
 
@@ -66,8 +67,8 @@ class Mode(enum.Enum):
 class SupervisorSettings:
     input_timeout: float = 0.2          # s without valid input → return to neutral
     max_dt: float = 0.05                # s: larger stamp steps are clipped to this
-    max_input_accel: float = 50.0       # m/s²: larger inputs are refused as absurd
-    max_input_angular_accel: float = 50.0  # rad/s²
+    max_input_accel: float = ABSURD_ACCELERATION   # m/s²: larger inputs are refused
+    max_input_angular_accel: float = ABSURD_ANGULAR_ACCELERATION   # rad/s²
     limits: ReturnLimits = field(default_factory=ReturnLimits)
 
     def validate(self) -> None:

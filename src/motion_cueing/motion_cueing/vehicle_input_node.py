@@ -67,7 +67,8 @@ from motion_common.vehicle import accel_from_imu, accel_from_odometry, at_head, 
 from .angular_rate import ANGULAR_VARIABILITY, AngularRate
 from .odometry_rate import NOISE_WINDOW, VARIABILITY, TrackedRate, VelocityRate
 from .road_preview import WINDOW, Road, merged, road_forecast, road_offset
-from .sensor_checks import check_converted, check_sample, is_unit_quaternion
+from .sensor_checks import (MAX_ACCEL, MAX_ANGULAR_ACCEL, check_converted, check_sample,
+                            is_unit_quaternion)
 from .standstill import MOVING, standstill_forecast
 
 SOURCES = {'imu': (Imu, '/imu'), 'odometry': (Odometry, '/odom')}
@@ -81,10 +82,13 @@ class VehicleInput:
     def __init__(self, source: str, head_offset: np.ndarray, stop_reach: float = 0.0,
                  road: bool = False, road_reach: float = 0.0,
                  velocity_rate: VelocityRate | None = None,
-                 angular_rate: AngularRate | None = None) -> None:
+                 angular_rate: AngularRate | None = None,
+                 most: tuple[float, float] = (MAX_ACCEL, MAX_ANGULAR_ACCEL)) -> None:
         """``velocity_rate``: an odometry's dv/dt (None: its noise estimated over
         NOISE_WINDOW s, odometry_rate.py); ``angular_rate``: dω/dt, either source's (None:
-        likewise, angular_rate.py)."""
+        likewise, angular_rate.py); ``most``: the largest acceleration (m/s²) and angular
+        acceleration (rad/s²) sent, the cueing's max_input_accel and max_input_angular_accel
+        (a sample beyond is a jump in the vehicle's state: sensor_checks.py)."""
         if stop_reach > 0.0 and source != 'odometry':
             raise ValueError('parameter stop_forecast_reach needs source:=odometry (an Imu '
                              'gives no speed)')
@@ -109,6 +113,7 @@ class VehicleInput:
         self.clock = StreamClock(SILENCE)
         self.angular_rate = AngularRate() if angular_rate is None else angular_rate
         self.velocity_rate = VelocityRate() if velocity_rate is None else velocity_rate
+        self.most = most
 
     def convert(self, stamp: int, wall: float, f_or_v: np.ndarray, w: np.ndarray,
                 q: np.ndarray | None) -> tuple[np.ndarray | None, Refusal | None]:
@@ -139,7 +144,7 @@ class VehicleInput:
         else:
             a = accel_from_odometry(f_or_v, w, self.velocity_rate(t, f_or_v))
         u = np.concatenate([at_head(a, w, alpha, self.offset), alpha])
-        jump = check_converted(u)
+        jump = check_converted(u, *self.most)
         if jump is not None:        # the rates start again from this sample
             self._restart()
             self.angular_rate(t, w)
@@ -274,13 +279,21 @@ class VehicleInputNode(Node):
         angular = _tracked_rate(self, AngularRate, 'angular_velocity',
                                 'the angular velocity (a gyro\'s)', 'the angular acceleration',
                                 ANGULAR_VARIABILITY, 10000.0)
+        most = tuple(declare_float(
+            self, f'max_{name}', bound, f'the largest {what} sent, as the cueing\'s '
+            f'max_input_{name}: a sample whose rates give more is a jump in the vehicle\'s '
+            'state (a reset, a teleport), not sent, and the rates start again from it '
+            '(sensor_checks.py)', 1.0, 1000.0, unit, read_only=True)
+            for name, what, bound, unit in (
+                ('accel', 'acceleration', MAX_ACCEL, 'm/s^2'),
+                ('angular_accel', 'angular acceleration', MAX_ANGULAR_ACCEL, 'rad/s^2')))
         self._velocity_noise = 0.0      # what the node last said it tracks through
         self._angular_noise = 0.0
         kind, default_topic = SOURCES[source]
         topic = self.get_parameter('input_topic').value or default_topic
         road_topic = self.get_parameter('road_topic').value
         self.core = VehicleInput(source, offset, reach, bool(road_topic), road_reach, rate,
-                                 angular)
+                                 angular, most)
         if road_topic:
             self.create_subscription(Path, road_topic, self._on_road, ROAD_QOS)
         self.pub_forecast = None

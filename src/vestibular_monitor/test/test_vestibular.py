@@ -144,3 +144,34 @@ def test_monitor_core_counts_and_metrics():
     assert metrics['raw.x']['delay'] == pytest.approx(0.2, abs=0.011)
     assert m.crossings['translational_acceleration'] > 0
     assert m.platform.refused == 1
+
+
+def test_an_absurd_sample_is_refused_and_leaves_the_perception_and_metrics_as_without_it():
+    """1e300 m/s² on /vehicle/accel (and 60 rad/s² on the platform's): refused as the
+    cueing refuses them, so the perceived signals and the window's metrics are those of
+    the streams without them (taken, the otoliths held 1e296 m/s² 2 s later and the
+    metrics were inf and NaN)."""
+    from motion_common.refusal import RefusalKind
+    from vestibular_monitor.monitor_core import Monitor
+
+    def run(glitch: bool) -> Monitor:
+        m = Monitor()
+        for k in range(300):
+            a, alpha = np.array([1.0, 0.0, 0.0]), np.zeros(3)
+            if glitch and k == 100:
+                assert m.on_vehicle(k * 10**7, [1e300, 0, 0], alpha, k * 0.01).kind \
+                    is RefusalKind.TOO_LARGE
+            else:
+                m.on_vehicle(k * 10**7, a, alpha, k * 0.01)
+            if glitch and k == 150:
+                assert m.on_platform(k * 10**7, a, [0, 60.0, 0], k * 0.01).kind \
+                    is RefusalKind.TOO_LARGE
+            else:
+                m.on_platform(k * 10**7, 0.5 * a, alpha, k * 0.01)
+        return m
+    got, want = run(True), run(False)
+    assert got.vehicle.refused == 1 and got.platform.refused == 1
+    assert np.allclose(got.vehicle.perceived, want.vehicle.perceived, rtol=1e-9)
+    assert np.isfinite(got.metrics()['raw.x']['rms_error'])
+    assert got.metrics()['raw.x']['rms_error'] == pytest.approx(
+        want.metrics()['raw.x']['rms_error'], rel=0.02)

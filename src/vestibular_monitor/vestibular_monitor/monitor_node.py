@@ -24,6 +24,7 @@ from motion_common.ros.messages import accel_of, set_xyz, stamp_ns
 from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
 from motion_common.ros.runner import run_nodes
+from motion_common.throttle import OncePer
 
 from motion_common.vestibular import PARAMETER_SETS
 from .monitor_core import AXES, Monitor
@@ -66,6 +67,7 @@ class MonitorNode(Node):
                                  lambda m: self._on(m, 'vehicle'), qos)
         self.create_subscription(AccelStamped, '/platform/head_accel',
                                  lambda m: self._on(m, 'platform'), qos)
+        self._warnings = OncePer(1.0)    # refused samples, per source and kind of reason
         self.create_timer(v['diagnostics_period'], self._diagnose)
         self.get_logger().info(f'monitor ready ({PARAMETER_SETS[name].citation})')
 
@@ -76,8 +78,8 @@ class MonitorNode(Node):
         if reason is not None and reason.kind is RefusalKind.NEW_TIME_BASE:
             self.get_logger().info(f'{source}: {reason}')
         elif reason is not None:
-            self.get_logger().warn(f'{source} sample refused: {reason}',
-                                   throttle_duration_sec=1.0)
+            if self._warnings.due((source, reason.kind), time.monotonic()):
+                self.get_logger().warn(f'{source} sample refused: {reason}')
             return
         if not self.context.ok():
             return
