@@ -107,6 +107,42 @@ def test_bad_bags_give_clear_errors(tmp_path):
         read_scenario(tmp_path / 'nan')
 
 
+def test_a_bag_of_samples_no_sensor_sends_is_refused_naming_the_first(tmp_path):
+    """An Imu whose orientation is all zeros with its covariance left at 0, an Odometry
+    with one velocity of 1e300 m/s: one line each, naming the kind and the first sample's
+    time, as vehicle_input refuses them live (converted, they were NaN and infinity, and
+    the refusal said only that)."""
+    T = TYPESTORE.types
+    V, Q = T['geometry_msgs/msg/Vector3'], T['geometry_msgs/msg/Quaternion']
+    cov = np.zeros(9)
+    imu = [(ns, T[IMU](header=_header(ns), orientation=Q(x=0.0, y=0.0, z=0.0, w=0.0),
+                       orientation_covariance=cov, angular_velocity=V(0.0, 0.0, 0.0),
+                       angular_velocity_covariance=cov, linear_acceleration=V(0.0, 0.0, G),
+                       linear_acceleration_covariance=cov))
+           for ns in range(10**18, 10**18 + 50 * 10**7, 10**7)]
+    _write(tmp_path / 'imu', '/imu', IMU, imu)
+    with pytest.raises(BagError, match=r'/imu has 50 samples no vehicle sensor sends, the '
+                       r'first at 0\.000 s: not a unit quaternion: orientation of norm 0'):
+        read_scenario(tmp_path / 'imu')
+    odometry = []
+    for k in range(50):
+        ns = 10**18 + k * 10**7
+        twist = T['geometry_msgs/msg/TwistWithCovariance'](
+            twist=T['geometry_msgs/msg/Twist'](linear=V(1e300 if k == 30 else 10.0, 0.0, 0.0),
+                                               angular=V(0.0, 0.0, 0.0)),
+            covariance=np.zeros(36))
+        pose = T['geometry_msgs/msg/PoseWithCovariance'](
+            pose=T['geometry_msgs/msg/Pose'](position=T['geometry_msgs/msg/Point'](0, 0, 0),
+                                             orientation=Q(0, 0, 0, 1)),
+            covariance=np.zeros(36))
+        odometry.append((ns, T[ODOM](header=_header(ns), child_frame_id='base_link',
+                                     pose=pose, twist=twist)))
+    _write(tmp_path / 'odom', '/odom', ODOM, odometry)
+    with pytest.raises(BagError, match=r'/odom has 1 samples no vehicle sensor sends, the '
+                       r'first at 0\.300 s: absurdly large: velocity 1e\+300 m/s'):
+        read_scenario(tmp_path / 'odom')
+
+
 def test_evaluate_cli_errors_are_one_line_and_leave_no_output(tmp_path, capsys):
     t, u = unit_step(5.0)
     write_accel_bag(tmp_path / 'step', t, u)

@@ -37,6 +37,7 @@ from motion_common.vehicle import (accel_from_imu, accel_from_odometry, at_head,
 
 from motion_cueing.angular_rate import AngularRate
 from motion_cueing.odometry_rate import VelocityRate
+from motion_cueing.sensor_checks import check_sample
 
 from .errors import BagError  # readers raise it; re-exported
 from .odometry_smoothing import gyro_rate, vehicle_rate
@@ -152,9 +153,8 @@ def read_driven(path: str | Path, topic: str | None = None,
         raise BagError(f'{path}: {conn.topic} is an AccelStamped, at the driver\'s head '
                        'already (the topic contract): a head offset is for an Imu or an '
                        'Odometry')
+    _sensible(path, conn.topic, conn.msgtype, rows, t)
     if conn.msgtype == ODOM:
-        _finite(path, conn.topic, np.array([[*xyz(m.twist.twist.linear),
-                                             *xyz(m.twist.twist.angular)] for m in rows]))
         u, vehicle, std, noise, w_noise = _odometry(rows, t, offset)
         speed = _forward_speed(rows, offset)
     else:
@@ -171,6 +171,27 @@ def _finite(path: Path, topic: str, x: np.ndarray) -> None:
     bad = int(np.sum(~np.all(np.isfinite(x), axis=1)))
     if bad:
         raise BagError(f'{path}: {topic} has {bad} samples with NaN or infinity')
+
+
+def _sensible(path: Path, topic: str, msgtype: str, rows: list, t: np.ndarray) -> None:
+    """The one-line refusal of an Imu's or Odometry's samples that no vehicle's sensor
+    sends (NaN, an orientation that is not a unit quaternion, a speed, ω or specific force
+    beyond any sensor's: sensor_checks.py, as vehicle_input refuses them live), naming
+    how many and the first.  Converted, they gave NaN or infinity, and the refusal said
+    only that."""
+    if msgtype == ACCEL:
+        return
+    odometry = msgtype == ODOM
+    source = 'odometry' if odometry else 'imu'
+    why = [check_sample(source, xyz(m.twist.twist.linear), xyz(m.twist.twist.angular), None)
+           if odometry else
+           check_sample(source, xyz(m.linear_acceleration), xyz(m.angular_velocity),
+                        None if m.orientation_covariance[0] == -1.0
+                        else quaternion_of(m.orientation)) for m in rows]
+    bad = [k for k, w in enumerate(why) if w is not None]
+    if bad:
+        raise BagError(f'{path}: {topic} has {len(bad)} samples no vehicle sensor sends, the '
+                       f'first at {t[bad[0]]:.3f} s: {why[bad[0]]}')
 
 
 def _forward_speed(rows: list, head_offset: np.ndarray) -> np.ndarray:
