@@ -34,6 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motion_common.constants import G
+
 STRAIGHT = 0.05   # m/s²: a road whose v²κ stays below this within the reach is straight
 MAX_OFFSET = 5.0  # m: a truck farther than this from the lane's centreline is not on it
 MAX_HEADING = math.radians(60.0)   # a truck turned further from the lane's direction is
@@ -41,6 +43,12 @@ MAX_HEADING = math.radians(60.0)   # a truck turned further from the lane's dire
 SPACING = 0.05    # s between the points of a road forecast (the node reads it linearly)
 MAX_CURVATURE = 0.1   # 1/m: a truck turns no tighter than about 10 m (a polyline's kink
 #                       or a point out of place is not a curve it will drive)
+MAX_LATERAL = G   # m/s²: no truck corners harder (a tyre's grip on a dry road, μ ≈ 1 at
+#                   best; a laden truck rolls over near 0.35 g).  A tight curve met too
+#                   fast is driven slower, or not at all: v²κ beyond it is no vehicle's
+#                   forecast (2220 m/s² at 149 m/s into a kink's 10 m, measured), and
+#                   mpc_cueing refused such a forecast whole beyond 50 m/s², the stop's x
+#                   with it.  The sets' road manoeuvres reach 5.3 m/s² at most.
 # The driver's timing against the road's (road_offset): the truck's lateral over the last
 # WINDOW s matched against the road's at offsets up to ±SPAN s, in steps of STEP s; told
 # only where the truck's lateral changes over the window by CHANGE or more (a curve's
@@ -66,7 +74,7 @@ def road_lateral(speed: float, a_x: float, ahead: np.ndarray, curvature: np.ndar
     t_stop = speed / -a_x if a_x < 0.0 else np.inf
     run = np.minimum(tau, t_stop)
     s = speed * run + 0.5 * a_x * run * run
-    a_y = v * v * np.interp(s, ahead, curvature)
+    a_y = np.clip(v * v * np.interp(s, ahead, curvature), -MAX_LATERAL, MAX_LATERAL)
     if not np.any(np.abs(a_y) >= STRAIGHT):
         return None
     return a_y

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from motion_cueing.road_preview import (MAX_CURVATURE, STEP, STRAIGHT, Road, merged,
-                                         road_forecast, road_lateral, road_offset)
+from motion_cueing.road_preview import (MAX_CURVATURE, MAX_LATERAL, STEP, STRAIGHT, Road,
+                                         merged, road_forecast, road_lateral, road_offset)
 
 TAU = np.linspace(0.0, 2.0, 201)
 
@@ -17,6 +17,16 @@ TAU = np.linspace(0.0, 2.0, 201)
 def test_on_a_circle_at_a_steady_speed_the_lateral_is_v_squared_over_r(v, radius):
     a_y = road_lateral(v, 0.0, np.array([0.0, 500.0]), np.full(2, 1.0 / radius), TAU)
     assert a_y == pytest.approx(np.full(TAU.size, v * v / radius), rel=1e-12)
+
+
+def test_a_curve_met_faster_than_any_truck_corners_is_forecast_at_one_g_at_most():
+    """30 m/s into a 10 m curve (v²/R 90 m/s²) and 149 m/s (2220): no truck corners beyond
+    its tyres' grip, so the forecast holds at ±g, and below it is v²/R as before (6 m/s on
+    20 m: 1.8 m/s²); mpc_cueing refused a forecast beyond 50 m/s² whole."""
+    for v, radius in ((30.0, 10.0), (149.0, -10.0)):
+        a_y = road_lateral(v, 0.0, np.array([0.0, 500.0]), np.full(2, 1.0 / radius), TAU)
+        assert np.array_equal(a_y, np.full(TAU.size, math.copysign(MAX_LATERAL, radius)))
+    assert MAX_LATERAL == pytest.approx(9.80665)
 
 
 def test_braking_on_a_circle_the_lateral_falls_with_v_squared_and_ends_at_standstill():
