@@ -105,6 +105,14 @@ def test_bad_bags_give_clear_errors(tmp_path):
     write_accel_bag(tmp_path / 'nan', t, u)
     with pytest.raises(BagError, match='NaN'):
         read_scenario(tmp_path / 'nan')
+    u[5, 1], u[7, 0], u[9, 4] = 0.0, 1e300, -60.0     # finite, and what the cueing refuses
+    write_accel_bag(tmp_path / 'huge', t, u)
+    with pytest.raises(BagError, match=r'has 2 samples beyond what the cueing takes \(50 '
+                       r'm/s\^2, 50 rad/s\^2.*the first at 0\.070 s: 1e\+300 m/s\^2, 0 rad'):
+        read_scenario(tmp_path / 'huge')
+    u[7, 0], u[9, 4] = 50.0, -50.0                   # at the bound: taken
+    write_accel_bag(tmp_path / 'bound', t, u)
+    assert read_scenario(tmp_path / 'bound')[1][7, 0] == 50.0
 
 
 def test_a_bag_of_samples_no_sensor_sends_is_refused_naming_the_first(tmp_path):

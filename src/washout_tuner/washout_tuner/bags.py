@@ -30,6 +30,7 @@ from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
+from motion_common.constants import ABSURD_ACCELERATION, ABSURD_ANGULAR_ACCELERATION
 from motion_common.constants import G  # noqa: F401  (re-exported for the tests)
 from motion_common.ros.messages import NS_PER_S, accel_of, quaternion_of, stamp_ns, xyz
 from motion_common.vehicle import (accel_from_imu, accel_from_odometry, at_head,
@@ -162,6 +163,7 @@ def read_driven(path: str | Path, topic: str | None = None,
         speed = noise = None
         std = None if vehicle is None else np.zeros_like(u)
     _finite(path, conn.topic, u)
+    _within(path, conn.topic, t, u)
     what = f'{path.name}:{conn.topic} [{conn.msgtype}]'
     return Driven(t, u, speed, vehicle, std, noise, what, w_noise)
 
@@ -171,6 +173,21 @@ def _finite(path: Path, topic: str, x: np.ndarray) -> None:
     bad = int(np.sum(~np.all(np.isfinite(x), axis=1)))
     if bad:
         raise BagError(f'{path}: {topic} has {bad} samples with NaN or infinity')
+
+
+def _within(path: Path, topic: str, t: np.ndarray, u: np.ndarray) -> None:
+    """The one-line refusal of samples (rows of ``u`` (T, 6) at ``t``) beyond what the
+    cueing takes (the topic contract's bound, which washout and mpc_cueing refuse live):
+    evaluated, one sample of 1e300 m/s² made J_driver and the RMS errors infinite."""
+    linear, angular = np.abs(u[:, :3]).max(axis=1), np.abs(u[:, 3:]).max(axis=1)
+    over = np.flatnonzero((linear > ABSURD_ACCELERATION)
+                          | (angular > ABSURD_ANGULAR_ACCELERATION))
+    if over.size:
+        k = over[0]
+        raise BagError(f'{path}: {topic} has {over.size} samples beyond what the cueing '
+                       f'takes ({ABSURD_ACCELERATION:g} m/s^2, {ABSURD_ANGULAR_ACCELERATION:g} '
+                       f'rad/s^2: a jump in the vehicle\'s state, or another unit), the first '
+                       f'at {t[k]:.3f} s: {linear[k]:.3g} m/s^2, {angular[k]:.3g} rad/s^2')
 
 
 def _sensible(path: Path, topic: str, msgtype: str, rows: list, t: np.ndarray) -> None:
