@@ -12,10 +12,17 @@ rest the driver does not feel it.  The velocity the platform has when the return
 is carried over (no jump in velocity).  Braking that velocity is allowed a larger
 acceleration (``brake_*``): braking a 3 °/s tilt at 0.27 °/s² would take 11 s and carry
 the cab 17° further, out of the workspace, so a short perceptible stop is the lesser evil.
+Where the workspace is known (``feasible``, the hexapod's), braking is harder still when the
+pose it would stop at is outside it: a plan that ended near a stroke with speed carried the
+cab beyond it at 1 m/s² (up to 5 mm beyond the usable stroke on the shipped bags, cut at
+0.25 s steps, for the limiter to clip: a hard stop), so the limits and the tracking rate
+are scaled together by the least of BRAKE_FACTORS whose stop is feasible, which scales the
+stopping distance by its inverse.
 """
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,15 +53,26 @@ class ReturnLimits:
         return a, v, np.maximum(a, b)
 
 
+BRAKE_FACTORS = np.array([1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0])
+"""Scales of the braking limits tried in turn when the workspace is known (8: 8 m/s² and
+40 °/s² at most, felt for the fraction of a second it takes, against the actuators'
+tens of m/s² in cueing)."""
+
+
 class NeutralReturn:
     """Drives a pose (6,) with velocity (6,) to zero; ``step(dt)`` gives the next pose."""
 
     def __init__(self, pose: np.ndarray, velocity: np.ndarray,
-                 limits: ReturnLimits = ReturnLimits()) -> None:
+                 limits: ReturnLimits = ReturnLimits(),
+                 feasible: Callable[[np.ndarray], np.ndarray] | None = None) -> None:
+        """feasible: poses (n, 6) → (n,) bool, the workspace (Hexapod.feasible); None:
+        braking at the limits alone."""
         self.pose = np.array(pose, dtype=float)
         self.velocity = np.array(velocity, dtype=float)
         self.accel = np.zeros(6)
         self.limits = limits
+        self.feasible = feasible
+        self.brake_factor = 1.0           # the last step's (diagnostics, tests)
         self._a_max, self._v_max, self._a_brake = limits.arrays()
 
     def step(self, dt: float) -> np.ndarray:
@@ -66,8 +84,11 @@ class NeutralReturn:
         # towards it faster than a_max can brake before neutral) may use the brake limit.
         braking = (v * p > 0.0) | (v * v > 2.0 * self._a_max * np.abs(p) + 1e-12)
         braking &= (target - v) * v < 0.0
-        a_lim = np.where(braking, self._a_brake, self._a_max)
-        a = np.clip(self.limits.tracking_rate * (target - v), -a_lim, a_lim)
+        k = self._brake_factor(braking) if braking.any() else 1.0
+        self.brake_factor = k
+        a_lim = np.where(braking, k * self._a_brake, self._a_max)
+        rate = np.where(braking, k * self.limits.tracking_rate, self.limits.tracking_rate)
+        a = np.clip(rate * (target - v), -a_lim, a_lim)
         # Do not let the acceleration take the velocity past its target in one step.
         a = np.where(np.abs(a * dt) > np.abs(target - v), (target - v) / dt, a)
         v_new = v + a * dt
@@ -75,6 +96,24 @@ class NeutralReturn:
         self.velocity = v_new
         self.accel = a
         return self.pose
+
+    def _brake_factor(self, braking: np.ndarray) -> float:
+        """The least of BRAKE_FACTORS whose stop is feasible (the largest if none is).
+
+        Tracked at rate r within a_b, a speed v stops in (v² − v₁²)/(2a_b) + v₁/r with
+        v₁ = a_b/r (|v| > v₁), else |v|/r; both scaled by k, the distance is 1/k of it.
+        The target (towards neutral, slow) is left out: the distance is the longer for it.
+        """
+        if self.feasible is None:
+            return 1.0
+        speed, rate = np.abs(self.velocity), self.limits.tracking_rate
+        v1 = self._a_brake / rate
+        distance = np.where(speed > v1, (speed**2 - v1**2) / (2.0 * self._a_brake) + v1 / rate,
+                            speed / rate)
+        step = np.where(braking, np.sign(self.velocity) * distance, 0.0)
+        stops = self.pose + step / BRAKE_FACTORS[:, None]
+        ok = np.asarray(self.feasible(stops), dtype=bool)
+        return float(BRAKE_FACTORS[np.argmax(ok)] if ok.any() else BRAKE_FACTORS[-1])
 
     def at_neutral(self, position_tol: float = 1e-4, angle_tol: float = 1e-4,
                    speed_tol: float = 1e-4) -> bool:

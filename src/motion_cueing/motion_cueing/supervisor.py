@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -94,8 +95,11 @@ class CueingSupervisor:
 
     def __init__(self, params: WashoutParams | None = None,
                  settings: SupervisorSettings = SupervisorSettings(),
-                 cueing: CueingAlgorithm | None = None) -> None:
-        """cueing: the algorithm (default: the washout of ``params``)."""
+                 cueing: CueingAlgorithm | None = None,
+                 feasible: Callable[[np.ndarray], np.ndarray] | None = None) -> None:
+        """cueing: the algorithm (default: the washout of ``params``); feasible: poses
+        (n, 6) → (n,) bool, the workspace the return to neutral brakes within
+        (Hexapod.feasible; None: at its limits alone, neutral_return.py)."""
         settings.validate()
         self.clock = StreamClock(settings.input_timeout)
         self._settings = settings
@@ -104,6 +108,7 @@ class CueingSupervisor:
         self.mode = Mode.NEUTRAL
         self.hold = False                 # neutral requested: stay until resume()
         self._returner: NeutralReturn | None = None
+        self._feasible = feasible
         self._last_tick_wall: float | None = None
         self._last_pose = np.zeros(6)
         self._last_velocity = np.zeros(6)
@@ -260,7 +265,7 @@ class CueingSupervisor:
     def _begin_return(self, wall: float) -> None:
         self.mode = Mode.RETURNING
         self._returner = NeutralReturn(self._last_pose, self._last_velocity,
-                                       self.settings.limits)
+                                       self.settings.limits, self._feasible)
         self._last_tick_wall = wall
 
     def _stamp_now(self, wall: float) -> int:

@@ -97,6 +97,51 @@ def test_return_from_rest_stays_below_the_perception_thresholds():
     assert np.all(p * np.sign(p[0]) >= -1e-6)
 
 
+def _excursion(ret: NeutralReturn, dt: float = 0.01, n: int = 300) -> np.ndarray:
+    """The poses (n, 6) of a return."""
+    return np.array([ret.step(dt).copy() for _ in range(n)])
+
+
+def test_braking_a_carried_speed_stops_within_a_known_workspace():
+    """0.5 m/s outwards at x = 0: at 1 m/s² tracked at 5/s the stop is ≈ 0.145 m out
+    ((v² − v₁²)/2a + v₁/r, v₁ = a/r); a workspace of |x| ≤ 5 cm (checked here, a box
+    independent of the return's own prediction) must not be left, with braking at most 8
+    times the limits (8 m/s²), and without the workspace the same return leaves it."""
+    def box(poses):
+        return np.abs(np.asarray(poses)[..., 0]) <= 0.05
+    v0 = np.array([0.5, 0, 0, 0, 0, 0])
+    free = _excursion(NeutralReturn(np.zeros(6), v0))
+    assert 0.12 < free[:, 0].max() < 0.145
+    ret = NeutralReturn(np.zeros(6), v0, feasible=box)
+    kept = _excursion(ret)
+    assert np.abs(kept[:, 0]).max() <= 0.05
+    accel = np.diff(np.r_[[v0[0]], np.diff(kept[:, 0]) / 0.01]) / 0.01
+    assert np.abs(accel).max() <= 8.0 + 1e-9
+    assert 1.0 < np.abs(accel).max()      # it did brake harder than the limit
+
+
+def test_braking_with_room_to_spare_is_the_plain_return():
+    """Where the stop is well inside the workspace the return is the one without it."""
+    p0, v0 = np.array([0.05, 0, 0, 0, 0.02, 0]), np.array([0.2, 0, 0, 0, 0.03, 0])
+    plain = _excursion(NeutralReturn(p0, v0))
+    ret = NeutralReturn(p0, v0, feasible=lambda poses: np.ones(len(poses), dtype=bool))
+    assert np.array_equal(_excursion(ret), plain) and ret.brake_factor == 1.0
+
+
+def test_a_hexapod_return_from_near_a_stroke_end_stays_within_the_strokes():
+    """The truck-cab hexapod driven towards its forward reach at 0.3 m/s, then the
+    input lost: every pose of the return within the strokes less the margin."""
+    from hexapod_kinematics.geometry import truck_cab_hexapod
+    from hexapod_kinematics.kinematics import Hexapod
+    hexapod = Hexapod(truck_cab_hexapod())
+    xs = np.linspace(0.0, 1.0, 1001)
+    reach = xs[np.argmin(hexapod.feasible(np.outer(xs, [1, 0, 0, 0, 0, 0])))] - 1e-3
+    p0, v0 = np.array([reach - 0.03, 0, 0, 0, 0, 0]), np.array([0.3, 0, 0, 0, 0, 0])
+    assert not np.all(hexapod.feasible(_excursion(NeutralReturn(p0, v0))))
+    assert np.all(hexapod.feasible(_excursion(NeutralReturn(p0, v0,
+                                                            feasible=hexapod.feasible))))
+
+
 def test_neutral_request_holds_until_resume():
     sup = CueingSupervisor()
     drive(sup, 50)
