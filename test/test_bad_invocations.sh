@@ -79,6 +79,7 @@ bad=(
   "washout|motion_cueing washout --ros-args -p max_dt:=0.5 -p input_timeout:=0.1"
   "washout|motion_cueing washout --ros-args -p frame_id:=3"
   "washout|motion_cueing washout stray_argument"
+  "washout|motion_cueing washout --ros-args -p geometry_file:=bad_geometry.yaml"
   "inverse_kinematics|hexapod_kinematics inverse_kinematics --ros-args -p geometry_file:=bad_geometry.yaml"
   "platform|platform_sim platform --ros-args -p tier:=bogus"
   "platform|platform_sim platform --ros-args -p command_timeout:=0.0"

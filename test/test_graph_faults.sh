@@ -10,8 +10,7 @@ source "$(dirname "$0")/lib.sh"
 geometry="$MC_ROOT/src/hexapod_kinematics/config/hexapod.yaml"
 cueing=${CUEING:-washout}
 case "$cueing" in
-  washout) cueing_args=() ;;
-  mpc_cueing) cueing_args=(--ros-args -p geometry_file:="$geometry") ;;   # its workspace
+  washout|mpc_cueing) cueing_args=(--ros-args -p geometry_file:="$geometry") ;;  # its workspace
   *) fail "CUEING=$cueing: washout or mpc_cueing" ;;
 esac
 log "cueing: $cueing"

@@ -35,8 +35,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import AccelStamped, PoseStamped
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
-from hexapod_kinematics.kinematics import Hexapod
 from motion_common.ros.messages import forecast_of, stamp_ns
 from motion_common.ros.params import declare_float, described
 from motion_common.ros.qos import CHAIN_QOS, DIAGNOSTICS_DEPTH
@@ -99,9 +97,6 @@ class MpcNode(CueingNode):
     def declare_extra(self) -> None:
         for name, (default, allowed, desc) in mpc_params.TEXT_SPECS.items():
             self.declare_parameter(name, default, described(f'{desc}: ' + ', '.join(allowed)))
-        self.declare_parameter('geometry_file', '', described(
-            'hexapod geometry YAML whose workspace the plan keeps to; empty = the default',
-            read_only=True))
         self.declare_parameter('solver', 'daqp', described(
             'QP solver: ' + ', '.join(SOLVERS), read_only=True))
         self.declare_parameter('forecast_topic', '/vehicle/accel_forecast', described(
@@ -123,10 +118,7 @@ class MpcNode(CueingNode):
         if solver not in SOLVERS:
             raise ValueError(f'parameter solver must be one of {", ".join(SOLVERS)}, got '
                              f'{solver!r}')
-        path = self.get_parameter('geometry_file').value
-        hexapod = Hexapod(HexapodGeometry.from_yaml(path) if path else truck_cab_hexapod())
-        hexapod.warm_up()
-        cueing = MpcCueing(params, hexapod, solver=solver, budget=self._budget)
+        cueing = MpcCueing(params, self.hexapod, solver=solver, budget=self._budget)
         cueing.step(0.0, np.zeros(6))      # the first solve loads the solver (a reset
         # then starts it cold again, as every new stream does)
         cueing.reset()

@@ -452,7 +452,7 @@ def horizon_grid(horizon: float, steps: int, first: float) -> np.ndarray:
 
 
 # Parameters of the mpc_cueing node that are neither the MPC's nor the shared settings
-NODE_TEXT = {'geometry_file': '', 'solver': 'daqp'}
+NODE_TEXT = {'solver': 'daqp'}
 NODE_NUMBERS = {'step_budget': (0.02, 0.0, 1.0, 's', 'longest a solve may take; a slower '
                                 'one is not used (the previous plan goes on) and counted')}
 KNOWN = (tuple(SPEC_BY_NAME) + tuple(ALIASES) + tuple(TEXT) + tuple(SETTING_BY_NAME)

@@ -225,7 +225,7 @@ SETTINGS: tuple[SettingSpec, ...] = (
 )
 SETTING_BY_NAME: dict[str, SettingSpec] = {s.name: s for s in SETTINGS}
 # Settings that are not numbers (read at start)
-TEXT_SETTINGS = {'frame_id': 'platform_neutral'}
+TEXT_SETTINGS = {'frame_id': 'platform_neutral', 'geometry_file': ''}
 # What ``ros2 param dump`` writes for every node besides its own parameters
 ROS_OWN_KEYS = ('use_sim_time', 'start_type_description_service')
 KNOWN = tuple(p.name for p in SPECS) + tuple(SETTING_BY_NAME) + tuple(TEXT_SETTINGS)

@@ -8,7 +8,8 @@ Publishes   /platform/pose_cmd (geometry_msgs/PoseStamped: pose of the centre of
 Services    ~/return_to_neutral (std_srvs/Trigger: return below the perception thresholds
             and hold), ~/resume (std_srvs/Trigger: let input drive the platform again).
 Parameters  every washout parameter of params.py (validated; may be set at run time without
-            a jump in the pose) and the node settings declared below.
+            a jump in the pose), the node settings declared below and geometry_file (the
+            hexapod whose workspace the return to neutral brakes within).
 """
 from __future__ import annotations
 
@@ -24,6 +25,8 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from std_srvs.srv import Trigger
 
+from hexapod_kinematics.geometry import HexapodGeometry, truck_cab_hexapod
+from hexapod_kinematics.kinematics import Hexapod
 from motion_common.refusal import Refusal, RefusalKind
 from motion_common.ros.messages import accel_of, set_accel, set_pose, set_stamp, stamp_ns
 from motion_common.ros.params import described, float_range
@@ -72,11 +75,20 @@ class CueingNode(Node):
         self.declare_parameter('frame_id', TEXT_SETTINGS['frame_id'], described(
             'frame_id of the published pose command (the neutral pose of the centre of '
             'rotation)', read_only=True))
+        self.declare_parameter('geometry_file', TEXT_SETTINGS['geometry_file'], described(
+            'hexapod geometry YAML (as inverse_kinematics\'): the workspace the return to '
+            'neutral brakes within (and the MPC\'s plan keeps to); empty = the default',
+            read_only=True))
         self.declare_extra()
         params, settings = self.validate(self._values())   # the tools' validation too
         sup_settings = supervisor_settings(settings)
+        path = self.get_parameter('geometry_file').value
+        self.hexapod = Hexapod(HexapodGeometry.from_yaml(path) if path
+                               else truck_cab_hexapod())
+        self.hexapod.warm_up()
         self.sup = CueingSupervisor(settings=sup_settings,
-                                    cueing=self.make_cueing(params, sup_settings))
+                                    cueing=self.make_cueing(params, sup_settings),
+                                    feasible=self.hexapod.feasible)
         self.frame_id = self.get_parameter('frame_id').value
         self.add_on_set_parameters_callback(self._on_set_parameters)
 

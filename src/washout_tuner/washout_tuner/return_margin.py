@@ -1,0 +1,101 @@
+"""How close to the strokes the return to neutral takes the platform when the input is
+lost: the supervisor (as the cueing nodes run it) is fed a bag up to a cut, then ticks
+with no input for 15 s; per bag the worst extension beyond the strokes' margin of the pose
+commands (before the limiter, which would clip them: a hard stop), over cuts every
+``--cut-every`` s.  With the workspace (the default) the return brakes within it
+(neutral_return.py); ``--no-workspace`` shows the return at its limits alone.
+
+    python -m washout_tuner.return_margin [--algorithm classical|mpc] [--no-workspace]
+"""
+from __future__ import annotations
+
+import argparse
+import copy
+from pathlib import Path
+
+import numpy as np
+
+from hexapod_kinematics.geometry import truck_cab_hexapod
+from hexapod_kinematics.kinematics import Hexapod
+from motion_cueing import mpc_params
+from motion_cueing.mpc import MpcCueing
+from motion_cueing.params import WashoutParams
+from motion_cueing.supervisor import CueingSupervisor, SupervisorSettings
+
+from .bags import read_scenario
+
+RETURN_SECONDS = 15.0
+TICK = 0.01          # s, the nodes' neutral_rate of 100 Hz
+BAGS = Path(__file__).resolve().parents[3] / 'bags'
+
+
+def _pose(cmd) -> np.ndarray:
+    return np.concatenate([cmd.position, cmd.rpy])
+
+
+def _return_poses(sup: CueingSupervisor, wall: float) -> tuple[np.ndarray, float, float]:
+    """(poses of the return, its largest brake factor, s braked beyond the limits)."""
+    poses, factors = [], []
+    for k in range(int(RETURN_SECONDS / TICK)):
+        cmd = sup.on_tick(wall + (k + 1) * TICK)
+        if cmd is not None:
+            poses.append(_pose(cmd))
+        if sup._returner is not None:          # noqa: SLF001 (a measurement of it)
+            factors.append(sup._returner.brake_factor)  # noqa: SLF001
+    factors = np.array(factors or [1.0])
+    return np.array(poses), float(factors.max()), float(TICK * np.sum(factors > 1.0))
+
+
+def worst_return(hexapod: Hexapod, t: np.ndarray, u: np.ndarray, algorithm: str,
+                 workspace: bool, cut_every: float) -> tuple[float, float, float, float]:
+    """(m beyond the margin at worst (< 0: inside), its cut (s), the largest brake factor,
+    the longest time braked beyond the limits (s)) over the cuts."""
+    g = hexapod.geometry
+    low, high = g.stroke_margin, g.stroke - g.stroke_margin
+    cueing = MpcCueing(mpc_params.MpcParams.defaults(), hexapod) if algorithm == 'mpc' \
+        else None
+    sup = CueingSupervisor(WashoutParams(), SupervisorSettings(), cueing=cueing,
+                           feasible=hexapod.feasible if workspace else None)
+    cuts = iter(np.arange(cut_every, t[-1], cut_every))
+    cut = next(cuts, None)
+    worst, factor, longest = (-np.inf, 0.0), 1.0, 0.0
+    for k in range(t.size):
+        sup.on_input(int(round(t[k] * 1e9)), u[k], float(t[k]))
+        if cut is None or t[k] < cut:
+            continue
+        # a shallow copy: the return only assigns the supervisor's attributes (it never
+        # steps the cueing), so the run goes on from the original untouched
+        poses, f, braked = _return_poses(copy.copy(sup), float(t[k]))
+        h = hexapod.extensions(poses)
+        beyond = float(np.max(np.maximum(low - h, h - high)))
+        worst = max(worst, (beyond, cut))
+        factor, longest = max(factor, f), max(longest, braked)
+        cut = next(cuts, None)
+    return worst[0], worst[1], factor, longest
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(prog='return_margin', description=__doc__.split('\n\n')[0])
+    ap.add_argument('--algorithm', choices=('classical', 'mpc'), default='classical')
+    ap.add_argument('--no-workspace', action='store_true',
+                    help='the return at its limits alone, as before it knew the workspace')
+    ap.add_argument('--cut-every', type=float, default=0.25, help='s between cuts')
+    ap.add_argument('--bags', type=Path, default=BAGS, help='a folder of bags')
+    a = ap.parse_args(argv)
+    if not a.cut_every > 0.0:
+        ap.error(f'--cut-every must be > 0 s, got {a.cut_every}')
+    if not a.bags.is_dir():
+        ap.error(f'{a.bags}: no such folder of bags')
+    hexapod = Hexapod(truck_cab_hexapod())
+    for bag in sorted(p for p in a.bags.iterdir() if (p / 'metadata.yaml').is_file()):
+        t, u, _ = read_scenario(bag)
+        beyond, cut, factor, braked = worst_return(hexapod, t, u, a.algorithm,
+                                                   not a.no_workspace, a.cut_every)
+        where = 'beyond' if beyond > 0.0 else 'inside'
+        print(f'{bag.name}: return at worst {1000 * abs(beyond):.2f} mm {where} the '
+              f'strokes\' margin (cut at {cut:.2f} s), braked up to {factor:g}× the limits '
+              f'for up to {braked:.2f} s', flush=True)
+
+
+if __name__ == '__main__':
+    main()
