@@ -32,7 +32,8 @@ _EVENT = st.one_of(
 
 
 def _run(cueing, events: list, noise: float) -> None:
-    sup = CueingSupervisor(WashoutParams(), SupervisorSettings(), cueing=cueing)
+    sup = CueingSupervisor(WashoutParams(), SupervisorSettings(), cueing=cueing,
+                           feasible=HEXAPOD.feasible)     # as the nodes run it
     commander, rng = ActuatorCommander(HEXAPOD), np.random.default_rng(len(events))
     g = HEXAPOD.geometry
     stamp, wall, level = 10**18, 0.0, np.zeros(6)
