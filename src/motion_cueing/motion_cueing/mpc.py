@@ -65,6 +65,7 @@ HOLD_NOISE = 3.0      # with input.noise, the band widened by this × the noise 
 NOISE_ON = 0.02       # m/s²: input.noise_window's estimate turns the tracker on above this
 NOISE_OFF = 0.01      # and off below this (between them it stays as it is: no chatter)
 FORECAST_MAX_AGE = 0.5   # s: a forecast that began longer ago is stale (its sender stopped)
+PLAN_BRIDGE = 0.1        # s: how long a failing solver's last plan goes on (_planned_input)
 LOOKAHEAD_STEP = 0.1     # s between the points beyond the horizon tilt.lookahead reads
 BOTH = (True, True)   # a forecast that gives x and y (the rate term on both)
 NONE_KNOWN = (False, False, False)   # the axes x, y, z of no forecast
@@ -240,7 +241,8 @@ class MpcCueing:
         self._since_plan = np.inf
         self._started = False
         self._plan = None
-        self._missed = 0                  # solves failed or late in a row
+        self._plan_age = 0.0              # s since the plan in use was made
+        self._plan_ends = np.zeros(0)     # s: its intervals' ends, from when it was made
         self._forecast: tuple[np.ndarray, np.ndarray] | None = None
         self._forecast_axes = np.ones(3, bool)    # the axes (x, y, z) the forecast gives
         self._rate_axes = BOTH
@@ -599,25 +601,33 @@ class MpcCueing:
         self.solve_seconds.append(took)
         if x is None or not np.all(np.isfinite(x)) or (self.budget and took > self.budget):
             self.fallbacks += 1
-            self._missed += 1
-            x = self._shifted_plan()
+            self._plan_age += self._since_plan
+            held = self._planned_input()
         else:
-            self._missed = 0
-        self._plan = x
-        n = prob.n
-        s.held = x[::n][:N_INPUTS].copy() if x is not None else self._return_input()
+            self._plan, self._plan_age = x, 0.0
+            self._plan_ends = np.cumsum(self.params.intervals)
+            held = x[::prob.n][:N_INPUTS].copy()
+        s.held = held if held is not None else self._return_input()
         self._since_plan = 0.0
 
-    def _shifted_plan(self) -> np.ndarray | None:
-        """The previous plan one interval on (its next inputs) while it lasts; None once
-        its intervals are used up (or there was none): then the neutral return's input.
-        (Repeating its last interval's input instead ran away when the solver kept
-        failing: 209 m and 936° of yaw after 50 s, measured.)"""
-        n = self._problem.n
-        if self._plan is None or self._missed >= n:
+    def _planned_input(self) -> np.ndarray | None:
+        """The last plan's input for now, each interval's held for as long as it was
+        planned, for PLAN_BRIDGE s; None after that (or with no plan): then the neutral
+        return's input, which brakes within the workspace.  A missed solve or two (an
+        overrun on a busy machine) go on as planned; a solver that keeps failing hands
+        the platform to the return.  Measured (a solver failing from each 0.5 s of
+        braking, random_linear and accelerate_and_corner on, 2026-12-25; planned poses):
+        one interval taken a control period (the 2 s plan run in 0.6 s, its braking too
+        short) went 53 mm beyond the strokes' margin; each interval for its own time, the
+        whole plan, 109 mm (the far intervals are the receding horizon's sketch, their
+        workspace linearised at the pose of 2 s before); for 0.2 s, 1.5 mm; for 0.1 s
+        none, 4.6 mm inside at worst.  (Repeating the last interval's input ran away:
+        209 m and 936° of yaw after 50 s.)"""
+        if self._plan is None or self._plan_age > PLAN_BRIDGE + 1e-9:
             return None
-        blocks = self._plan[:N_INPUTS * n].reshape(N_INPUTS, n)
-        return np.concatenate([blocks[:, 1:], blocks[:, -1:]], axis=1).ravel()
+        n = self._plan_ends.size
+        i = int(np.searchsorted(self._plan_ends, self._plan_age + 1e-9, side='right'))
+        return self._plan[:N_INPUTS * n].reshape(N_INPUTS, n)[:, min(i, n - 1)].copy()
 
     def _return_input(self) -> np.ndarray:
         """(6,) the input that takes the platform back to neutral below the perception
@@ -626,7 +636,7 @@ class MpcCueing:
         period: what a plan that cannot be made leaves."""
         s = self.state
         velocity = np.array([*s.v, s.held[RY], -s.held[RX], s.yaw_rate])
-        ret = NeutralReturn(self._pose(), velocity)
+        ret = NeutralReturn(self._pose(), velocity, feasible=self.workspace.feasible)
         ret.step(self.params.control_period)
         held = np.zeros(N_INPUTS)
         held[[AX, AY, AZ]] = ret.accel[:3]

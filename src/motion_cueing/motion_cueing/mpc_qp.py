@@ -59,6 +59,11 @@ class Workspace(Protocol):
         """(6,) m and (6, 6) ∂h/∂pose at a pose."""
         ...
 
+    def feasible(self, pose: np.ndarray) -> np.ndarray:
+        """(...) bool: the poses (..., 6) within the workspace exactly (the return to
+        neutral a failing plan leaves brakes within it)."""
+        ...
+
 
 class Integrators:
     """Condensed responses of integrators over the horizon grid h (N,).

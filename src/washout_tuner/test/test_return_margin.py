@@ -1,7 +1,9 @@
-"""The return to neutral after a lost input, cut where the shipped braking bag's worst
-was (3.75 s, the MPC carrying the cab back at speed): without the workspace the pose
-commands go beyond the strokes' margin, with it they do not.  The margin is the
-geometry's own (extensions from the inverse kinematics), not the return's prediction."""
+"""The return to neutral within the workspace.  After a lost input, cut where the
+shipped braking bag's worst was (3.75 s, the MPC carrying the cab back at speed):
+without the workspace the pose commands go beyond the strokes' margin, with it they do
+not.  The margin is the geometry's own (extensions from the inverse kinematics), not the
+return's prediction.  And the MPC's own fallback when its solver keeps failing, which
+ends in the same return."""
 import pytest
 
 from hexapod_kinematics.geometry import truck_cab_hexapod
@@ -24,3 +26,26 @@ def test_bad_arguments_are_refused(argv, capsys):
     with pytest.raises(SystemExit) as exc:
         main(argv)
     assert exc.value.code == 2 and 'return_margin: error' in capsys.readouterr().err
+
+
+def test_a_solver_failing_at_speed_hands_the_platform_to_the_return_within_the_workspace():
+    """random_linear's last second, the MPC's plan carrying the cab at 0.5 m/s: the solver
+    fails from 59 s on.  The last plan bridges 0.1 s, then the return brakes within the
+    workspace; every pose as planned (lag compensation off) within the strokes' margin
+    (running the plan an interval a control period went 53 mm beyond it, the whole
+    plan in its own time 109 mm)."""
+    import numpy as np
+    from motion_cueing import mpc_params
+    from motion_cueing.mpc import MpcCueing
+    hexapod = Hexapod(truck_cab_hexapod())
+    t, u = SCENARIOS['random_linear']()
+    mpc = MpcCueing(mpc_params.MpcParams.defaults().with_values(
+        {'actuator.lag_compensation': 0.0}), hexapod)
+    poses = []
+    for k in range(t.size):
+        if t[k] > 59.0:
+            mpc._solver.solve_workspace = lambda *a: None
+        out = mpc.step(0.0 if k == 0 else t[k] - t[k - 1], u[k])
+        if t[k] > 59.0:
+            poses.append(np.r_[out.position, out.rpy])
+    assert mpc.fallbacks > 10 and np.all(hexapod.feasible(np.array(poses)))
