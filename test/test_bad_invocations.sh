@@ -33,7 +33,7 @@ helps=(
   "platform_sim identify" "vestibular_monitor monitor" "washout_tuner make_bags"
   "washout_tuner evaluate" "washout_tuner tune" "washout_tuner play" "washout_tuner record"
   "washout_tuner latency" "washout_tuner latency_relay" "washout_tuner variants"
-  "washout_tuner preset_search" "washout_tuner variants_diff")
+  "washout_tuner preset_search" "washout_tuner variants_diff" "washout_tuner return_margin")
 for h in "${helps[@]}"; do
   rc=0; timeout 120 ros2 run $h --help > help.out 2>&1 || rc=$?
   { [ "$rc" = 0 ] && ! grep -q Traceback help.out && grep -qi "usage\|parameters of" help.out; } \
@@ -74,6 +74,8 @@ bad=(
   "play|washout_tuner play no_accel"
   "play|washout_tuner play $bag --start-offset 100"
   "play|washout_tuner play $bag --rate 0"
+  "return_margin|washout_tuner return_margin --bag truncated"
+  "return_margin|washout_tuner return_margin --bag $bag --geometry bad_geometry.yaml"
   "washout|motion_cueing washout --ros-args --params-file missing.yaml"
   "washout|motion_cueing washout --ros-args --params-file bad_params.yaml"
   "washout|motion_cueing washout --ros-args -p max_dt:=0.5 -p input_timeout:=0.1"

@@ -20,5 +20,5 @@ setup(
     maintainer_email='maintainers@motion-cueing.org',
     description='Scenario bags, offline and live evaluation, and genetic tuning of the washout parameters.',
     license='Apache-2.0',
-    entry_points={'console_scripts': ['make_bags = washout_tuner.make_bags:main', 'evaluate = washout_tuner.cli:evaluate_main', 'tune = washout_tuner.cli:tune_main', 'play = washout_tuner.bag_nodes:play_main', 'record = washout_tuner.bag_nodes:record_main', 'latency = washout_tuner.latency:main', 'latency_relay = washout_tuner.latency_relay:main', 'variants = washout_tuner.variants:main', 'variants_diff = washout_tuner.variant_rows:main', 'preset_search = washout_tuner.preset_search:main']},
+    entry_points={'console_scripts': ['make_bags = washout_tuner.make_bags:main', 'evaluate = washout_tuner.cli:evaluate_main', 'tune = washout_tuner.cli:tune_main', 'play = washout_tuner.bag_nodes:play_main', 'record = washout_tuner.bag_nodes:record_main', 'latency = washout_tuner.latency:main', 'latency_relay = washout_tuner.latency_relay:main', 'variants = washout_tuner.variants:main', 'variants_diff = washout_tuner.variant_rows:main', 'preset_search = washout_tuner.preset_search:main', 'return_margin = washout_tuner.return_margin:main']},
 )

@@ -21,11 +21,24 @@ def test_the_return_brakes_within_the_workspace():
     assert beyond <= 0.0 and 1.0 < factor <= 8.0 and 0.0 < braked < 0.5
 
 
-@pytest.mark.parametrize('argv', [['--cut-every', '0'], ['--bags', '/no/such/folder']])
-def test_bad_arguments_are_refused(argv, capsys):
-    with pytest.raises(SystemExit) as exc:
-        main(argv)
-    assert exc.value.code == 2 and 'return_margin: error' in capsys.readouterr().err
+@pytest.mark.parametrize('argv, says', [
+    (['--cut-every', '0'], '--cut-every must be > 0 s'),
+    (['--cut-every', 'nan'], '--cut-every must be > 0 s'),
+    (['--bag', '/no/such/bag'], '/no/such/bag'),
+    (['--geometry', '/no/such.yaml'], '/no/such.yaml')])
+def test_bad_arguments_are_one_line(argv, says, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith('return_margin: error') and says in err and 'Traceback' not in err
+
+
+def test_it_reports_a_bag(tmp_path, capsys):
+    from washout_tuner.bags import write_accel_bag
+    t, u = SCENARIOS['step']()
+    write_accel_bag(tmp_path / 'step', t, u)
+    assert main(['--bag', str(tmp_path / 'step'), '--cut-every', '2']) == 0
+    out = capsys.readouterr().out
+    assert out.startswith('step: return at worst') and 'inside the strokes' in out
 
 
 def test_a_solver_failing_at_speed_hands_the_platform_to_the_return_within_the_workspace():
