@@ -3,8 +3,8 @@
 tier; the pose commands equal to 1e-5 m: the same computation, up to the QP solver's
 tolerance, DAQP's primal_tol 1e-6 on the constraints, which the MPC's false-cue rows
 reach: measured 4e-6 m on braking, 1e-15 without them), unless mpc_cueing said that
-some of its solves failed or overran its step_budget (the previous plan went on for them,
-as it must on a loaded machine: then only J is held to the tolerance)."""
+some of its solves failed or overran its step_budget (the previous plan went on for 0.1 s,
+then the return to neutral, as on a loaded machine: then only J is held to the tolerance)."""
 import json
 import sys
 

@@ -14,8 +14,9 @@ the user with ``ros2 run``).  For each candidate the evaluator
 4. collects /platform/pose_cmd and /platform/head_accel by stamp and scores J with the
    offline chain's formulas;
 5. for mpc_cueing, reads how many of its solves over the run failed or overran its
-   ``step_budget`` from its next /diagnostics report (the previous plan went on for them,
-   so the pose commands then differ from offline by design: a loaded machine).
+   ``step_budget`` from its next /diagnostics report (the previous plan went on for 0.1 s,
+   then the return to neutral, so the pose commands then differ from offline by design: a
+   loaded machine).
 
 The live head sensor differentiates causally (the three-point stencil over the last three
 samples), so its value at sample k describes sample k − 1; the series is shifted back by

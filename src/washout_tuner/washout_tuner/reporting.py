@@ -288,7 +288,8 @@ def live_line(name: str, r: dict, tier: str) -> str:
             f'differs from offline by {r["pose_cmd_max_difference_to_offline"]:.1e}')
     if r.get('fallbacks'):
         line += (f'; {r["fallbacks"]} solves failed or over step_budget (the previous '
-                 'plan went on for them, so the pose commands differ from offline)')
+                 'plan went on for 0.1 s, then the return to neutral, so the pose commands '
+                 'differ from offline)')
     return line
 
 
