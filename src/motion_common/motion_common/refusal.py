@@ -10,6 +10,10 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
+import numpy as np
+
+from .constants import ABSURD_ACCELERATION, ABSURD_ANGULAR_ACCELERATION
+
 
 class RefusalKind(enum.Enum):
     """What was wrong with a sample; the value is the log's wording."""
@@ -34,3 +38,19 @@ class Refusal:
 
     def __str__(self) -> str:
         return f'{self.kind.value}: {self.detail}' if self.detail else self.kind.value
+
+
+def too_large(u: np.ndarray, most: float = ABSURD_ACCELERATION,
+              most_angular: float = ABSURD_ANGULAR_ACCELERATION) -> Refusal | None:
+    """A TOO_LARGE refusal if the acceleration ``u`` (..., 6: a (m/s²), α (rad/s²); one
+    sample or a series, judged whole) exceeds ``most`` or ``most_angular`` anywhere (NaN
+    counts as exceeding), else None.  The one bound of the topic contract's
+    /vehicle/accel, which the cueing, vehicle_input and the monitor each apply."""
+    u = np.asarray(u, dtype=float)
+    for part, bound, what, unit in ((u[..., :3], most, 'linear', 'm/s^2'),
+                                    (u[..., 3:], most_angular, 'angular', 'rad/s^2')):
+        largest = float(np.max(np.abs(part)))
+        if not largest <= bound:
+            return Refusal(RefusalKind.TOO_LARGE, f'{what} acceleration {largest:.3g} {unit} '
+                           f'exceeds {bound:g} {unit}')
+    return None

@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from motion_common.constants import ABSURD_ACCELERATION, ABSURD_ANGULAR_ACCELERATION, G
-from motion_common.refusal import Refusal, RefusalKind
+from motion_common.refusal import Refusal, RefusalKind, too_large
 
 MAX_SPEED = 150.0               # m/s (540 km/h): beyond any road vehicle's
 # the largest full-scale ranges of MEMS inertial sensors (e.g. the MPU-6050's ±2000 °/s
@@ -30,8 +30,6 @@ MAX_SPEED = 150.0               # m/s (540 km/h): beyond any road vehicle's
 MAX_ANGULAR_VELOCITY = 35.0     # rad/s (2005 °/s)
 MAX_SPECIFIC_FORCE = 16.0 * G   # m/s²
 UNIT_TOLERANCE = 0.1            # an orientation's quaternion: its norm within 1 ± this
-MAX_ACCEL = ABSURD_ACCELERATION                # m/s², what the cueing refuses by default
-MAX_ANGULAR_ACCEL = ABSURD_ANGULAR_ACCELERATION  # rad/s²
 
 
 def is_unit_quaternion(q: np.ndarray) -> bool:
@@ -74,18 +72,14 @@ def check_sample(source: str, f_or_v: np.ndarray, w: np.ndarray,
     return None
 
 
-def check_converted(u: np.ndarray, most: float = MAX_ACCEL,
-                    most_angular: float = MAX_ANGULAR_ACCEL) -> Refusal | None:
+def check_converted(u: np.ndarray, most: float = ABSURD_ACCELERATION,
+                    most_angular: float = ABSURD_ANGULAR_ACCELERATION) -> Refusal | None:
     """None if the acceleration ``u`` (6,) a sample gives (m/s² at the head, α rad/s²) is
     within what the cueing takes (``most`` m/s², ``most_angular`` rad/s²), else why it
     is not sent: a jump in the vehicle's state."""
-    for part, bound, what, unit in ((u[:3], most, 'acceleration', 'm/s^2'),
-                                    (u[3:], most_angular, 'angular acceleration',
-                                     'rad/s^2')):
-        largest = float(np.max(np.abs(part)))
-        if not largest <= bound:          # (NaN too)
-            return Refusal(RefusalKind.TOO_LARGE, f'{what} {largest:.3g} {unit}, beyond '
-                           f'the cueing\'s {bound:g}: a jump in the vehicle\'s state (a '
-                           'reset, a teleport, stamps too close); its rates start again '
-                           'from this sample')
-    return None
+    beyond = too_large(u, most, most_angular)
+    if beyond is None:
+        return None
+    return Refusal(RefusalKind.TOO_LARGE, f'{beyond.detail}, the cueing\'s bound: a jump in '
+                   'the vehicle\'s state (a reset, a teleport, stamps too close); its rates '
+                   'start again from this sample')

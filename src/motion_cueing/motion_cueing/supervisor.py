@@ -23,7 +23,7 @@ from typing import Protocol
 import numpy as np
 
 from motion_common.constants import ABSURD_ACCELERATION, ABSURD_ANGULAR_ACCELERATION
-from motion_common.refusal import Refusal, RefusalKind
+from motion_common.refusal import Refusal, RefusalKind, too_large
 from motion_common.timebase import Arrival, StreamClock
 
 from .neutral_return import NeutralReturn, ReturnLimits
@@ -137,15 +137,8 @@ class CueingSupervisor:
             return Refusal(RefusalKind.WRONG_SHAPE, f'expected 6, got shape {u.shape}')
         if not np.all(np.isfinite(u)):
             return Refusal(RefusalKind.NOT_FINITE)
-        if np.any(np.abs(u[..., :3]) > self.settings.max_input_accel):
-            return Refusal(RefusalKind.TOO_LARGE,
-                           f'linear acceleration {np.abs(u[..., :3]).max():.3g} m/s^2 exceeds '
-                           f'{self.settings.max_input_accel:g} m/s^2')
-        if np.any(np.abs(u[..., 3:]) > self.settings.max_input_angular_accel):
-            return Refusal(RefusalKind.TOO_LARGE,
-                           f'angular acceleration {np.abs(u[..., 3:]).max():.3g} rad/s^2 '
-                           f'exceeds {self.settings.max_input_angular_accel:g} rad/s^2')
-        return None
+        return too_large(u, self.settings.max_input_accel,
+                         self.settings.max_input_angular_accel)
 
     def on_input(self, stamp_ns: int, u: np.ndarray, wall: float
                  ) -> tuple[PoseCommand | None, Refusal | None]:

@@ -55,6 +55,7 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from motion_common.frames import rpy_from_quaternion
 from motion_common.refusal import Refusal, RefusalKind
+from motion_common.constants import ABSURD_ACCELERATION, ABSURD_ANGULAR_ACCELERATION
 from motion_common.ros.messages import (forecast_message, quaternion_of, set_accel,
                                          stamp_ns, xyz)
 from motion_common.ros.params import declare_float, described
@@ -67,8 +68,7 @@ from motion_common.vehicle import accel_from_imu, accel_from_odometry, at_head, 
 from .angular_rate import ANGULAR_VARIABILITY, AngularRate
 from .odometry_rate import NOISE_WINDOW, VARIABILITY, TrackedRate, VelocityRate
 from .road_preview import WINDOW, Road, merged, road_forecast, road_offset
-from .sensor_checks import (MAX_ACCEL, MAX_ANGULAR_ACCEL, check_converted, check_sample,
-                            is_unit_quaternion)
+from .sensor_checks import check_converted, check_sample, is_unit_quaternion
 from .standstill import MOVING, standstill_forecast
 
 SOURCES = {'imu': (Imu, '/imu'), 'odometry': (Odometry, '/odom')}
@@ -83,7 +83,8 @@ class VehicleInput:
                  road: bool = False, road_reach: float = 0.0,
                  velocity_rate: VelocityRate | None = None,
                  angular_rate: AngularRate | None = None,
-                 most: tuple[float, float] = (MAX_ACCEL, MAX_ANGULAR_ACCEL)) -> None:
+                 most: tuple[float, float] = (ABSURD_ACCELERATION,
+                                                  ABSURD_ANGULAR_ACCELERATION)) -> None:
         """``velocity_rate``: an odometry's dv/dt (None: its noise estimated over
         NOISE_WINDOW s, odometry_rate.py); ``angular_rate``: dω/dt, either source's (None:
         likewise, angular_rate.py); ``most``: the largest acceleration (m/s²) and angular
@@ -219,7 +220,6 @@ class VehicleInput:
             self.road_offset = told
 
 
-
 def _tracked_rate(node: Node, kind: type[TrackedRate], prefix: str, what: str, rate: str,
                   variability: float, most: float, needs: str = '') -> TrackedRate:
     """A ``kind`` of rate from its three parameters, ``prefix``_noise (as told),
@@ -239,6 +239,7 @@ def _tracked_rate(node: Node, kind: type[TrackedRate], prefix: str, what: str, r
                       f'how much the rate of change of {rate} changes from sample to sample '
                       '(higher: quicker, noisier)', 0.1, most, kind.RATE_UNIT.replace('³', '^3'),
                       read_only=True))
+
 
 class VehicleInputNode(Node):
     def __init__(self) -> None:
@@ -285,8 +286,9 @@ class VehicleInputNode(Node):
             'state (a reset, a teleport), not sent, and the rates start again from it '
             '(sensor_checks.py)', 1.0, 1000.0, unit, read_only=True)
             for name, what, bound, unit in (
-                ('accel', 'acceleration', MAX_ACCEL, 'm/s^2'),
-                ('angular_accel', 'angular acceleration', MAX_ANGULAR_ACCEL, 'rad/s^2')))
+                ('accel', 'acceleration', ABSURD_ACCELERATION, 'm/s^2'),
+                ('angular_accel', 'angular acceleration', ABSURD_ANGULAR_ACCELERATION,
+                 'rad/s^2')))
         self._velocity_noise = 0.0      # what the node last said it tracks through
         self._angular_noise = 0.0
         kind, default_topic = SOURCES[source]
@@ -369,6 +371,7 @@ class VehicleInputNode(Node):
                 if noise > 0.0 else
                 f'{rate.WHAT} noise below 1e-4 {rate.UNIT}: differenced as it comes')
         return noise
+
 
 def main(args: list[str] | None = None) -> None:
     run_nodes(VehicleInputNode, 'vehicle_input', args=args,

@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from motion_common.constants import G
+from motion_common.constants import ABSURD_ACCELERATION, ABSURD_ANGULAR_ACCELERATION, G
 from motion_common.refusal import RefusalKind
-from motion_cueing.sensor_checks import MAX_ACCEL, MAX_ANGULAR_ACCEL, is_unit_quaternion
+from motion_cueing.sensor_checks import is_unit_quaternion
 from motion_cueing.vehicle_input_node import VehicleInput
 
 DT_NS = 10_000_000
@@ -86,7 +86,7 @@ def test_a_jump_in_the_vehicle_s_state_is_not_sent_and_the_rates_start_again():
     """The truck placed at rest from 20 m/s without a new time base (a scenario
     restarted): the jump's sample is not sent (its -2000 m/s² the cueing refuses), and the
     clean velocity after it gives exactly 0.  With 1 cm/s of noise on the velocity, no
-    sample beyond MAX_ACCEL is sent and from 0.2 s after the jump the surge stays within
+    sample beyond ABSURD_ACCELERATION is sent and from 0.2 s after the jump the surge stays within
     1 m/s² (before: 8 samples beyond 50 m/s², the largest 406, as the tracker carried
     the jump; after the restart its first 0.11 s are differenced, as at any start)."""
     for noise in (0.0, 0.01):
@@ -98,7 +98,7 @@ def test_a_jump_in_the_vehicle_s_state_is_not_sent_and_the_rates_start_again():
         assert got[400][0] is None and 'jump' in str(got[400][1])
         sent = np.array([u[0] for u, _ in got[401:] if u is not None])
         assert sent.size == 399
-        assert np.all(np.abs(sent) <= MAX_ACCEL)
+        assert np.all(np.abs(sent) <= ABSURD_ACCELERATION)
         if noise == 0.0:
             assert np.all(sent == 0.0)
         else:
@@ -140,7 +140,7 @@ _GLITCH = st.sampled_from([1e300, -1e300, 1e20, 1e6, 200.0, -151.0, 36.0, 0.0])
 def test_whatever_a_sensor_sends_nothing_sent_is_absurd(glitches, steps, noise, source):
     """Any stream of glitches (values absurd, merely large, or zero), stamps repeated,
     going back, jumping ahead: every sample sent is finite and within what the cueing
-    takes (MAX_ACCEL, MAX_ANGULAR_ACCEL)."""
+    takes (ABSURD_ACCELERATION, ABSURD_ANGULAR_ACCELERATION)."""
     v, w = _braking(noise=noise)
     if source == 'imu':
         v = np.tile([0.3, -0.2, G], (400, 1))
@@ -153,5 +153,5 @@ def test_whatever_a_sensor_sends_nothing_sent_is_absurd(glitches, steps, noise, 
         u, _ = core.convert(int(stamps[k]), k * 0.01, v[k], w[k], None)
         if u is not None:
             assert np.all(np.isfinite(u))
-            assert np.max(np.abs(u[:3])) <= MAX_ACCEL
-            assert np.max(np.abs(u[3:])) <= MAX_ANGULAR_ACCEL
+            assert np.max(np.abs(u[:3])) <= ABSURD_ACCELERATION
+            assert np.max(np.abs(u[3:])) <= ABSURD_ANGULAR_ACCELERATION

@@ -12,8 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from motion_common.constants import ABSURD_ACCELERATION, ABSURD_ANGULAR_ACCELERATION
-from motion_common.refusal import Refusal, RefusalKind
+from motion_common.refusal import Refusal, RefusalKind, too_large
 from motion_common.timebase import Arrival, StreamClock
 
 from .metrics import fidelity
@@ -45,14 +44,12 @@ class Source:
         if not np.all(np.isfinite(u)):
             self.refused += 1
             return Refusal(RefusalKind.NOT_FINITE)
-        largest = (float(np.max(np.abs(u[:3]))), float(np.max(np.abs(u[3:]))))
-        if largest[0] > ABSURD_ACCELERATION or largest[1] > ABSURD_ANGULAR_ACCELERATION:
+        beyond = too_large(u)
+        if beyond is not None:
             # what the cueing refuses too; taken, 1e300 m/s² sat in the otoliths' state
             # (1e296 published 2 s later) and made the window's metrics inf and NaN
             self.refused += 1
-            return Refusal(RefusalKind.TOO_LARGE, f'{largest[0]:.3g} m/s^2, {largest[1]:.3g} '
-                           f'rad/s^2 (at most {ABSURD_ACCELERATION:g} and '
-                           f'{ABSURD_ANGULAR_ACCELERATION:g})')
+            return beyond
         verdict = self.clock.judge(stamp_ns, wall)
         if verdict.arrival is Arrival.REFUSED:
             self.refused += 1
