@@ -128,6 +128,12 @@ class CueingSupervisor:
         self._settings = value
         self.clock.silence = value.input_timeout
 
+    @property
+    def return_brake_factor(self) -> float | None:
+        """While returning, how many times its limits the return's last step braked at
+        (1: within them; neutral_return.py), else None."""
+        return None if self._returner is None else self._returner.brake_factor
+
     # -- inputs -------------------------------------------------------------------------
     def check_input(self, u: np.ndarray) -> Refusal | None:
         """None if u (6,) is usable, else why it is refused; u (T, 6), a series (a

@@ -45,8 +45,8 @@ def _return_poses(sup: CueingSupervisor, wall: float) -> tuple[np.ndarray, float
         cmd = sup.on_tick(wall + (k + 1) * TICK)
         if cmd is not None:
             poses.append(_pose(cmd))
-        if sup._returner is not None:          # noqa: SLF001 (a measurement of it)
-            factors.append(sup._returner.brake_factor)  # noqa: SLF001
+        if sup.return_brake_factor is not None:
+            factors.append(sup.return_brake_factor)
     factors = np.array(factors or [1.0])
     return np.array(poses), float(factors.max()), float(TICK * np.sum(factors > 1.0))
 
@@ -55,8 +55,6 @@ def worst_return(hexapod: Hexapod, t: np.ndarray, u: np.ndarray, algorithm: str,
                  workspace: bool, cut_every: float) -> tuple[float, float, float, float]:
     """(m beyond the margin at worst (< 0: inside), its cut (s), the largest brake factor,
     the longest time braked beyond the limits (s)) over the cuts."""
-    g = hexapod.geometry
-    low, high = g.stroke_margin, g.stroke - g.stroke_margin
     cueing = MpcCueing(mpc_params.MpcParams.defaults(), hexapod) if algorithm == 'mpc' \
         else None
     sup = CueingSupervisor(WashoutParams(), SupervisorSettings(), cueing=cueing,
@@ -72,7 +70,7 @@ def worst_return(hexapod: Hexapod, t: np.ndarray, u: np.ndarray, algorithm: str,
         # steps the cueing), so the run goes on from the original untouched
         poses, f, braked = _return_poses(copy.copy(sup), float(t[k]))
         h = hexapod.extensions(poses)
-        beyond = float(np.max(np.maximum(low - h, h - high)))
+        beyond = float(np.max(np.maximum(hexapod.low - h, h - hexapod.high)))
         worst = max(worst, (beyond, cut))
         factor, longest = max(factor, f), max(longest, braked)
         cut = next(cuts, None)
